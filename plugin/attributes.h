@@ -1,0 +1,42 @@
+// The attribute tables of every plugin in libahc_plugin.so: the core's physical parameter tables
+// plus each plugin's mapping attributes (which MuJoCo object it acts on). MuJoCo-free, so the
+// command line (`ahc params`) and the README generator read the same declarations.
+#ifndef AHC_PLUGIN_ATTRIBUTES_H_
+#define AHC_PLUGIN_ATTRIBUTES_H_
+
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "src/core/cable.h"
+#include "src/core/params.h"
+#include "src/core/sea_state.h"
+
+namespace ahc::plugin {
+
+inline constexpr ParamSpec kVesselMapping[] = {
+    Text("joint", "vessel_heave", "the vessel's vertical slide joint"),
+};
+inline constexpr ParamSpec kCableMapping[] = {
+    Text("tendon", "cable", "the spatial tendon along which the rope runs"),
+};
+
+struct PluginAttributes {
+  std::string_view plugin;                           // registered name
+  std::string_view summary;                          // one line
+  std::vector<std::span<const ParamSpec>> tables;    // physical tables first, then mapping
+};
+
+inline std::vector<PluginAttributes> AllPluginAttributes() {
+  return {
+      {"ahc.vessel", "prescribed vessel heave from the sea state (regular, JONSWAP + RAO, file)",
+       {SeaStateParams::Specs(), kVesselMapping}},
+      {"ahc.cable", "tension-only elastic hoisting rope along a spatial tendon",
+       {RopeParams::Specs(), kCableMapping}},
+      {"ahc.heave", "sensor: vertical displacement of a site from its reference pose", {}},
+  };
+}
+
+}  // namespace ahc::plugin
+
+#endif  // AHC_PLUGIN_ATTRIBUTES_H_

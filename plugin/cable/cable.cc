@@ -1,0 +1,86 @@
+#include "plugin/cable/cable.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "plugin/attributes.h"
+#include "plugin/config.h"
+
+namespace ahc::plugin {
+namespace {
+
+constexpr char kName[] = "ahc.cable";
+
+std::vector<const char*> Attributes() {
+  std::vector<const char*> names = AttributeNames(RopeParams::Specs());
+  for (const char* n : AttributeNames(kCableMapping)) names.push_back(n);
+  return names;
+}
+
+}  // namespace
+
+std::unique_ptr<Cable> Cable::Create(const mjModel* m, int instance) {
+  const ParamSet rope_set = ReadConfig(m, instance, RopeParams::Specs(), kName);
+  const ParamSet map_set = ReadConfig(m, instance, kCableMapping, kName);
+  const RopeParams rope = RopeParams::From(rope_set);
+  const std::string attr = std::string(kName) + " attribute 'tendon'";
+  const int tendon = RequireId(m, mjOBJ_TENDON, map_set.Text("tendon"), attr);
+  if (m->tendon_stiffness[tendon] != 0 || m->tendon_damping[tendon] != 0) {
+    FailConfig(attr + " = \"" + map_set.Text("tendon") +
+               "\": the tendon has stiffness or damping of its own; set both to 0, the rope "
+               "force comes from this plugin");
+  }
+  return std::unique_ptr<Cable>(new Cable(rope, tendon));
+}
+
+void Cable::Compute(const mjModel* m, mjData* d, int instance, int capability) const {
+  const double tension = RopeTension(rope_, d->ten_length[tendon_], d->ten_velocity[tendon_]);
+  if (capability & mjPLUGIN_PASSIVE) {
+    // Generalized force of a tension along the tendon: -T * J (sparse row of ten_J).
+    const int adr = m->ten_J_rowadr[tendon_];
+    for (int k = 0; k < m->ten_J_rownnz[tendon_]; ++k) {
+      d->qfrc_passive[m->ten_J_colind[adr + k]] -= tension * d->ten_J[adr + k];
+    }
+  }
+  if (capability & mjPLUGIN_SENSOR) {
+    for (int j = 0; j < m->nsensor; ++j) {
+      if (m->sensor_type[j] == mjSENS_PLUGIN && m->sensor_plugin[j] == instance) {
+        d->sensordata[m->sensor_adr[j]] = tension;
+      }
+    }
+  }
+}
+
+void Cable::RegisterPlugin() {
+  mjpPlugin plugin;
+  mjp_defaultPlugin(&plugin);
+  plugin.name = kName;
+  plugin.capabilityflags |= mjPLUGIN_PASSIVE | mjPLUGIN_SENSOR;
+  plugin.needstage = mjSTAGE_VEL;
+  static const std::vector<const char*> attributes = Attributes();
+  plugin.nattribute = attributes.size();
+  plugin.attributes = attributes.data();
+  plugin.nstate = +[](const mjModel*, int) { return 0; };
+  plugin.nsensordata = +[](const mjModel*, int, int) { return 1; };
+  plugin.init = +[](const mjModel* m, mjData* d, int instance) {
+    try {
+      d->plugin_data[instance] = reinterpret_cast<uintptr_t>(Create(m, instance).release());
+      return 0;
+    } catch (const ConfigError& e) {
+      mju_warning("%s", e.what());
+      return -1;
+    }
+  };
+  plugin.destroy = +[](mjData* d, int instance) {
+    delete reinterpret_cast<Cable*>(d->plugin_data[instance]);
+    d->plugin_data[instance] = 0;
+  };
+  plugin.reset = +[](const mjModel*, mjtNum*, void*, int) {};
+  plugin.compute = +[](const mjModel* m, mjData* d, int instance, int capability) {
+    reinterpret_cast<const Cable*>(d->plugin_data[instance])->Compute(m, d, instance, capability);
+  };
+  mjp_registerPlugin(&plugin);
+}
+
+}  // namespace ahc::plugin

@@ -1,0 +1,27 @@
+// Strict reading of plugin config attributes into a core ParamSet.
+#ifndef AHC_PLUGIN_CONFIG_H_
+#define AHC_PLUGIN_CONFIG_H_
+
+#include <span>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+#include "src/core/params.h"
+
+namespace ahc::plugin {
+
+// Reads every attribute of `specs` that the model gives; absent ones keep their defaults.
+// Throws ConfigError naming "<plugin> attribute '<name>'", the value and the allowed range.
+ParamSet ReadConfig(const mjModel* m, int instance, std::span<const ParamSpec> specs,
+                    const std::string& plugin_name);
+
+// Id of the named object, or ConfigError naming the attribute.
+int RequireId(const mjModel* m, mjtObj type, const std::string& name, const std::string& what);
+
+// The attribute names of specs, for mjpPlugin::attributes (pointers into the static tables).
+std::vector<const char*> AttributeNames(std::span<const ParamSpec> specs);
+
+}  // namespace ahc::plugin
+
+#endif  // AHC_PLUGIN_CONFIG_H_

@@ -1,0 +1,15 @@
+#include <mujoco/mjplugin.h>
+
+#include "plugin/cable/cable.h"
+#include "plugin/sensor/heave.h"
+#include "plugin/vessel/vessel.h"
+
+namespace ahc::plugin {
+
+mjPLUGIN_LIB_INIT(ahc) {
+  Vessel::RegisterPlugin();
+  Cable::RegisterPlugin();
+  HeaveSensor::RegisterPlugin();
+}
+
+}  // namespace ahc::plugin

@@ -1,0 +1,25 @@
+# The command line and its library (runner, renderer, metrics). These may use MuJoCo.
+find_package(yaml-cpp REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+
+add_library(ahc_app STATIC
+  scenario.cc
+  model.cc
+  metrics.cc
+  renderer.cc
+  runner.cc
+  params_cmd.cc
+)
+target_include_directories(ahc_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ahc_app PUBLIC ahc_core ahc::mujoco yaml-cpp tinyxml2::tinyxml2
+                      nlohmann_json::nlohmann_json PNG::PNG ${OSMESA_LIBRARY})
+
+set(AHC_VENV_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python")
+add_executable(ahc main.cc)
+target_link_libraries(ahc PRIVATE ahc_app CLI11::CLI11)
+target_compile_definitions(ahc PRIVATE AHC_PYTHON="${AHC_VENV_PYTHON}")
+add_dependencies(ahc ahc_plugin)

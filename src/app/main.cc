@@ -1,0 +1,117 @@
+// ahc: the command line. `ahc --help` lists the commands.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "src/app/model.h"
+#include "src/app/params_cmd.h"
+#include "src/app/runner.h"
+#include "src/app/scenario.h"
+#include "src/core/params.h"
+
+#ifndef AHC_PYTHON
+#define AHC_PYTHON "python3"
+#endif
+
+namespace {
+
+int Run(const std::string& scenario_path, const std::string& out,
+        const std::vector<std::string>& sets, bool no_render) {
+  const ahc::app::Scenario s = ahc::app::LoadScenario(scenario_path, sets);
+  ahc::app::RunOptions options;
+  options.render = !no_render;
+  options.progress = true;
+  const ahc::app::RunResult r = ahc::app::RunScenario(s, out, options);
+  const auto& j = r.metrics;
+  auto num = [&](const char* key, double scale, const char* fmt) {
+    if (j[key].is_null()) return std::string("n/a");
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), fmt, j[key].get<double>() * scale);
+    return std::string(buf);
+  };
+  std::printf("scenario        %s\n", scenario_path.c_str());
+  std::printf("output          %s (timeseries.csv, metrics.json%s)\n", out.c_str(),
+              r.frames ? ", frames/" : "");
+  std::printf("simulated       %s s in %s s wall (%s x real time)\n",
+              num("sim_time", 1, "%.1f").c_str(), num("wall_time", 1, "%.1f").c_str(),
+              num("realtime_factor", 1, "%.1f").c_str());
+  std::printf("vessel heave    rms %s mm\n", num("vessel_heave_rms", 1e3, "%.1f").c_str());
+  std::printf("payload heave   rms %s mm, peak %s mm\n",
+              num("payload_heave_rms", 1e3, "%.1f").c_str(),
+              num("payload_heave_peak", 1e3, "%.1f").c_str());
+  std::printf("heave reduction %s %%\n", num("heave_reduction", 100, "%.1f").c_str());
+  std::printf("cable tension   min %s / mean %s / max %s kN, static %s kN, DAF %s\n",
+              num("cable_tension_min", 1e-3, "%.1f").c_str(),
+              num("cable_tension_mean", 1e-3, "%.1f").c_str(),
+              num("cable_tension_max", 1e-3, "%.1f").c_str(),
+              num("cable_tension_static", 1e-3, "%.1f").c_str(),
+              num("dynamic_amplification", 1, "%.3f").c_str());
+  std::printf("end-stop hits   %s, slack events %s, frames %d\n",
+              j["endstop_hits"].is_null() ? "n/a" : j["endstop_hits"].dump().c_str(),
+              j["slack_events"].is_null() ? "n/a" : j["slack_events"].dump().c_str(), r.frames);
+  return 0;
+}
+
+int View(const std::string& model) {
+  // MuJoCo's own interactive viewer (Python package in .venv), with our plugin library loaded.
+  const std::string lib = ahc::app::PluginLibraryPath();
+  const char* env_python = std::getenv("AHC_PYTHON");
+  const std::string python = env_python && *env_python ? env_python : AHC_PYTHON;
+  const char* script =
+      "import sys, mujoco, mujoco.viewer\n"
+      "mujoco.mj_loadPluginLibrary(sys.argv[1])\n"
+      "mujoco.viewer.launch_from_path(sys.argv[2])\n";
+  execlp(python.c_str(), python.c_str(), "-c", script, lib.c_str(), model.c_str(),
+         static_cast<char*>(nullptr));
+  std::fprintf(stderr, "ahc view: cannot start %s (set AHC_PYTHON)\n", python.c_str());
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ahc: active heave compensation in MuJoCo"};
+  app.require_subcommand(1);
+
+  std::string scenario, out, model;
+  std::vector<std::string> sets;
+  bool no_render = false, markdown = false;
+  auto* run = app.add_subcommand("run", "run a scenario headless");
+  run->add_option("scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", out, "output folder")->required();
+  run->add_option("--set", sets, "override a scenario key: key=value (repeatable)");
+  run->add_flag("--no-render", no_render, "skip frames and video");
+
+  auto* params = app.add_subcommand("params", "print every resolved plugin parameter as JSON");
+  params->add_option("model", model, "MJCF model");
+  params->add_flag("--markdown", markdown, "print the attribute tables of every plugin instead");
+
+  std::string view_model;
+  auto* view = app.add_subcommand("view", "open MuJoCo's interactive viewer with the plugin");
+  view->add_option("model", view_model, "MJCF model")->required()->check(CLI::ExistingFile);
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run) return Run(scenario, out, sets, no_render);
+    if (*params) {
+      if (markdown) {
+        std::cout << ahc::app::AttributeTablesMarkdown();
+        return 0;
+      }
+      if (model.empty()) throw ahc::ConfigError("ahc params: give MODEL.xml (or --markdown)");
+      std::cout << ahc::app::ResolvedParams(model).dump(2) << "\n";
+      return 0;
+    }
+    if (*view) return View(view_model);
+  } catch (const ahc::ConfigError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,43 @@
+// Loading the plugin library and the MJCF scene, with scenario overrides applied to the
+// plugin config.
+#ifndef AHC_APP_MODEL_H_
+#define AHC_APP_MODEL_H_
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+namespace ahc::app {
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+
+// $AHC_PLUGIN_LIB, else <dir of this executable>/../lib/libahc_plugin.so.
+std::string PluginLibraryPath();
+// Loads libahc_plugin.so once per process. Throws ConfigError if it cannot be found.
+void LoadPlugins();
+
+// Config overrides for the instances of one plugin: (attribute, value).
+struct PluginOverride {
+  std::string plugin;  // e.g. "ahc.vessel"
+  std::vector<std::pair<std::string, std::string>> attributes;
+};
+
+// Reads the MJCF, sets <config> entries of the named plugins' instances, makes relative asset
+// and include paths absolute, and compiles. If resolved_xml is given, it receives the edited
+// MJCF (the exact model that ran). Throws ConfigError with MuJoCo's message.
+ModelPtr LoadModel(const std::string& path, const std::vector<PluginOverride>& overrides = {},
+                   std::string* resolved_xml = nullptr);
+
+}  // namespace ahc::app
+
+#endif  // AHC_APP_MODEL_H_

@@ -1,0 +1,103 @@
+#include "src/app/params_cmd.h"
+
+#include <map>
+#include <sstream>
+
+#include "plugin/attributes.h"
+#include "src/app/model.h"
+#include "src/core/params.h"
+
+namespace ahc::app {
+namespace {
+
+nlohmann::json Value(const ParamSet& set, const ParamSpec& spec) {
+  if (spec.kind == ParamKind::kReal) return set.Real(spec.name);
+  if (spec.kind == ParamKind::kInteger) return set.Integer(spec.name);
+  return set.Text(spec.name);
+}
+
+std::string Range(const ParamSpec& spec) {
+  switch (spec.kind) {
+    case ParamKind::kReal:
+    case ParamKind::kInteger:
+      return "[" + FormatNumber(spec.min) + ", " + FormatNumber(spec.max) + "]";
+    case ParamKind::kChoice: {
+      std::string c(spec.choices);
+      for (auto& ch : c) if (ch == '|') ch = '/';
+      return c;
+    }
+    case ParamKind::kText:
+      return "name/path";
+  }
+  return "";
+}
+
+}  // namespace
+
+nlohmann::json ResolvedParams(const std::string& model_path) {
+  ModelPtr model = LoadModel(model_path);
+  const mjModel* m = model.get();
+  const auto all = plugin::AllPluginAttributes();
+  nlohmann::json out = nlohmann::json::object();
+  std::map<std::string, int> uses;
+  struct Entry {
+    std::string name;
+    nlohmann::json value;
+  };
+  std::vector<Entry> entries;
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    if (!p) continue;
+    for (const auto& pa : all) {
+      if (pa.plugin != p->name) continue;
+      const char* inst = mj_id2name(m, mjOBJ_PLUGIN, i);
+      const std::string instance = inst ? inst : "plugin" + std::to_string(i);
+      for (const auto& table : pa.tables) {
+        ParamSet set(table, std::string(pa.plugin) + " attribute ");
+        for (const ParamSpec& spec : table) {
+          const char* v = mj_getPluginConfig(m, i, std::string(spec.name).c_str());
+          if (v && *v) set.Set(spec.name, v);
+        }
+        for (const ParamSpec& spec : table) {
+          nlohmann::json e = {{"value", Value(set, spec)},
+                              {"unit", std::string(spec.unit)},
+                              {"plugin", std::string(pa.plugin)},
+                              {"instance", instance}};
+          if (spec.required && !set.IsSet(spec.name)) e["value"] = nullptr;
+          entries.push_back({std::string(spec.name), e});
+          ++uses[std::string(spec.name)];
+        }
+      }
+    }
+  }
+  for (auto& e : entries) {
+    const std::string key = uses[e.name] > 1 ? e.value["instance"].get<std::string>() + "/" + e.name
+                                             : e.name;
+    out[key] = e.value;
+  }
+  return out;
+}
+
+std::string AttributeTablesMarkdown() {
+  std::ostringstream md;
+  for (const auto& pa : plugin::AllPluginAttributes()) {
+    md << "### `" << pa.plugin << "`: " << pa.summary << "\n\n";
+    if (pa.tables.empty()) {
+      md << "No attributes.\n\n";
+      continue;
+    }
+    md << "| attribute | unit | default | range | meaning |\n";
+    md << "|---|---|---|---|---|\n";
+    for (const auto& table : pa.tables) {
+      for (const ParamSpec& s : table) {
+        md << "| `" << s.name << "` | " << (s.unit.empty() ? "-" : std::string(s.unit)) << " | "
+           << (DefaultText(s).empty() ? "\"\"" : DefaultText(s)) << " | " << Range(s) << " | "
+           << s.meaning << " |\n";
+      }
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+}  // namespace ahc::app

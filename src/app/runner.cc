@@ -1,0 +1,202 @@
+#include "src/app/runner.h"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "src/app/metrics.h"
+#include "src/app/renderer.h"
+#include "src/core/params.h"
+
+extern char** environ;
+
+namespace ahc::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Steps per interval; the interval must be a whole number of model steps.
+long StepsPer(double interval, double dt, const std::string& key) {
+  const double n = interval / dt;
+  const long steps = std::lround(n);
+  if (steps < 1 || std::abs(n - steps) > 1e-6 * n) {
+    FailConfig(key + " = " + FormatNumber(interval) + " s: must be a positive multiple of the " +
+               "model timestep " + FormatNumber(dt) + " s");
+  }
+  return steps;
+}
+
+std::vector<std::string> SensorColumns(const mjModel* m, std::vector<int>* adrs) {
+  std::vector<std::string> cols;
+  for (int i = 0; i < m->nsensor; ++i) {
+    const char* name = mj_id2name(m, mjOBJ_SENSOR, i);
+    if (!name || !*name) continue;
+    const int dim = m->sensor_dim[i];
+    for (int k = 0; k < dim; ++k) {
+      cols.push_back(dim == 1 ? std::string(name) : std::string(name) + "_" + std::to_string(k));
+      adrs->push_back(m->sensor_adr[i] + k);
+    }
+  }
+  return cols;
+}
+
+double SensorValue(const mjModel* m, const mjData* d, const char* name) {
+  const int id = mj_name2id(m, mjOBJ_SENSOR, name);
+  return id < 0 ? NAN : d->sensordata[m->sensor_adr[id]];
+}
+
+bool OnPath(const char* program) {
+  const char* path = std::getenv("PATH");
+  if (!path) return false;
+  std::string p(path);
+  size_t start = 0;
+  while (start <= p.size()) {
+    size_t colon = p.find(':', start);
+    const std::string dir = p.substr(start, colon == std::string::npos ? colon : colon - start);
+    if (!dir.empty() && access((dir + "/" + program).c_str(), X_OK) == 0) return true;
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  return false;
+}
+
+bool EncodeVideo(const std::string& frames_dir, double fps, const std::string& out) {
+  const std::string rate = FormatNumber(fps);
+  const std::string pattern = frames_dir + "/frame_%05d.png";
+  std::vector<std::string> args = {"ffmpeg", "-y", "-loglevel", "error", "-framerate", rate,
+                                   "-i", pattern, "-c:v", "libx264", "-pix_fmt", "yuv420p",
+                                   "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", out};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  if (posix_spawnp(&pid, "ffmpeg", nullptr, nullptr, argv.data(), environ) != 0) return false;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+class Progress {
+ public:
+  explicit Progress(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
+  void Update(double t, double duration) {
+    if (!enabled_) return;
+    const int percent = static_cast<int>(100.0 * t / duration);
+    if (percent == last_) return;
+    last_ = percent;
+    const int width = 40, filled = percent * width / 100;
+    std::fprintf(stderr, "\r[%s%s] %3d%%  t = %.1f / %.1f s",
+                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                 percent, t, duration);
+    std::fflush(stderr);
+  }
+  void Done() {
+    if (enabled_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool enabled_;
+  int last_ = -1;
+};
+
+}  // namespace
+
+std::vector<PluginOverride> ScenarioOverrides(const Scenario& s) {
+  return {{"ahc.vessel", s.sea}};
+}
+
+RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOptions& options) {
+  // Everything that can be refused is checked before the output folder is touched.
+  const fs::path out(out_dir);
+  std::string resolved_xml;
+  ModelPtr model = LoadModel(s.model, ScenarioOverrides(s), &resolved_xml);
+  mjModel* m = model.get();
+  const double dt = m->opt.timestep;
+  const long log_every = StepsPer(s.log_interval, dt, "log.interval");
+  const long steps = std::lround(s.duration / dt);
+  const bool render = options.render && s.render;
+  DataPtr data(mj_makeData(m));
+  if (!data) FailConfig("model \"" + s.model + "\": mj_makeData failed");
+  mjData* d = data.get();
+  std::unique_ptr<OffscreenRenderer> renderer;
+  if (render) renderer = std::make_unique<OffscreenRenderer>(m, s.width, s.height, s.camera);
+
+  fs::create_directories(out);
+  std::ofstream(out / "model.xml") << resolved_xml;
+  if (render) {
+    fs::remove_all(out / "frames");
+    fs::create_directories(out / "frames");
+  }
+  std::vector<int> adrs;
+  const std::vector<std::string> cols = SensorColumns(m, &adrs);
+  std::FILE* csv = std::fopen((out / "timeseries.csv").c_str(), "w");
+  if (!csv) FailConfig("cannot write " + (out / "timeseries.csv").string());
+  std::fprintf(csv, "time");
+  for (const auto& c : cols) std::fprintf(csv, ",%s", c.c_str());
+  std::fprintf(csv, "\n");
+
+  Metrics metrics(m, s.settle);
+  Progress progress(options.progress);
+  int frames = 0;
+  const auto wall_start = std::chrono::steady_clock::now();
+  mj_resetData(m, d);
+  for (long step = 0; step <= steps; ++step) {
+    // After mj_step, sensordata and the kinematics describe the state at the step's start time.
+    const double t = step * dt;
+    d->time = t;  // exact multiples of dt: no drift from repeated addition
+    if (step < steps) {
+      mj_step(m, d);
+    } else {
+      mj_forward(m, d);
+    }
+    if (step % log_every == 0) {
+      std::fprintf(csv, "%.9g", t);
+      for (int a : adrs) std::fprintf(csv, ",%.9g", d->sensordata[a]);
+      std::fprintf(csv, "\n");
+    }
+    metrics.Add(t, d->sensordata);
+    if (render && t + 0.5 * dt >= frames / s.fps) {
+      char values[256];
+      std::snprintf(values, sizeof(values), "%.2f s\n%+.3f m\n%+.3f m\n%.1f kN", t,
+                    SensorValue(m, d, "crane_tip_z"), SensorValue(m, d, "payload_z"),
+                    SensorValue(m, d, "cable_tension") / 1e3);
+      const Image img = renderer->Render(
+          m, d, "time\ncrane-tip heave\npayload heave\ncable tension", values);
+      char name[64];
+      std::snprintf(name, sizeof(name), "frame_%05d.png", frames);
+      WritePng((out / "frames" / name).string(), img);
+      ++frames;
+    }
+    progress.Update(t, s.duration);
+  }
+  progress.Done();
+  std::fclose(csv);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  RunResult result;
+  result.frames = frames;
+  result.metrics = metrics.Finish();
+  result.metrics["sim_time"] = s.duration;
+  result.metrics["wall_time"] = wall;
+  result.metrics["realtime_factor"] = wall > 0 ? s.duration / wall : 0.0;
+  result.metrics["frames"] = frames;
+  result.metrics["settle"] = s.settle;
+  result.metrics["timestep"] = dt;
+  std::ofstream(out / "metrics.json") << result.metrics.dump(2) << "\n";
+  if (render && options.video && frames > 1 && OnPath("ffmpeg")) {
+    if (!EncodeVideo((out / "frames").string(), s.fps, (out / "run.mp4").string())) {
+      std::fprintf(stderr, "warning: ffmpeg failed; frames are in %s\n",
+                   (out / "frames").c_str());
+    }
+  }
+  return result;
+}
+
+}  // namespace ahc::app

@@ -1,0 +1,34 @@
+// `ahc run`: one headless scenario run -> timeseries.csv, metrics.json, frames/*.png, run.mp4.
+#ifndef AHC_APP_RUNNER_H_
+#define AHC_APP_RUNNER_H_
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "src/app/model.h"
+#include "src/app/scenario.h"
+
+namespace ahc::app {
+
+struct RunOptions {
+  bool render = true;     // AND-ed with the scenario's render.enabled
+  bool progress = false;  // progress bar on stderr
+  bool video = true;      // run.mp4 when ffmpeg is on PATH
+};
+
+struct RunResult {
+  nlohmann::json metrics;
+  int frames = 0;
+};
+
+// The scenario's sea.* keys as overrides for the ahc.vessel instances.
+std::vector<PluginOverride> ScenarioOverrides(const Scenario& s);
+
+// Runs the scenario and writes its outputs into out_dir (created). Throws ConfigError on bad
+// input; nothing in out_dir is half-written on a config error found before stepping.
+RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOptions& options);
+
+}  // namespace ahc::app
+
+#endif  // AHC_APP_RUNNER_H_

@@ -1,0 +1,153 @@
+#include "src/app/scenario.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "src/core/sea_state.h"
+
+namespace ahc::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr ParamSpec kScenarioSpecs[] = {
+    Text("model", "", "MJCF scene, relative to the scenario file"),
+    Real("duration", "s", 60.0, 0.001, 1.0e6, "simulated time"),
+    Real("settle", "s", 20.0, 0.0, 1.0e6, "metrics ignore t < settle"),
+    Real("log.interval", "s", 0.01, 1.0e-4, 10.0,
+         "time-series sample interval (a multiple of the model timestep)"),
+    Choice("render.enabled", "true", "true|false", "write PNG frames (and run.mp4)"),
+    Real("render.fps", "1/s", 10.0, 0.1, 120.0, "frames per simulated second"),
+    Integer("render.width", 640, 16, 3840, "frame width [px]"),
+    Integer("render.height", 360, 16, 2160, "frame height [px]"),
+    Text("render.camera", "overview", "camera name in the model"),
+};
+
+// Flattens nested YAML maps into dotted keys; every leaf must be a scalar.
+void Flatten(const YAML::Node& node, const std::string& prefix,
+             std::vector<std::pair<std::string, std::string>>* out) {
+  if (!node.IsMap()) {
+    FailConfig((prefix.empty() ? std::string("scenario") : prefix) +
+               ": expected a mapping of keys");
+  }
+  for (const auto& kv : node) {
+    const std::string key = prefix + kv.first.as<std::string>();
+    if (kv.second.IsMap()) {
+      Flatten(kv.second, key + ".", out);
+    } else if (kv.second.IsScalar()) {
+      out->emplace_back(key, kv.second.Scalar());
+    } else if (kv.second.IsNull()) {
+      FailConfig(key + ": no value given");
+    } else {
+      FailConfig(key + ": expected a single value, not a list");
+    }
+  }
+}
+
+std::string KnownKeys() {
+  std::string known;
+  for (const ParamSpec& s : kScenarioSpecs) known += (known.empty() ? "" : ", ") + std::string(s.name);
+  for (const ParamSpec& s : SeaStateParams::Specs()) known += ", sea." + std::string(s.name);
+  return known;
+}
+
+}  // namespace
+
+std::span<const ParamSpec> ScenarioSpecs() { return kScenarioSpecs; }
+
+Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir,
+                       const std::vector<std::string>& overrides) {
+  std::vector<std::pair<std::string, std::string>> entries;
+  try {
+    Flatten(YAML::Load(yaml_text), "", &entries);
+  } catch (const YAML::Exception& e) {
+    FailConfig(std::string("scenario YAML: ") + e.what());
+  }
+  for (const std::string& o : overrides) {
+    const size_t eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      FailConfig("--set \"" + o + "\": expected key=value");
+    }
+    entries.emplace_back(o.substr(0, eq), o.substr(eq + 1));
+  }
+
+  ParamSet top(kScenarioSpecs, "");
+  ParamSet sea(SeaStateParams::Specs(), "sea.");
+  for (const auto& [key, value] : entries) {
+    if (key.rfind("sea.", 0) == 0 && sea.Has(key.substr(4))) {
+      sea.Set(key.substr(4), value);
+    } else if (top.Has(key)) {
+      top.Set(key, value);
+    } else {
+      FailConfig(key + ": unknown scenario key (known: " + KnownKeys() + ")");
+    }
+  }
+
+  Scenario s;
+  if (!top.IsSet("model") || top.Text("model").empty()) {
+    FailConfig("model: required, not given (an MJCF path relative to the scenario file)");
+  }
+  fs::path model = top.Text("model");
+  if (model.is_relative()) model = fs::path(base_dir) / model;
+  std::error_code ec;
+  if (!fs::is_regular_file(model, ec)) {
+    FailConfig("model = \"" + top.Text("model") + "\": file not found (looked for " +
+               model.lexically_normal().string() + ")");
+  }
+  s.model = fs::absolute(model).lexically_normal().string();
+  s.duration = top.Real("duration");
+  s.settle = top.Real("settle");
+  if (s.settle >= s.duration) {
+    FailConfig("settle = " + FormatNumber(s.settle) + ": must be below duration = " +
+               FormatNumber(s.duration) + " s");
+  }
+  s.log_interval = top.Real("log.interval");
+  s.render = top.Text("render.enabled") == "true";
+  s.fps = top.Real("render.fps");
+  s.width = static_cast<int>(top.Integer("render.width"));
+  s.height = static_cast<int>(top.Integer("render.height"));
+  s.camera = top.Text("render.camera");
+
+  // Validate the sea section as a whole (cross-checks) even though the model applies it.
+  SeaStateParams sea_params = SeaStateParams::From(sea);
+  for (const ParamSpec& spec : SeaStateParams::Specs()) {
+    if (!sea.IsSet(spec.name)) continue;
+    std::string value = sea.ValueText(spec.name);
+    if (spec.name == "file") {
+      fs::path f = value;
+      if (f.is_relative()) f = fs::path(base_dir) / f;
+      if (!fs::is_regular_file(f, ec)) {
+        FailConfig("sea.file = \"" + value + "\": file not found (looked for " +
+                   f.lexically_normal().string() + ")");
+      }
+      value = fs::absolute(f).lexically_normal().string();
+      sea_params.file = value;
+    }
+    s.sea.emplace_back(std::string(spec.name), value);
+  }
+  if (sea_params.kind == SeaStateParams::Kind::kFile && sea.IsSet("file")) {
+    const HeaveRecord rec = HeaveRecord::Read(sea_params.file);  // reports malformed rows
+    if (rec.t.back() < s.duration) {
+      FailConfig("sea.file = \"" + sea.Text("file") + "\": record ends at t = " +
+                 FormatNumber(rec.t.back()) + " s, before duration = " +
+                 FormatNumber(s.duration) + " s");
+    }
+  }
+  return s;
+}
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) FailConfig("scenario \"" + path + "\": cannot be opened");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string dir = fs::absolute(fs::path(path)).parent_path().string();
+  Scenario s = ParseScenario(text.str(), dir, overrides);
+  s.path = path;
+  return s;
+}
+
+}  // namespace ahc::app

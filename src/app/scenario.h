@@ -1,0 +1,41 @@
+// Scenario files (models/scenarios/*.yaml): what to run, for how long, and how to record it.
+#ifndef AHC_APP_SCENARIO_H_
+#define AHC_APP_SCENARIO_H_
+
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "src/core/params.h"
+
+namespace ahc::app {
+
+// Keys outside the sea section, declared once like every other parameter.
+std::span<const ParamSpec> ScenarioSpecs();
+
+struct Scenario {
+  std::string path;        // scenario file ("" when built in code)
+  std::string model;       // absolute path of the MJCF
+  double duration = 0;     // [s]
+  double settle = 0;       // [s] metrics ignore t < settle
+  double log_interval = 0; // [s]
+  bool render = false;
+  double fps = 0;
+  int width = 0, height = 0;
+  std::string camera;
+  // sea.* keys the scenario gives explicitly, as (attribute, text); they override the model.
+  std::vector<std::pair<std::string, std::string>> sea;
+};
+
+// Parses a scenario file, then applies "key=value" overrides (same keys, same checks).
+// Throws ConfigError naming the key, the value and the allowed range.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides);
+
+// Same, from YAML text; paths resolve against base_dir.
+Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir,
+                       const std::vector<std::string>& overrides);
+
+}  // namespace ahc::app
+
+#endif  // AHC_APP_SCENARIO_H_

@@ -1,0 +1,32 @@
+#include "core/cable.h"
+
+#include <algorithm>
+
+namespace ahc {
+namespace {
+
+constexpr ParamSpec kRopeSpecs[] = {
+    Real("ea", "N", 4.0e7, 1.0e5, 1.0e10,
+         "axial stiffness EA (25 mm 6x36 IWRC steel wire rope: about 40 MN)"),
+    RequiredReal("unstretched_length", "m", 0.1, 1.0e4,
+                 "unstretched rope length from winch to hook"),
+    Real("damping", "N s/m", 6.0e3, 0.0, 1.0e8,
+         "axial damping (default: about 5% of critical for 4 t on 40 m of rope)"),
+};
+
+}  // namespace
+
+std::span<const ParamSpec> RopeParams::Specs() { return kRopeSpecs; }
+
+RopeParams RopeParams::From(const ParamSet& set) {
+  set.CheckRequired();
+  return {set.Real("ea"), set.Real("unstretched_length"), set.Real("damping")};
+}
+
+double RopeTension(const RopeParams& p, double length, double rate) {
+  const double stretch = length - p.unstretched_length;
+  if (stretch <= 0.0) return 0.0;
+  return std::max(0.0, p.stiffness() * stretch + p.damping * rate);
+}
+
+}  // namespace ahc

@@ -1,0 +1,28 @@
+// The hoisting rope: a tension-only elastic wire rope with axial damping.
+#ifndef AHC_CORE_CABLE_H_
+#define AHC_CORE_CABLE_H_
+
+#include <span>
+
+#include "core/params.h"
+
+namespace ahc {
+
+struct RopeParams {
+  double ea = 0;                  // axial stiffness EA [N]
+  double unstretched_length = 0;  // L0 [m]
+  double damping = 0;             // axial damping c [N s/m]
+
+  static std::span<const ParamSpec> Specs();
+  static RopeParams From(const ParamSet& set);
+  double stiffness() const { return ea / unstretched_length; }  // EA / L0 [N/m]
+};
+
+// Rope tension [N] at length L [m] and rate dL/dt [m/s]:
+//   T = max(0, EA/L0 (L - L0) + c dL/dt) while L > L0, else 0.
+// A rope pulls, never pushes, and a slack rope carries no damping force either.
+double RopeTension(const RopeParams& p, double length, double rate);
+
+}  // namespace ahc
+
+#endif  // AHC_CORE_CABLE_H_

@@ -1,0 +1,241 @@
+#include "core/sea_state.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "core/spectrum.h"
+
+namespace ahc {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+constexpr ParamSpec kSeaSpecs[] = {
+    Choice("kind", "regular", "regular|irregular|file",
+           "regular sine, irregular JONSWAP through the heave RAO, or a t,z file"),
+    Real("amplitude", "m", 0.2, 0.0, 10.0, "regular: crane-tip heave amplitude"),
+    Real("period", "s", 8.0, 1.0, 60.0, "regular: heave period"),
+    Real("hs", "m", 2.0, 0.0, 20.0, "irregular: significant wave height"),
+    Real("tp", "s", 8.0, 2.0, 30.0, "irregular: spectral peak period"),
+    Real("gamma", "1", 3.3, 1.0, 10.0, "irregular: JONSWAP peak enhancement"),
+    Real("sigma_a", "1", 0.07, 0.01, 0.5, "irregular: JONSWAP width below the peak"),
+    Real("sigma_b", "1", 0.09, 0.01, 0.5, "irregular: JONSWAP width above the peak"),
+    Integer("seed", 1, 0, 4294967295.0, "irregular: random-phase seed"),
+    Integer("components", 400, 1, 20000, "irregular: number of wave components"),
+    Real("band_low", "1", 0.5, 0.05, 1.0, "irregular: lowest component frequency / peak"),
+    Real("band_high", "1", 5.0, 1.0, 20.0, "irregular: highest component frequency / peak"),
+    Real("rao_peak_period", "s", 7.0, 2.0, 30.0, "irregular: period of the heave RAO peak"),
+    Real("rao_peak", "1", 1.2, 1.01, 5.0, "irregular: heave RAO peak value"),
+    Real("ramp", "s", 10.0, 0.0, 600.0, "start-up ramp time (C2 smootherstep)"),
+    Text("file", "", "file: path of a t,z CSV of crane-tip heave [s, m]"),
+};
+
+// C2 smootherstep ramp r(t) with r(0)=r'(0)=r''(0)=0 and r=1 for t >= T.
+void Ramp(double t, double duration, double* r, double* rd, double* rdd) {
+  if (duration <= 0.0 || t >= duration) {
+    *r = 1.0;
+    *rd = *rdd = 0.0;
+    return;
+  }
+  if (t <= 0.0) {
+    *r = *rd = *rdd = 0.0;
+    return;
+  }
+  const double s = t / duration;
+  *r = s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
+  *rd = 30.0 * s * s * (1.0 - s) * (1.0 - s) / duration;
+  *rdd = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (duration * duration);
+}
+
+}  // namespace
+
+std::span<const ParamSpec> SeaStateParams::Specs() { return kSeaSpecs; }
+
+SeaStateParams SeaStateParams::From(const ParamSet& set) {
+  SeaStateParams p;
+  const std::string& kind = set.Text("kind");
+  p.kind = kind == "regular" ? Kind::kRegular : kind == "irregular" ? Kind::kIrregular : Kind::kFile;
+  p.amplitude = set.Real("amplitude");
+  p.period = set.Real("period");
+  p.hs = set.Real("hs");
+  p.tp = set.Real("tp");
+  p.gamma = set.Real("gamma");
+  p.sigma_a = set.Real("sigma_a");
+  p.sigma_b = set.Real("sigma_b");
+  p.seed = static_cast<uint64_t>(set.Integer("seed"));
+  p.components = static_cast<int>(set.Integer("components"));
+  p.band_low = set.Real("band_low");
+  p.band_high = set.Real("band_high");
+  p.rao_peak_period = set.Real("rao_peak_period");
+  p.rao_peak = set.Real("rao_peak");
+  p.ramp = set.Real("ramp");
+  p.file = set.Text("file");
+  if (p.kind == Kind::kFile && p.file.empty()) {
+    FailConfig(set.prefix() + "file = \"\": kind is file, so a path to a t,z CSV is required");
+  }
+  if (p.band_high <= p.band_low) {
+    FailConfig(set.prefix() + "band_high = " + FormatNumber(p.band_high) +
+               ": must exceed band_low = " + FormatNumber(p.band_low));
+  }
+  return p;
+}
+
+HeaveRecord HeaveRecord::Read(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) FailConfig("sea file \"" + path + "\": cannot be opened");
+  HeaveRecord rec;
+  std::string line;
+  int number = 0;
+  bool header_seen = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
+    if (!header_seen) {
+      header_seen = true;
+      std::string compact;
+      for (char c : line) if (c != ' ' && c != '\t') compact += c;
+      if (compact != "t,z") {
+        FailConfig("sea file \"" + path + "\" line " + std::to_string(number) + ": header \"" +
+                   line + "\"; expected \"t,z\"");
+      }
+      continue;
+    }
+    const size_t comma = line.find(',');
+    double t, z;
+    if (comma == std::string::npos || !ParseReal(line.substr(0, comma), &t) ||
+        !ParseReal(line.substr(comma + 1), &z)) {
+      FailConfig("sea file \"" + path + "\" line " + std::to_string(number) + ": \"" + line +
+                 "\" is not two numbers t,z");
+    }
+    if (!rec.t.empty() && !(t > rec.t.back())) {
+      FailConfig("sea file \"" + path + "\" line " + std::to_string(number) + ": t = " +
+                 FormatNumber(t) + " does not increase (previous " + FormatNumber(rec.t.back()) +
+                 ")");
+    }
+    rec.t.push_back(t);
+    rec.z.push_back(z);
+  }
+  if (rec.t.size() < 4) {
+    FailConfig("sea file \"" + path + "\": " + std::to_string(rec.t.size()) +
+               " samples; at least 4 are needed");
+  }
+  return rec;
+}
+
+SeaState::SeaState(const SeaStateParams& params) : params_(params) {
+  switch (params_.kind) {
+    case SeaStateParams::Kind::kRegular:
+      break;
+    case SeaStateParams::Kind::kIrregular: {
+      // Equal bins over [band_low, band_high] * omega_p, one component per bin at a random
+      // frequency inside it: this keeps the record from repeating with period 2 pi / d_omega.
+      const JonswapParams jp{params_.hs, params_.tp, params_.gamma, params_.sigma_a,
+                             params_.sigma_b};
+      const HeaveRao rao(params_.rao_peak_period, params_.rao_peak);
+      const double wp = 2.0 * kPi / params_.tp;
+      const double lo = params_.band_low * wp, hi = params_.band_high * wp;
+      const int n = params_.components;
+      const double dw = (hi - lo) / n;
+      std::mt19937_64 rng(params_.seed);
+      components_.reserve(n);
+      for (int i = 0; i < n; ++i) {
+        const double omega = lo + (i + UnitUniform(rng())) * dw;
+        const double phase = 2.0 * kPi * UnitUniform(rng());
+        const double a = std::sqrt(2.0 * JonswapDensity(jp, omega) * dw);
+        const std::complex<double> h = rao(omega);
+        components_.push_back({omega, a, phase, std::abs(h) * a, phase + std::arg(h)});
+      }
+      break;
+    }
+    case SeaStateParams::Kind::kFile: {
+      record_ = HeaveRecord::Read(params_.file);
+      // Natural cubic spline moments (Thomas algorithm on the tridiagonal system).
+      const auto& t = record_.t;
+      const auto& z = record_.z;
+      const size_t n = t.size();
+      second_derivative_.assign(n, 0.0);
+      std::vector<double> c(n, 0.0), d(n, 0.0);
+      for (size_t i = 1; i + 1 < n; ++i) {
+        const double h0 = t[i] - t[i - 1], h1 = t[i + 1] - t[i];
+        const double a = h0 / 6.0, b = (h0 + h1) / 3.0, cc = h1 / 6.0;
+        const double rhs = (z[i + 1] - z[i]) / h1 - (z[i] - z[i - 1]) / h0;
+        const double m = b - a * c[i - 1];
+        c[i] = cc / m;
+        d[i] = (rhs - a * d[i - 1]) / m;
+      }
+      for (size_t i = n - 2; i >= 1; --i) {
+        second_derivative_[i] = d[i] - c[i] * second_derivative_[i + 1];
+      }
+      break;
+    }
+  }
+}
+
+double SeaState::end_time() const {
+  return params_.kind == SeaStateParams::Kind::kFile ? record_.t.back() : INFINITY;
+}
+
+HeaveSample SeaState::Spline(double t) const {
+  const auto& ts = record_.t;
+  const auto& zs = record_.z;
+  // Outside the record the heave holds its end value.
+  if (t <= ts.front()) return {zs.front(), 0.0, 0.0};
+  if (t >= ts.back()) return {zs.back(), 0.0, 0.0};
+  const size_t i = std::upper_bound(ts.begin(), ts.end(), t) - ts.begin() - 1;
+  const double h = ts[i + 1] - ts[i];
+  const double a = (ts[i + 1] - t) / h, b = (t - ts[i]) / h;
+  const double m0 = second_derivative_[i], m1 = second_derivative_[i + 1];
+  HeaveSample s;
+  s.z = a * zs[i] + b * zs[i + 1] + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+  s.zd = (zs[i + 1] - zs[i]) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0 +
+         (3.0 * b * b - 1.0) / 6.0 * h * m1;
+  s.zdd = a * m0 + b * m1;
+  return s;
+}
+
+HeaveSample SeaState::Raw(double t) const {
+  HeaveSample s;
+  switch (params_.kind) {
+    case SeaStateParams::Kind::kRegular: {
+      const double w = 2.0 * kPi / params_.period;
+      const double sn = std::sin(w * t), cs = std::cos(w * t);
+      s.z = params_.amplitude * sn;
+      s.zd = params_.amplitude * w * cs;
+      s.zdd = -params_.amplitude * w * w * sn;
+      break;
+    }
+    case SeaStateParams::Kind::kIrregular:
+      for (const WaveComponent& c : components_) {
+        const double arg = c.omega * t + c.heave_phase;
+        const double sn = std::sin(arg), cs = std::cos(arg);
+        s.z += c.heave_amplitude * cs;
+        s.zd -= c.heave_amplitude * c.omega * sn;
+        s.zdd -= c.heave_amplitude * c.omega * c.omega * cs;
+      }
+      break;
+    case SeaStateParams::Kind::kFile:
+      s = Spline(t);
+      break;
+  }
+  return s;
+}
+
+HeaveSample SeaState::Heave(double t) const {
+  const HeaveSample raw = Raw(t);
+  double r, rd, rdd;
+  Ramp(t, params_.ramp, &r, &rd, &rdd);
+  return {r * raw.z, rd * raw.z + r * raw.zd, rdd * raw.z + 2.0 * rd * raw.zd + r * raw.zdd};
+}
+
+double SeaState::WaveElevation(double t) const {
+  double eta = 0.0;
+  for (const WaveComponent& c : components_) eta += c.amplitude * std::cos(c.omega * t + c.phase);
+  return eta;
+}
+
+}  // namespace ahc

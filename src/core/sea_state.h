@@ -1,0 +1,100 @@
+// Sea state and the crane-tip heave it imposes (design note section 5).
+//   regular:   z = amplitude sin(2 pi t / period)                  (crane-tip heave directly)
+//   irregular: eta = sum_i a_i cos(omega_i t + phi_i), JONSWAP a_i = sqrt(2 S(omega_i) d_omega),
+//              z   = sum_i |H(omega_i)| a_i cos(omega_i t + phi_i + arg H(omega_i))   (RAO)
+//   file:      z from a t,z record, natural cubic spline             (crane-tip heave directly)
+// Every kind is multiplied by a C2 start-up ramp so the vessel starts at rest.
+#ifndef AHC_CORE_SEA_STATE_H_
+#define AHC_CORE_SEA_STATE_H_
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/params.h"
+
+namespace ahc {
+
+struct SeaStateParams {
+  enum class Kind { kRegular, kIrregular, kFile };
+  Kind kind = Kind::kRegular;
+  double amplitude = 0;  // [m]
+  double period = 0;     // [s]
+  double hs = 0;         // [m]
+  double tp = 0;         // [s]
+  double gamma = 0;      // [1]
+  double sigma_a = 0;    // [1]
+  double sigma_b = 0;    // [1]
+  uint64_t seed = 0;
+  int components = 0;
+  double band_low = 0;   // lowest component frequency / peak frequency [1]
+  double band_high = 0;  // highest component frequency / peak frequency [1]
+  double rao_peak_period = 0;  // [s]
+  double rao_peak = 0;         // [1]
+  double ramp = 0;             // [s]
+  std::string file;
+
+  static std::span<const ParamSpec> Specs();
+  static SeaStateParams From(const ParamSet& set);  // also checks cross-parameter rules
+};
+
+struct HeaveSample {
+  double z = 0;    // [m]
+  double zd = 0;   // [m/s]
+  double zdd = 0;  // [m/s^2]
+};
+
+struct WaveComponent {
+  double omega;      // [rad/s]
+  double amplitude;  // wave amplitude a_i [m]
+  double phase;      // [rad]
+  double heave_amplitude;  // |H| a_i [m]
+  double heave_phase;      // phase + arg H [rad]
+};
+
+// A t,z record; throws ConfigError naming the file, line and value on any malformed row.
+struct HeaveRecord {
+  std::vector<double> t, z;
+  static HeaveRecord Read(const std::string& path);
+};
+
+// Immutable once built: Heave() and WaveElevation() are const and allocate nothing, so one
+// SeaState may be shared by threads.
+class SeaState {
+ public:
+  explicit SeaState(const SeaStateParams& params);  // throws ConfigError
+
+  HeaveSample Heave(double t) const;  // crane-tip heave, ramp included
+  double WaveElevation(double t) const;  // irregular only: elevation at the vessel, no ramp
+
+  const SeaStateParams& params() const { return params_; }
+  const std::vector<WaveComponent>& components() const { return components_; }
+  // Time span covered by a file record ([0, inf) for the other kinds).
+  double end_time() const;
+
+ private:
+  HeaveSample Raw(double t) const;
+  HeaveSample Spline(double t) const;
+
+  SeaStateParams params_;
+  std::vector<WaveComponent> components_;
+  HeaveRecord record_;
+  std::vector<double> second_derivative_;  // spline moments at the knots
+};
+
+// Uniform double in [0, 1) from a 64-bit draw, the same on every platform (std's distributions
+// are implementation-defined).
+inline double UnitUniform(uint64_t bits) { return (bits >> 11) * 0x1.0p-53; }
+
+}  // namespace ahc
+
+namespace ahc {
+// Feed-forward force on the vessel's heave joint [N] that gives its subtree (mass [kg]) the
+// prescribed acceleration zdd [m/s^2] against gravity g [m/s^2, positive].
+inline double HeaveDriveForce(double mass, double gravity, double zdd) {
+  return mass * (gravity + zdd);
+}
+}  // namespace ahc
+
+#endif  // AHC_CORE_SEA_STATE_H_
