@@ -1,1 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# Core: MuJoCo-free, links nothing from MuJoCo.
+add_executable(core_test core_test.cc)
+target_link_libraries(core_test PRIVATE ahc_core GTest::gtest_main)
+gtest_discover_tests(core_test DISCOVERY_TIMEOUT 60)
+
+# Plugin and scene tests load build/lib/libahc_plugin.so like any MuJoCo user would.
+add_executable(plugin_test plugin_test.cc)
+target_link_libraries(plugin_test PRIVATE ahc_app GTest::gtest_main Threads::Threads)
+add_dependencies(plugin_test ahc_plugin)
+target_compile_definitions(plugin_test PRIVATE
+  AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AHC_PLUGIN_PATH="$<TARGET_FILE:ahc_plugin>")
+gtest_discover_tests(plugin_test DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "AHC_PLUGIN_LIB=$<TARGET_FILE:ahc_plugin>")
+
+add_executable(app_test app_test.cc)
+target_link_libraries(app_test PRIVATE ahc_app GTest::gtest_main)
+add_dependencies(app_test ahc_plugin ahc)
+target_compile_definitions(app_test PRIVATE
+  AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AHC_BINARY_DIR="${PROJECT_BINARY_DIR}")
+gtest_discover_tests(app_test DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "AHC_PLUGIN_LIB=$<TARGET_FILE:ahc_plugin>")

@@ -91,6 +91,8 @@ int main(int argc, char** argv) {
   auto* params = app.add_subcommand("params", "print every resolved plugin parameter as JSON");
   params->add_option("model", model, "MJCF model");
   params->add_flag("--markdown", markdown, "print the attribute tables of every plugin instead");
+  bool scenario_markdown = false;
+  params->add_flag("--scenario-markdown", scenario_markdown, "print the scenario key table");
 
   std::string view_model;
   auto* view = app.add_subcommand("view", "open MuJoCo's interactive viewer with the plugin");
@@ -100,6 +102,10 @@ int main(int argc, char** argv) {
   try {
     if (*run) return Run(scenario, out, sets, no_render);
     if (*params) {
+      if (scenario_markdown) {
+        std::cout << ahc::app::ScenarioTableMarkdown();
+        return 0;
+      }
       if (markdown) {
         std::cout << ahc::app::AttributeTablesMarkdown();
         return 0;

@@ -5,6 +5,7 @@
 
 #include "plugin/attributes.h"
 #include "src/app/model.h"
+#include "src/app/scenario.h"
 #include "src/core/params.h"
 
 namespace ahc::app {
@@ -78,6 +79,20 @@ nlohmann::json ResolvedParams(const std::string& model_path) {
   return out;
 }
 
+void Row(std::ostringstream& md, const std::string& name, const ParamSpec& s) {
+  md << "| `" << name << "` | " << (s.unit.empty() ? "-" : std::string(s.unit)) << " | "
+     << (DefaultText(s).empty() ? "\"\"" : DefaultText(s)) << " | " << Range(s) << " | "
+     << s.meaning << " |\n";
+}
+
+std::string ScenarioTableMarkdown() {
+  std::ostringstream md;
+  md << "| key | unit | default | range | meaning |\n|---|---|---|---|---|\n";
+  for (const ParamSpec& s : ScenarioSpecs()) Row(md, std::string(s.name), s);
+  for (const ParamSpec& s : SeaStateParams::Specs()) Row(md, "sea." + std::string(s.name), s);
+  return md.str();
+}
+
 std::string AttributeTablesMarkdown() {
   std::ostringstream md;
   for (const auto& pa : plugin::AllPluginAttributes()) {
@@ -89,11 +104,7 @@ std::string AttributeTablesMarkdown() {
     md << "| attribute | unit | default | range | meaning |\n";
     md << "|---|---|---|---|---|\n";
     for (const auto& table : pa.tables) {
-      for (const ParamSpec& s : table) {
-        md << "| `" << s.name << "` | " << (s.unit.empty() ? "-" : std::string(s.unit)) << " | "
-           << (DefaultText(s).empty() ? "\"\"" : DefaultText(s)) << " | " << Range(s) << " | "
-           << s.meaning << " |\n";
-      }
+      for (const ParamSpec& s : table) Row(md, std::string(s.name), s);
     }
     md << "\n";
   }

@@ -14,6 +14,8 @@ nlohmann::json ResolvedParams(const std::string& model_path);
 
 // Markdown attribute tables (attribute | unit | default | range | meaning), one per plugin.
 std::string AttributeTablesMarkdown();
+// Markdown table of the scenario keys (key | unit | default | range | meaning).
+std::string ScenarioTableMarkdown();
 
 }  // namespace ahc::app
 

@@ -1,0 +1,236 @@
+// Runner, scenario and renderer tests: `ahc run` end to end.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "src/app/model.h"
+#include "src/app/params_cmd.h"
+#include "src/app/renderer.h"
+#include "src/app/runner.h"
+#include "src/app/scenario.h"
+
+namespace ahc::app {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = AHC_SOURCE_DIR;
+const std::string kScenarios = kSource + "/models/scenarios";
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path TempDir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("ahc_app_test_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+Scenario Parse(const std::string& yaml, std::vector<std::string> sets = {}) {
+  return ParseScenario(yaml, kScenarios, sets);
+}
+
+TEST(Scenario, BadInputNamesKeyValueAndRange) {
+  const std::string base = "model: ../ahc_scene.xml\n";
+  const std::string hs = ErrorOf([&] { Parse(base + "sea:\n  kind: irregular\n  hs: -1\n"); });
+  EXPECT_NE(hs.find("sea.hs = \"-1\": out of range; allowed: [0, 20] m"), std::string::npos)
+      << hs;
+  const std::string unknown = ErrorOf([&] { Parse(base + "sea:\n  heigth: 2\n"); });
+  EXPECT_NE(unknown.find("sea.heigth: unknown scenario key"), std::string::npos) << unknown;
+  const std::string top = ErrorOf([&] { Parse(base + "duraton: 5\n"); });
+  EXPECT_NE(top.find("duraton: unknown scenario key"), std::string::npos) << top;
+  const std::string missing = ErrorOf([&] { Parse("model: ../no_such_scene.xml\n"); });
+  EXPECT_NE(missing.find("model = \"../no_such_scene.xml\": file not found"), std::string::npos)
+      << missing;
+  const std::string trailing = ErrorOf([&] { Parse(base + "duration: 2.0x\n"); });
+  EXPECT_NE(trailing.find("duration = \"2.0x\": not a number"), std::string::npos) << trailing;
+  const std::string set = ErrorOf([&] { Parse(base, {"sea.period=-3"}); });
+  EXPECT_NE(set.find("sea.period = \"-3\": out of range"), std::string::npos) << set;
+  const std::string settle = ErrorOf([&] { Parse(base + "duration: 5\nsettle: 9\n"); });
+  EXPECT_NE(settle.find("settle = 9"), std::string::npos) << settle;
+  const std::string flag = ErrorOf([&] { Parse(base + "render:\n  enabled: yes\n"); });
+  EXPECT_NE(flag.find("render.enabled = \"yes\""), std::string::npos) << flag;
+}
+
+TEST(Scenario, EveryShippedScenarioParses) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(kScenarios)) {
+    if (e.path().extension() != ".yaml") continue;
+    EXPECT_EQ(ErrorOf([&] { LoadScenario(e.path().string(), {}); }), "") << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 3);
+}
+
+TEST(Runner, BadModelConfigLosesNothing) {
+  // A malformed plugin value is refused at load, before the output folder is created.
+  const fs::path out = TempDir("bad_model");
+  Scenario s = Parse("model: ../ahc_scene.xml\nduration: 1\nsettle: 0\n");
+  s.sea.emplace_back("amplitude", "0.2x");
+  const std::string e = ErrorOf([&] { RunScenario(s, out.string(), {false, false, false}); });
+  EXPECT_NE(e.find("ahc.vessel attribute amplitude = \"0.2x\": not a number"), std::string::npos)
+      << e;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+nlohmann::json RunRegular(const std::string& name, const std::string& extra) {
+  const Scenario s = Parse("model: ../ahc_scene.xml\nduration: 60\nsettle: 20\n"
+                           "sea:\n  kind: regular\n  amplitude: 0.2\n  period: 8\n" + extra);
+  return RunScenario(s, TempDir(name).string(), {false, false, false}).metrics;
+}
+
+TEST(Runner, RegularHeaveUncompensatedBaseline) {
+  const nlohmann::json j = RunRegular("regular", "");
+  const double vessel = j["vessel_heave_rms"], reduction = j["heave_reduction"];
+  std::printf("regular 0.2 m / 8 s: vessel rms %.5f m (0.2/sqrt2 = %.5f), reduction %.4f\n",
+              vessel, 0.2 / std::sqrt(2.0), reduction);
+  EXPECT_NEAR(vessel, 0.2 / std::sqrt(2.0), 0.01 * 0.2 / std::sqrt(2.0));
+  // Rod fixed: the payload follows the vessel.
+  EXPECT_NEAR(reduction, 0.0, 0.02);
+  EXPECT_EQ(j["endstop_hits"], 0);
+  EXPECT_EQ(j["slack_events"], 0);
+  EXPECT_NEAR(j["cable_tension_static"].get<double>(), 4000 * 9.81, 1e-6);
+  // Payload swings with the heave: tension varies by about m * w^2 * A around the weight.
+  const double daf = j["dynamic_amplification"];
+  EXPECT_GT(daf, 1.0);
+  EXPECT_LT(daf, 1.0 + 1.3 * 0.2 * std::pow(2 * M_PI / 8, 2) / 9.81);
+  for (const char* key :
+       {"sim_time", "wall_time", "realtime_factor", "vessel_heave_rms", "payload_heave_rms",
+        "heave_reduction", "payload_heave_peak", "piston_position_min", "piston_position_max",
+        "piston_velocity_min", "piston_velocity_max", "position_bound", "velocity_bound",
+        "endstop_hits", "cable_tension_min", "cable_tension_max", "cable_tension_mean",
+        "cable_tension_static", "dynamic_amplification", "slack_events", "frames"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+}
+
+TEST(Runner, SameSeedGivesByteIdenticalTimeseries) {
+  const Scenario s = Parse("model: ../ahc_scene.xml\nduration: 20\nsettle: 5\n"
+                           "sea:\n  kind: irregular\n  hs: 2\n  tp: 8\n  seed: 11\n");
+  const fs::path a = TempDir("det_a"), b = TempDir("det_b");
+  RunScenario(s, a.string(), {false, false, false});
+  RunScenario(s, b.string(), {false, false, false});
+  const std::string ca = Slurp(a / "timeseries.csv"), cb = Slurp(b / "timeseries.csv");
+  EXPECT_GT(ca.size(), 10000u);
+  EXPECT_EQ(ca, cb);
+  // Every named sensor is a column, time first.
+  const std::string header = ca.substr(0, ca.find('\n'));
+  EXPECT_EQ(header.rfind("time,", 0), 0u) << header;
+  for (const char* col :
+       {"crane_tip_z", "payload_z", "piston_pos", "piston_vel", "cable_tension"}) {
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  }
+  const Scenario other = Parse("model: ../ahc_scene.xml\nduration: 20\nsettle: 5\n"
+                               "sea:\n  kind: irregular\n  hs: 2\n  tp: 8\n  seed: 12\n");
+  RunScenario(other, b.string(), {false, false, false});
+  EXPECT_NE(ca, Slurp(b / "timeseries.csv"));
+}
+
+TEST(Renderer, FrameShowsVesselCableAndPayload) {
+  ModelPtr model = LoadModel(kSource + "/models/ahc_scene.xml");
+  mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mj_forward(m, data.get());
+  OffscreenRenderer r(m, 320, 180, "overview");
+  const Image img = r.Render(m, data.get(), "time", "0.00 s");
+  ASSERT_EQ(img.width, 320);
+  ASSERT_EQ(img.height, 180);
+  ASSERT_EQ(img.rgb.size(), 320u * 180u * 3u);
+  // Not blank: many distinct colours and real contrast.
+  std::set<int> colours;
+  int lo = 255, hi = 0;
+  for (size_t i = 0; i < img.rgb.size(); i += 3) {
+    colours.insert(img.rgb[i] << 16 | img.rgb[i + 1] << 8 | img.rgb[i + 2]);
+    lo = std::min<int>(lo, img.rgb[i + 1]);
+    hi = std::max<int>(hi, img.rgb[i + 1]);
+  }
+  EXPECT_GT(colours.size(), 200u);
+  EXPECT_GT(hi - lo, 100);
+  // Segmentation: the vessel, the payload and the rope tendon each cover pixels in the frame.
+  const std::vector<int> ids = r.RenderSegmentation(m, data.get());
+  std::map<std::string, int> pixels;
+  const int vessel = mj_name2id(m, mjOBJ_BODY, "vessel");
+  const int payload = mj_name2id(m, mjOBJ_GEOM, "payload");
+  const int cable = mj_name2id(m, mjOBJ_TENDON, "cable");
+  for (int id : ids) {
+    if (id <= 0 || id > r.scene().ngeom) continue;
+    const mjvGeom& g = r.scene().geoms[id - 1];
+    if (g.objtype == mjOBJ_GEOM && m->geom_bodyid[g.objid] == vessel) ++pixels["vessel"];
+    if (g.objtype == mjOBJ_GEOM && g.objid == payload) ++pixels["payload"];
+    if (g.objtype == mjOBJ_TENDON && g.objid == cable) ++pixels["cable"];
+  }
+  std::printf("segmentation pixels of %zu: vessel %d, payload %d, cable %d\n", ids.size(),
+              pixels["vessel"],
+              pixels["payload"], pixels["cable"]);
+  EXPECT_GT(pixels["vessel"], 5000);
+  EXPECT_GT(pixels["payload"], 100);
+  EXPECT_GT(pixels["cable"], 50);
+}
+
+TEST(Runner, WritesFramesAtTheRequestedSize) {
+  const Scenario s = Parse("model: ../ahc_scene.xml\nduration: 1\nsettle: 0\n"
+                           "render:\n  fps: 4\n  width: 200\n  height: 120\n");
+  const fs::path out = TempDir("frames");
+  const RunResult r = RunScenario(s, out.string(), {true, false, false});
+  EXPECT_EQ(r.frames, 5);  // t = 0, 0.25, 0.5, 0.75, 1
+  EXPECT_EQ(r.metrics["frames"], 5);
+  const std::string png = Slurp(out / "frames" / "frame_00004.png");
+  ASSERT_GT(png.size(), 24u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  auto be32 = [&](size_t at) {
+    return (uint8_t(png[at]) << 24) | (uint8_t(png[at + 1]) << 16) | (uint8_t(png[at + 2]) << 8) |
+           uint8_t(png[at + 3]);
+  };
+  EXPECT_EQ(be32(16), 200u);
+  EXPECT_EQ(be32(20), 120u);
+}
+
+TEST(Params, ResolvedParamsOfTheScene) {
+  const nlohmann::json j = ResolvedParams(kSource + "/models/ahc_scene.xml");
+  EXPECT_EQ(j["ea"]["value"], 4e7);
+  EXPECT_EQ(j["ea"]["unit"], "N");
+  EXPECT_EQ(j["period"]["value"], 8.0);
+  EXPECT_EQ(j["gamma"]["value"], 3.3);  // a default, resolved
+  EXPECT_EQ(j["kind"]["value"], "regular");
+}
+
+std::string Between(const std::string& text, const std::string& begin, const std::string& end) {
+  const size_t b = text.find(begin), e = text.find(end);
+  if (b == std::string::npos || e == std::string::npos) return "<markers missing>";
+  return text.substr(b + begin.size(), e - b - begin.size());
+}
+
+TEST(Params, ReadmeTablesAreGeneratedFromTheDeclarations) {
+  EXPECT_EQ(Between(Slurp(kSource + "/plugin/README.md"),
+                    "<!-- BEGIN ATTRIBUTE TABLES (ahc params --markdown) -->\n",
+                    "<!-- END ATTRIBUTE TABLES -->"),
+            AttributeTablesMarkdown())
+      << "regenerate with: build/bin/ahc params --markdown";
+  EXPECT_EQ(Between(Slurp(kSource + "/README.md"),
+                    "<!-- BEGIN SCENARIO KEYS (ahc params --scenario-markdown) -->\n",
+                    "<!-- END SCENARIO KEYS -->"),
+            ScenarioTableMarkdown())
+      << "regenerate with: build/bin/ahc params --scenario-markdown";
+}
+
+}  // namespace
+}  // namespace ahc::app

@@ -1,0 +1,214 @@
+// Core unit tests: MuJoCo-free physics and parsing, checked against analytic values.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/cable.h"
+#include "core/params.h"
+#include "core/sea_state.h"
+#include "core/spectrum.h"
+
+namespace ahc {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+SeaStateParams Sea(std::vector<std::pair<std::string, std::string>> kv) {
+  ParamSet set(SeaStateParams::Specs(), "sea.");
+  for (auto& [k, v] : kv) set.Set(k, v);
+  return SeaStateParams::From(set);
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Params, StrictNumbers) {
+  double v;
+  EXPECT_TRUE(ParseReal(" 2.5 ", &v));
+  EXPECT_EQ(v, 2.5);
+  EXPECT_TRUE(ParseReal("-1e-3", &v));
+  EXPECT_EQ(v, -1e-3);
+  for (const char* bad : {"2.0x", "", " ", "nan", "inf", "1e999", "1,5", "0x", "2 3"}) {
+    EXPECT_FALSE(ParseReal(bad, &v)) << bad;
+  }
+  int64_t i;
+  EXPECT_TRUE(ParseInteger("42", &i));
+  EXPECT_EQ(i, 42);
+  EXPECT_FALSE(ParseInteger("4.2", &i));
+  EXPECT_FALSE(ParseInteger("7z", &i));
+}
+
+TEST(Params, ErrorsNameFieldValueAndRange) {
+  const std::string neg = ErrorOf([] { Sea({{"hs", "-1"}}); });
+  EXPECT_NE(neg.find("sea.hs"), std::string::npos) << neg;
+  EXPECT_NE(neg.find("\"-1\""), std::string::npos) << neg;
+  EXPECT_NE(neg.find("[0, 20] m"), std::string::npos) << neg;
+  const std::string bad = ErrorOf([] { Sea({{"period", "2.0x"}}); });
+  EXPECT_NE(bad.find("sea.period = \"2.0x\": not a number"), std::string::npos) << bad;
+  const std::string unknown = ErrorOf([] { Sea({{"heigth", "1"}}); });
+  EXPECT_NE(unknown.find("sea.heigth: unknown key"), std::string::npos) << unknown;
+  const std::string choice = ErrorOf([] { Sea({{"kind", "stormy"}}); });
+  EXPECT_NE(choice.find("one of regular|irregular|file"), std::string::npos) << choice;
+  const std::string file = ErrorOf([] { Sea({{"kind", "file"}}); });
+  EXPECT_NE(file.find("sea.file"), std::string::npos) << file;
+}
+
+TEST(Params, RequiredParameterMustBeGiven) {
+  ParamSet set(RopeParams::Specs(), "ahc.cable attribute ");
+  const std::string e = ErrorOf([&] { RopeParams::From(set); });
+  EXPECT_NE(e.find("unstretched_length: required"), std::string::npos) << e;
+}
+
+TEST(SeaState, RegularRmsAndDerivativesAreAnalytic) {
+  const SeaState sea(Sea({{"amplitude", "0.2"}, {"period", "8"}, {"ramp", "10"}}));
+  // After the ramp, over whole periods: rms = A / sqrt(2).
+  const int n = 80000;
+  double sum2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double z = sea.Heave(16.0 + 80.0 * i / n).z;
+    sum2 += z * z;
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.2 / std::sqrt(2.0), 1e-9);
+  // Derivatives agree with central differences, ramp included.
+  for (double t : {0.5, 3.0, 7.3, 9.9, 12.0, 31.1}) {
+    const double h = 1e-5;
+    const HeaveSample s = sea.Heave(t), a = sea.Heave(t - h), b = sea.Heave(t + h);
+    EXPECT_NEAR(s.zd, (b.z - a.z) / (2 * h), 1e-8) << t;
+    EXPECT_NEAR(s.zdd, (b.zd - a.zd) / (2 * h), 1e-7) << t;
+  }
+  // The ramp starts the vessel at rest.
+  const HeaveSample s0 = sea.Heave(0.0);
+  EXPECT_EQ(s0.z, 0.0);
+  EXPECT_EQ(s0.zd, 0.0);
+  EXPECT_EQ(s0.zdd, 0.0);
+}
+
+TEST(Spectrum, JonswapIntegratesToHsSquaredOver16) {
+  for (double gamma : {1.0, 3.3, 7.0}) {
+    const JonswapParams p{2.0, 8.0, gamma, 0.07, 0.09};
+    double m0 = 0;
+    const double dw = 1e-4;
+    for (double w = dw / 2; w < 20.0; w += dw) m0 += JonswapDensity(p, w) * dw;
+    EXPECT_NEAR(4.0 * std::sqrt(m0), 2.0, 0.02) << gamma;  // A_gamma normalization, DNV
+  }
+}
+
+TEST(Spectrum, HeaveRaoShape) {
+  const HeaveRao rao(7.0, 1.2);
+  EXPECT_NEAR(std::abs(rao(0.01)), 1.0, 1e-3);  // long waves: the vessel rides them
+  double best = 0, best_w = 0;
+  for (double w = 0.1; w < 3.0; w += 1e-5) {
+    if (std::abs(rao(w)) > best) best = std::abs(rao(w)), best_w = w;
+  }
+  EXPECT_NEAR(best, 1.2, 1e-6);
+  EXPECT_NEAR(2 * kPi / best_w, 7.0, 1e-3);
+  EXPECT_LT(std::abs(rao(2 * kPi / 3.0)), 0.5);  // short waves are filtered
+}
+
+TEST(SeaState, JonswapThreeHoursHasRightHsAndTp) {
+  const SeaState sea(Sea({{"kind", "irregular"}, {"hs", "2"}, {"tp", "8"}, {"gamma", "3.3"},
+                          {"seed", "7"}}));
+  const double dt = 0.25;
+  std::vector<double> eta;
+  for (double t = 0; t < 3 * 3600.0; t += dt) eta.push_back(sea.WaveElevation(t));
+  double mean = 0, var = 0;
+  for (double v : eta) mean += v;
+  mean /= eta.size();
+  for (double v : eta) var += (v - mean) * (v - mean);
+  const double hs = 4.0 * std::sqrt(var / eta.size());
+  const double tp = 1.0 / PeakFrequency(WelchPsd(eta, dt, 2048));
+  std::printf("JONSWAP 3 h: Hs = %.4f m (target 2), Tp = %.3f s (target 8)\n", hs, tp);
+  EXPECT_NEAR(hs, 2.0, 0.05 * 2.0);
+  EXPECT_NEAR(tp, 8.0, 0.05 * 8.0);
+}
+
+TEST(SeaState, SameSeedSameMotionBitForBit) {
+  auto params = [](const char* seed) {
+    return Sea({{"kind", "irregular"}, {"hs", "2"}, {"seed", seed}});
+  };
+  const SeaState a(params("42")), b(params("42")), c(params("43"));
+  bool differs = false;
+  for (double t = 0; t < 600; t += 0.37) {
+    const HeaveSample sa = a.Heave(t), sb = b.Heave(t);
+    EXPECT_EQ(sa.z, sb.z);
+    EXPECT_EQ(sa.zd, sb.zd);
+    EXPECT_EQ(sa.zdd, sb.zdd);
+    differs |= sa.z != c.Heave(t).z;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(SeaState, IrregularHeaveIsElevationThroughRao) {
+  const SeaState sea(Sea({{"kind", "irregular"}, {"hs", "2"}, {"ramp", "0"}}));
+  const HeaveRao rao(7.0, 1.2);
+  for (const WaveComponent& c : sea.components()) {
+    EXPECT_NEAR(c.heave_amplitude, std::abs(rao(c.omega)) * c.amplitude, 1e-15);
+  }
+}
+
+class HeaveFile : public ::testing::Test {
+ protected:
+  std::string Write(const std::string& text) {
+    path_ = std::filesystem::temp_directory_path() /
+            ("ahc_heave_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+             "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".csv");
+    std::ofstream(path_) << text;
+    return path_.string();
+  }
+  void TearDown() override { std::filesystem::remove(path_); }
+  std::filesystem::path path_;
+};
+
+TEST_F(HeaveFile, SplineFollowsSampledSine) {
+  std::string text = "t,z\n";
+  for (int i = 0; i <= 4000; ++i) {
+    const double t = 0.01 * i;
+    char row[64];
+    std::snprintf(row, sizeof(row), "%.17g,%.17g\n", t, 0.3 * std::sin(2 * kPi * t / 6.0));
+    text += row;
+  }
+  const SeaState sea(Sea({{"kind", "file"}, {"file", Write(text)}, {"ramp", "0"}}));
+  const double w = 2 * kPi / 6.0;
+  for (double t = 1.003; t < 39.0; t += 0.731) {
+    const HeaveSample s = sea.Heave(t);
+    EXPECT_NEAR(s.z, 0.3 * std::sin(w * t), 1e-7);
+    EXPECT_NEAR(s.zd, 0.3 * w * std::cos(w * t), 1e-5);
+    EXPECT_NEAR(s.zdd, -0.3 * w * w * std::sin(w * t), 1e-3);
+  }
+  EXPECT_EQ(sea.end_time(), 40.0);
+}
+
+TEST_F(HeaveFile, MalformedRowsNameLineAndValue) {
+  const std::string p = Write("t,z\n0,0\n1,0.1\n2,0.2x\n3,0\n");
+  const std::string e = ErrorOf([&] { SeaState(Sea({{"kind", "file"}, {"file", p}})); });
+  EXPECT_NE(e.find("line 4"), std::string::npos) << e;
+  EXPECT_NE(e.find("0.2x"), std::string::npos) << e;
+  const std::string p2 = Write("t,z\n0,0\n1,0.1\n1,0.2\n3,0\n");
+  const std::string e2 = ErrorOf([&] { SeaState(Sea({{"kind", "file"}, {"file", p2}})); });
+  EXPECT_NE(e2.find("does not increase"), std::string::npos) << e2;
+}
+
+TEST(Rope, TensionOnlyElastic) {
+  const RopeParams p{4e7, 40.0, 6000.0};
+  EXPECT_EQ(RopeTension(p, 39.9, 0.0), 0.0);   // slack
+  EXPECT_EQ(RopeTension(p, 39.9, 1.0), 0.0);   // slack: no damping force either
+  EXPECT_NEAR(RopeTension(p, 40.04, 0.0), 4e7 / 40.0 * 0.04, 1e-6);  // EA/L0 * stretch
+  EXPECT_NEAR(RopeTension(p, 40.04, 0.5), 4e7 / 40.0 * 0.04 + 3000.0, 1e-6);
+  EXPECT_EQ(RopeTension(p, 40.001, -10.0), 0.0);  // never pushes
+}
+
+}  // namespace
+}  // namespace ahc

@@ -1,0 +1,199 @@
+// Plugin and scene tests: the plugins inside MuJoCo, against the core and against physics.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include "src/app/model.h"
+#include "src/core/params.h"
+#include "src/core/sea_state.h"
+
+namespace ahc::app {
+namespace {
+
+const std::string kScene = std::string(AHC_SOURCE_DIR) + "/models/ahc_scene.xml";
+
+ModelPtr Scene(std::vector<std::pair<std::string, std::string>> sea = {}) {
+  return LoadModel(kScene, {{"ahc.vessel", sea}});
+}
+
+double Sensor(const mjModel* m, const mjData* d, const char* name) {
+  const int id = mj_name2id(m, mjOBJ_SENSOR, name);
+  EXPECT_GE(id, 0) << name;
+  return d->sensordata[m->sensor_adr[id]];
+}
+
+std::string ReadScene() {
+  std::ifstream in(kScene);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Compiles scene text with one config value replaced; returns MuJoCo's error ("" if it loads).
+std::string LoadError(const std::string& key, const std::string& value) {
+  LoadPlugins();
+  std::string xml = ReadScene();
+  const std::regex re("<config key=\"" + key + "\" value=\"[^\"]*\"/>");
+  EXPECT_TRUE(std::regex_search(xml, re)) << key;
+  xml = std::regex_replace(xml, re, "<config key=\"" + key + "\" value=\"" + value + "\"/>");
+  char error[2048] = "";
+  mjModel* m = nullptr;
+  mjSpec* spec = mj_parseXMLString(xml.c_str(), nullptr, error, sizeof(error));
+  if (!spec) return error;
+  m = mj_compile(spec, nullptr);
+  std::string msg = m ? "" : mjs_getError(spec);
+  if (m) {
+    mjData* d = mj_makeData(m);
+    if (!d) msg = "mj_makeData failed";
+    mj_deleteData(d);
+    mj_deleteModel(m);
+  }
+  mj_deleteSpec(spec);
+  return msg;
+}
+
+TEST(Scene, PulleyMoveOfXChangesRopeByTwoX) {
+  ModelPtr model = Scene();
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  const int rod = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "rod")];
+  const int cable = mj_name2id(m, mjOBJ_TENDON, "cable");
+  mj_forward(m, d);
+  const double l0 = d->ten_length[cable];
+  for (double x : {-0.15, -0.07, 0.03, 0.12}) {
+    d->qpos[rod] = x;
+    mj_forward(m, d);
+    EXPECT_NEAR(d->ten_length[cable] - l0, 2.0 * x, 1e-9) << x;
+  }
+}
+
+TEST(Scene, CraneTipFollowsSeaStateWithinOneMillimetre) {
+  ModelPtr model = Scene({{"kind", "irregular"}, {"hs", "2"}, {"tp", "8"}, {"seed", "3"}});
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  // Independent reference: the core's sea state built from the same parameters.
+  ParamSet set(SeaStateParams::Specs(), "sea.");
+  for (auto [k, v] : std::vector<std::pair<const char*, const char*>>{
+           {"kind", "irregular"}, {"hs", "2"}, {"tp", "8"}, {"seed", "3"}, {"ramp", "10"}}) {
+    set.Set(k, v);
+  }
+  const SeaState sea(SeaStateParams::From(set));
+  double worst = 0, peak = 0;
+  while (d->time < 60.0) {
+    const double t = d->time;
+    mj_step(m, d);  // sensors describe the state at t
+    const double z = Sensor(m, d, "crane_tip_z");
+    worst = std::max(worst, std::abs(z - sea.Heave(t).z));
+    peak = std::max(peak, std::abs(z));
+  }
+  std::printf("crane tip vs sea state: max error %.3g m over 60 s (heave peak %.3f m)\n", worst,
+              peak);
+  EXPECT_GT(peak, 0.3);
+  EXPECT_LT(worst, 1e-3);
+}
+
+TEST(Scene, StillSeaMeanTensionIsPayloadWeight) {
+  ModelPtr model = Scene({{"amplitude", "0"}});
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  const double weight =
+      m->body_subtreemass[mj_name2id(m, mjOBJ_BODY, "payload")] * -m->opt.gravity[2];
+  double sum = 0;
+  long n = 0;
+  while (d->time < 30.0) {
+    mj_step(m, d);
+    if (d->time > 10.0) sum += Sensor(m, d, "cable_tension"), ++n;
+  }
+  const double mean = sum / n;
+  std::printf("still sea: mean tension %.2f N, payload weight %.2f N (%.4f%%)\n", mean, weight,
+              100 * (mean / weight - 1));
+  EXPECT_NEAR(mean, weight, 0.01 * weight);
+  EXPECT_NEAR(Sensor(m, d, "payload_z"), -0.0, 5e-3);  // hangs where the scene put it
+}
+
+TEST(Scene, BadPluginConfigIsRefusedWithTheAttributeNamed) {
+  EXPECT_EQ(LoadError("ea", "4e7"), "");
+  const std::string malformed = LoadError("ea", "2.0x");
+  EXPECT_NE(malformed.find("ahc.cable attribute ea = \"2.0x\": not a number"), std::string::npos)
+      << malformed;
+  const std::string range = LoadError("damping", "-5");
+  EXPECT_NE(range.find("damping = \"-5\": out of range"), std::string::npos) << range;
+  const std::string period = LoadError("period", "8 s");
+  EXPECT_NE(period.find("ahc.vessel attribute period = \"8 s\""), std::string::npos) << period;
+  const std::string joint = LoadError("joint", "no_such_joint");
+  EXPECT_NE(joint.find("no_such_joint"), std::string::npos) << joint;
+  const std::string kind = LoadError("kind", "storm");
+  EXPECT_NE(kind.find("one of regular|irregular|file"), std::string::npos) << kind;
+}
+
+TEST(Scene, UnknownPluginAttributeIsRefused) {
+  LoadPlugins();
+  std::string xml = ReadScene();
+  xml = std::regex_replace(xml, std::regex("<config key=\"ea\""),
+                           "<config key=\"stiffnes\" value=\"1\"/><config key=\"ea\"");
+  char error[2048] = "";
+  mjSpec* spec = mj_parseXMLString(xml.c_str(), nullptr, error, sizeof(error));
+  std::string msg = error;
+  if (spec) {
+    mjModel* m = mj_compile(spec, nullptr);
+    if (!m) msg = mjs_getError(spec);
+    mj_deleteModel(m);
+    mj_deleteSpec(spec);
+  }
+  EXPECT_NE(msg.find("stiffnes"), std::string::npos) << msg;
+}
+
+std::vector<double> Trajectory(const mjModel* m, mjData* d, int steps) {
+  std::vector<double> out;
+  for (int i = 0; i < steps; ++i) {
+    mj_step(m, d);
+    out.insert(out.end(), d->qpos, d->qpos + m->nq);
+    out.insert(out.end(), d->sensordata, d->sensordata + m->nsensordata);
+  }
+  return out;
+}
+
+TEST(Scene, ParallelDataMatchSequential) {
+  ModelPtr model = Scene({{"kind", "irregular"}, {"hs", "2"}});
+  const mjModel* m = model.get();
+  const int steps = 4000;
+  std::vector<double> seq_a, seq_b, par_a, par_b;
+  {
+    DataPtr a(mj_makeData(m)), b(mj_makeData(m));
+    seq_a = Trajectory(m, a.get(), steps);
+    seq_b = Trajectory(m, b.get(), steps);
+  }
+  {
+    DataPtr a(mj_makeData(m)), b(mj_makeData(m));
+    std::thread ta([&] { par_a = Trajectory(m, a.get(), steps); });
+    std::thread tb([&] { par_b = Trajectory(m, b.get(), steps); });
+    ta.join();
+    tb.join();
+  }
+  EXPECT_EQ(seq_a, seq_b);
+  EXPECT_EQ(seq_a, par_a);
+  EXPECT_EQ(seq_a, par_b);
+}
+
+TEST(Scene, CopiedDataStepsIdentically) {
+  ModelPtr model = Scene({{"kind", "irregular"}, {"hs", "2"}});
+  const mjModel* m = model.get();
+  DataPtr a(mj_makeData(m));
+  Trajectory(m, a.get(), 1500);
+  DataPtr b(mj_copyData(nullptr, m, a.get()));
+  EXPECT_EQ(Trajectory(m, a.get(), 1500), Trajectory(m, b.get(), 1500));
+}
+
+}  // namespace
+}  // namespace ahc::app
