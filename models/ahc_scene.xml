@@ -18,7 +18,7 @@
     <flag contact="disable"/>
   </option>
   <size memory="8M"/>
-  <statistic center="0 7 10" extent="30"/>
+  <statistic center="0 6 10" extent="22"/>
 
   <extension>
     <plugin plugin="ahc.vessel">
@@ -43,7 +43,7 @@
   </extension>
 
   <visual>
-    <global offwidth="1920" offheight="1080" fovy="45"/>
+    <global offwidth="1920" offheight="1080" fovy="45" azimuth="-34" elevation="-10"/>
     <quality shadowsize="2048" offsamples="2"/>
     <headlight ambient="0.35 0.35 0.38" diffuse="0.45 0.45 0.45" specular="0.1 0.1 0.1"/>
     <map znear="0.02" zfar="60" haze="0.25"/>

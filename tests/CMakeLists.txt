@@ -24,3 +24,8 @@ target_compile_definitions(app_test PRIVATE
   AHC_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(app_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "AHC_PLUGIN_LIB=$<TARGET_FILE:ahc_plugin>")
+
+# Benchmark: prints figures, never a pass/fail test. Run: AHC_PLUGIN_LIB=build/lib/libahc_plugin.so build/bin/ahc_bench
+add_executable(ahc_bench bench.cc)
+target_link_libraries(ahc_bench PRIVATE ahc_app)
+target_compile_definitions(ahc_bench PRIVATE AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -109,10 +109,11 @@ TEST(Runner, RegularHeaveUncompensatedBaseline) {
   EXPECT_EQ(j["endstop_hits"], 0);
   EXPECT_EQ(j["slack_events"], 0);
   EXPECT_NEAR(j["cable_tension_static"].get<double>(), 4000 * 9.81, 1e-6);
-  // Payload swings with the heave: tension varies by about m * w^2 * A around the weight.
-  const double daf = j["dynamic_amplification"];
-  EXPECT_GT(daf, 1.0);
-  EXPECT_LT(daf, 1.0 + 1.3 * 0.2 * std::pow(2 * M_PI / 8, 2) / 9.81);
+  // The payload rides the heave: tension peaks at m (g + w^2 A), so DAF - 1 = w^2 A / g (the
+  // 2.5 Hz rope mode adds (w/wn)^2 ~ 0.25%).
+  const double daf = j["dynamic_amplification"], expected = 0.2 * std::pow(2 * M_PI / 8, 2) / 9.81;
+  std::printf("dynamic amplification %.5f, analytic 1 + w^2 A / g = %.5f\n", daf, 1 + expected);
+  EXPECT_NEAR(daf - 1.0, expected, 0.02 * expected);
   for (const char* key :
        {"sim_time", "wall_time", "realtime_factor", "vessel_heave_rms", "payload_heave_rms",
         "heave_reduction", "payload_heave_peak", "piston_position_min", "piston_position_max",

@@ -6,6 +6,7 @@
 
 #include "plugin/attributes.h"
 #include "plugin/config.h"
+#include "plugin/lifecycle.h"
 
 namespace ahc::plugin {
 namespace {
@@ -61,25 +62,8 @@ void Cable::RegisterPlugin() {
   static const std::vector<const char*> attributes = Attributes();
   plugin.nattribute = attributes.size();
   plugin.attributes = attributes.data();
-  plugin.nstate = +[](const mjModel*, int) { return 0; };
+  BindLifecycle<Cable>(&plugin);
   plugin.nsensordata = +[](const mjModel*, int, int) { return 1; };
-  plugin.init = +[](const mjModel* m, mjData* d, int instance) {
-    try {
-      d->plugin_data[instance] = reinterpret_cast<uintptr_t>(Create(m, instance).release());
-      return 0;
-    } catch (const ConfigError& e) {
-      mju_warning("%s", e.what());
-      return -1;
-    }
-  };
-  plugin.destroy = +[](mjData* d, int instance) {
-    delete reinterpret_cast<Cable*>(d->plugin_data[instance]);
-    d->plugin_data[instance] = 0;
-  };
-  plugin.reset = +[](const mjModel*, mjtNum*, void*, int) {};
-  plugin.compute = +[](const mjModel* m, mjData* d, int instance, int capability) {
-    reinterpret_cast<const Cable*>(d->plugin_data[instance])->Compute(m, d, instance, capability);
-  };
   mjp_registerPlugin(&plugin);
 }
 

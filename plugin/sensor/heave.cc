@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <string>
 
+#include "plugin/lifecycle.h"
 #include "src/core/params.h"
 
 namespace ahc::plugin {
@@ -38,7 +39,7 @@ std::unique_ptr<HeaveSensor> HeaveSensor::Create(const mjModel* m, int instance)
   return std::unique_ptr<HeaveSensor>(new HeaveSensor(std::move(outputs)));
 }
 
-void HeaveSensor::Compute(const mjModel* m, mjData* d) const {
+void HeaveSensor::Compute(const mjModel* m, mjData* d, int, int) const {
   for (const Output& o : outputs_) {
     d->sensordata[o.sensor_adr] = d->site_xpos[3 * o.site + 2] - o.z_ref;
   }
@@ -52,25 +53,8 @@ void HeaveSensor::RegisterPlugin() {
   plugin.needstage = mjSTAGE_POS;
   plugin.nattribute = 0;
   plugin.attributes = nullptr;
-  plugin.nstate = +[](const mjModel*, int) { return 0; };
+  BindLifecycle<HeaveSensor>(&plugin);
   plugin.nsensordata = +[](const mjModel*, int, int) { return 1; };
-  plugin.init = +[](const mjModel* m, mjData* d, int instance) {
-    try {
-      d->plugin_data[instance] = reinterpret_cast<uintptr_t>(Create(m, instance).release());
-      return 0;
-    } catch (const ConfigError& e) {
-      mju_warning("%s", e.what());
-      return -1;
-    }
-  };
-  plugin.destroy = +[](mjData* d, int instance) {
-    delete reinterpret_cast<HeaveSensor*>(d->plugin_data[instance]);
-    d->plugin_data[instance] = 0;
-  };
-  plugin.reset = +[](const mjModel*, mjtNum*, void*, int) {};
-  plugin.compute = +[](const mjModel* m, mjData* d, int instance, int) {
-    reinterpret_cast<const HeaveSensor*>(d->plugin_data[instance])->Compute(m, d);
-  };
   mjp_registerPlugin(&plugin);
 }
 

@@ -21,7 +21,7 @@ class HeaveSensor {
   static void RegisterPlugin();
   static std::unique_ptr<HeaveSensor> Create(const mjModel* m, int instance);  // throws
 
-  void Compute(const mjModel* m, mjData* d) const;
+  void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
 
  private:
   struct Output {
