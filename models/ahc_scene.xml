@@ -7,7 +7,8 @@
   rod -> over it -> down to the deck deflector -> under it -> up to the A-frame sheave -> over it ->
   down to the 4 t payload. Both pulley runs are vertical, so moving the rod by x changes the rope
   on the payload side by 2x.
-  This is the uncompensated baseline: the rod is held at mid-stroke by the equality rod_lock.
+  The rod is moved by the ahc.cylinder actuator (servo valve + cylinder + LuGre friction); its
+  ctrl is the open-loop valve command, so with ctrl = 0 this is the uncompensated baseline.
   The cable's drawn width is 0.1 m (4x the 25 mm rope) so it reads in frames; physics uses EA only.
 -->
 <mujoco model="ahc_scene">
@@ -39,6 +40,22 @@
         <config key="damping" value="6000"/>
       </instance>
     </plugin>
+    <plugin plugin="ahc.cylinder">
+      <!-- The plant. Sizing (README, "Hydraulic sizing"): 90/63 mm cylinder, 21 MPa supply,
+           40 L/min @ 70 bar servo valve; holds the payload at p_cap = 13.46 MPa (0.64 p_s). -->
+      <instance name="cylinder">
+        <config key="bore_diameter" value="0.09"/>
+        <config key="rod_diameter" value="0.063"/>
+        <config key="supply_pressure" value="21e6"/>
+        <config key="tank_pressure" value="0.3e6"/>
+        <config key="bulk_modulus" value="1.2e9"/>
+        <config key="valve_rated_flow" value="6.6667e-4"/>
+        <!-- static hold: A_cap p_cap - A_rod p_rod = 2 T + m_rod g = 82.40 kN -->
+        <config key="initial_cap_pressure" value="13.4632e6"/>
+        <config key="initial_rod_pressure" value="1e6"/>
+      </instance>
+    </plugin>
+    <plugin plugin="ahc.cylinder_sensor"/>
     <plugin plugin="ahc.heave"/>
   </extension>
 
@@ -150,7 +167,7 @@
 
       <!-- rod + yoke + movable pulley. The slide range is the mechanical stroke: the end stops. -->
       <body name="rod" pos="0 2 7.2">
-        <joint name="rod" type="slide" axis="0 0 1" range="-0.15 0.15"/>
+        <joint name="rod" type="slide" axis="0 0 1" range="-0.15 0.15" solreflimit="0.004 1"/>
         <inertial pos="0 0 -0.5" mass="400" diaginertia="60 60 5"/>
         <geom name="rod" type="cylinder" fromto="0 0 -2.3 0 0 -0.35" size="0.07" material="chrome"/>
         <geom name="yoke" type="box" pos="0 0 -0.35" size="0.2 0.12 0.06" material="steel"/>
@@ -189,11 +206,11 @@
     </spatial>
   </tendon>
 
-  <equality>
-    <!-- uncompensated baseline: rod held at mid-stroke -->
-    <joint name="rod_lock" joint1="rod" polycoef="0 0 0 0 0" solref="0.004 1"
-           solimp="0.99 0.999 0.001"/>
-  </equality>
+  <actuator>
+    <!-- ctrl: the valve command u in [-1, 1], open loop (0: valve centred, the rod holds) -->
+    <plugin name="cylinder" joint="rod" plugin="ahc.cylinder" instance="cylinder"
+            ctrlrange="-1 1" ctrllimited="true"/>
+  </actuator>
 
   <sensor>
     <plugin name="crane_tip_z" plugin="ahc.heave" objtype="site" objname="crane_tip"/>
@@ -202,5 +219,29 @@
     <jointpos name="piston_pos" joint="rod"/>
     <jointvel name="piston_vel" joint="rod"/>
     <plugin name="cable_tension" instance="cable"/>
+    <plugin name="p_cap" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="p_cap"/>
+    </plugin>
+    <plugin name="p_rod" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="p_rod"/>
+    </plugin>
+    <plugin name="valve_cmd" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="valve_cmd"/>
+    </plugin>
+    <plugin name="spool" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="spool"/>
+    </plugin>
+    <plugin name="cylinder_force" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="cylinder_force"/>
+    </plugin>
+    <plugin name="friction_force" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="friction_force"/>
+    </plugin>
   </sensor>
 </mujoco>

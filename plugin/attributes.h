@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "src/core/cable.h"
+#include "src/core/friction.h"
+#include "src/core/hydraulics.h"
 #include "src/core/params.h"
 #include "src/core/sea_state.h"
 
@@ -19,6 +21,12 @@ inline constexpr ParamSpec kVesselMapping[] = {
 };
 inline constexpr ParamSpec kCableMapping[] = {
     Text("tendon", "cable", "the spatial tendon along which the rope runs"),
+};
+
+inline constexpr ParamSpec kCylinderSensorAttributes[] = {
+    Text("actuator", "cylinder", "the ahc.cylinder actuator to read"),
+    Choice("quantity", "p_cap", "p_cap|p_rod|valve_cmd|spool|cylinder_force|friction_force",
+           "what to measure (see plugin/hydraulics/cylinder_sensor.h)"),
 };
 
 struct PluginAttributes {
@@ -33,6 +41,10 @@ inline std::vector<PluginAttributes> AllPluginAttributes() {
        {SeaStateParams::Specs(), kVesselMapping}},
       {"ahc.cable", "tension-only elastic hoisting rope along a spatial tendon",
        {RopeParams::Specs(), kCableMapping}},
+      {"ahc.cylinder", "servo valve + differential cylinder + LuGre rod friction (the plant)",
+       {CylinderParams::Specs(), LuGreParams::Specs()}},
+      {"ahc.cylinder_sensor", "sensor: one quantity of an ahc.cylinder actuator",
+       {kCylinderSensorAttributes}},
       {"ahc.heave", "sensor: vertical displacement of a site from its reference pose", {}},
   };
 }

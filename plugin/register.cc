@@ -1,6 +1,8 @@
 #include <mujoco/mjplugin.h>
 
 #include "plugin/cable/cable.h"
+#include "plugin/hydraulics/cylinder.h"
+#include "plugin/hydraulics/cylinder_sensor.h"
 #include "plugin/sensor/heave.h"
 #include "plugin/vessel/vessel.h"
 
@@ -10,6 +12,8 @@ mjPLUGIN_LIB_INIT(ahc) {
   Vessel::RegisterPlugin();
   Cable::RegisterPlugin();
   HeaveSensor::RegisterPlugin();
+  CylinderActuator::RegisterPlugin();
+  CylinderSensor::RegisterPlugin();
 }
 
 }  // namespace ahc::plugin

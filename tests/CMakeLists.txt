@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Core: MuJoCo-free, links nothing from MuJoCo.
-add_executable(core_test core_test.cc)
+add_executable(core_test core_test.cc hydraulics_core_test.cc)
 target_link_libraries(core_test PRIVATE ahc_core GTest::gtest_main)
 gtest_discover_tests(core_test DISCOVERY_TIMEOUT 60)
 
@@ -29,3 +29,10 @@ gtest_discover_tests(app_test DISCOVERY_TIMEOUT 60
 add_executable(ahc_bench bench.cc)
 target_link_libraries(ahc_bench PRIVATE ahc_app)
 target_compile_definitions(ahc_bench PRIVATE AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(cylinder_test cylinder_test.cc)
+target_link_libraries(cylinder_test PRIVATE ahc_app GTest::gtest_main)
+add_dependencies(cylinder_test ahc_plugin)
+target_compile_definitions(cylinder_test PRIVATE AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(cylinder_test DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "AHC_PLUGIN_LIB=$<TARGET_FILE:ahc_plugin>")

@@ -21,7 +21,8 @@ std::string Range(const ParamSpec& spec) {
   switch (spec.kind) {
     case ParamKind::kReal:
     case ParamKind::kInteger:
-      return "[" + FormatNumber(spec.min) + ", " + FormatNumber(spec.max) + "]";
+      return std::string("[").append(FormatNumber(spec.min)).append(", ")
+          .append(FormatNumber(spec.max)).append("]");
     case ParamKind::kChoice: {
       std::string c(spec.choices);
       for (auto& ch : c) if (ch == '|') ch = '/';

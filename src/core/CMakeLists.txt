@@ -4,6 +4,8 @@ add_library(ahc_core STATIC
   sea_state.cc
   spectrum.cc
   cable.cc
+  friction.cc
+  hydraulics.cc
 )
 target_include_directories(ahc_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ahc_core PUBLIC Eigen3::Eigen)

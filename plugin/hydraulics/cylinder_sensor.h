@@ -1,0 +1,39 @@
+// ahc.cylinder_sensor: one measured quantity of an ahc.cylinder actuator.
+//
+// Contract
+//   <sensor><plugin name=... plugin="ahc.cylinder_sensor"> with config `actuator` (the
+//     ahc.cylinder actuator's name) and `quantity`:
+//       p_cap, p_rod [Pa]        chamber pressures (state at the step's start)
+//       valve_cmd [1]            the valve command u (ctrl, clamped to [-1, 1])
+//       spool [1]                the spool position x_v
+//       cylinder_force [N]       A_cap p_cap - A_rod p_rod
+//       friction_force [N]       the LuGre force (opposes the rod's motion)
+//   Output: one value, computed at the acceleration stage. No state.
+#ifndef AHC_PLUGIN_HYDRAULICS_CYLINDER_SENSOR_H_
+#define AHC_PLUGIN_HYDRAULICS_CYLINDER_SENSOR_H_
+
+#include <memory>
+
+#include <mujoco/mujoco.h>
+
+namespace ahc::plugin {
+
+class CylinderSensor {
+ public:
+  enum class Quantity { kPCap, kPRod, kValveCmd, kSpool, kCylinderForce, kFrictionForce };
+  static void RegisterPlugin();
+  static std::unique_ptr<CylinderSensor> Create(const mjModel* m, int instance);  // throws
+
+  void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
+
+ private:
+  CylinderSensor(Quantity q, int cylinder_instance, int sensor_adr)
+      : quantity_(q), cylinder_instance_(cylinder_instance), sensor_adr_(sensor_adr) {}
+  Quantity quantity_;
+  int cylinder_instance_;
+  int sensor_adr_;
+};
+
+}  // namespace ahc::plugin
+
+#endif  // AHC_PLUGIN_HYDRAULICS_CYLINDER_SENSOR_H_
