@@ -235,3 +235,26 @@ TEST(Params, ReadmeTablesAreGeneratedFromTheDeclarations) {
 
 }  // namespace
 }  // namespace ahc::app
+
+namespace ahc::app {
+namespace {
+
+TEST(Runner, OpenLoopValveRunsTheRodIntoItsStops) {
+  const Scenario s = LoadScenario(kScenarios + "/endstop.yaml", {"render.enabled=false"});
+  const nlohmann::json j = RunScenario(s, TempDir("endstop").string(), {false, false, false}).metrics;
+  std::printf("open-loop square valve: rod in [%.4f, %.4f] m, endstop_hits %d\n",
+              j["piston_position_min"].get<double>(), j["piston_position_max"].get<double>(),
+              j["endstop_hits"].get<int>());
+  // 0.6 opening for 4 s moves the rod ~0.4 m: it reaches each stop every half period.
+  EXPECT_GE(j["endstop_hits"].get<int>(), 4);
+  EXPECT_LT(j["piston_position_max"].get<double>(), 0.155);
+  EXPECT_GT(j["piston_position_min"].get<double>(), -0.155);
+  const std::string e = ErrorOf([] {
+    Parse("model: ../ahc_scene.xml\nvalve:\n  kind: sine\n  amplitude: 1.5\n");
+  });
+  EXPECT_NE(e.find("valve.amplitude = \"1.5\": out of range; allowed: [-1, 1]"), std::string::npos)
+      << e;
+}
+
+}  // namespace
+}  // namespace ahc::app

@@ -51,6 +51,29 @@ double SensorValue(const mjModel* m, const mjData* d, const char* name) {
   return id < 0 ? NAN : d->sensordata[m->sensor_adr[id]];
 }
 
+// Overlay lines, drawn when the model has the sensor.
+struct OverlayLine {
+  const char* label;
+  const char* sensor;
+  double scale;
+  const char* format;
+};
+constexpr OverlayLine kOverlay[] = {
+    {"crane-tip heave", "crane_tip_z", 1.0, "%+.3f m"},
+    {"payload heave", "payload_z", 1.0, "%+.3f m"},
+    {"rod stroke", "piston_pos", 1.0, "%+.3f m"},
+    {"valve command", "valve_cmd", 1.0, "%+.2f"},
+    {"cap pressure", "p_cap", 1e-6, "%.2f MPa"},
+    {"cable tension", "cable_tension", 1e-3, "%.1f kN"},
+    {"controller mode", "ctrl_mode", 1.0, "%.0f"},
+};
+
+std::string FormatOverlay(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
 bool OnPath(const char* program) {
   const char* path = std::getenv("PATH");
   if (!path) return false;
@@ -127,6 +150,17 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   std::unique_ptr<OffscreenRenderer> renderer;
   if (render) renderer = std::make_unique<OffscreenRenderer>(m, s.width, s.height, s.camera);
 
+  // The open-loop valve command drives the first ahc.cylinder actuator.
+  int valve_ctrl = -1;
+  for (int i = 0; i < m->nactuator && valve_ctrl < 0; ++i) {
+    const int inst = m->actuator_plugin[i];
+    const mjpPlugin* p = inst >= 0 ? mjp_getPluginAtSlot(m->plugin[inst]) : nullptr;
+    if (p && std::string(p->name) == "ahc.cylinder") valve_ctrl = m->actuator_ctrladr[i];
+  }
+  if (s.valve.kind != ValveCommand::Kind::kNone && valve_ctrl < 0) {
+    FailConfig("valve.kind: the scenario drives a valve but model \"" + s.model +
+               "\" has no ahc.cylinder actuator");
+  }
   fs::create_directories(out);
   std::ofstream(out / "model.xml") << resolved_xml;
   if (render) {
@@ -150,6 +184,7 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
     // After mj_step, sensordata and the kinematics describe the state at the step's start time.
     const double t = step * dt;
     d->time = t;  // exact multiples of dt: no drift from repeated addition
+    if (s.valve.kind != ValveCommand::Kind::kNone) d->ctrl[valve_ctrl] = s.valve.At(t);
     if (step < steps) {
       mj_step(m, d);
     } else {
@@ -162,12 +197,14 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
     }
     metrics.Add(t, d->sensordata);
     if (render && t + 0.5 * dt >= frames / s.fps) {
-      char values[256];
-      std::snprintf(values, sizeof(values), "%.2f s\n%+.3f m\n%+.3f m\n%.1f kN", t,
-                    SensorValue(m, d, "crane_tip_z"), SensorValue(m, d, "payload_z"),
-                    SensorValue(m, d, "cable_tension") / 1e3);
-      const Image img = renderer->Render(
-          m, d, "time\ncrane-tip heave\npayload heave\ncable tension", values);
+      std::string labels = "time", values = FormatOverlay("%.2f s", t);
+      for (const OverlayLine& line : kOverlay) {
+        const double v = SensorValue(m, d, line.sensor);
+        if (std::isnan(v)) continue;
+        labels += std::string("\n") + line.label;
+        values += "\n" + FormatOverlay(line.format, v * line.scale);
+      }
+      const Image img = renderer->Render(m, d, labels, values);
       char name[64];
       std::snprintf(name, sizeof(name), "frame_%05d.png", frames);
       WritePng((out / "frames" / name).string(), img);

@@ -1,7 +1,9 @@
 #include "src/app/scenario.h"
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -24,6 +26,11 @@ constexpr ParamSpec kScenarioSpecs[] = {
     Integer("render.width", 640, 16, 3840, "frame width [px]"),
     Integer("render.height", 360, 16, 2160, "frame height [px]"),
     Text("render.camera", "overview", "camera name in the model"),
+    Choice("valve.kind", "none", "none|constant|sine|square",
+           "open-loop valve command of the ahc.cylinder actuator (none: centred)"),
+    Real("valve.offset", "1", 0.0, -1.0, 1.0, "valve command: constant part"),
+    Real("valve.amplitude", "1", 0.0, -1.0, 1.0, "valve command: amplitude of the sine/square"),
+    Real("valve.frequency", "Hz", 0.5, 0.0, 200.0, "valve command: frequency of the sine/square"),
 };
 
 // Flattens nested YAML maps into dotted keys; every leaf must be a scalar.
@@ -57,6 +64,17 @@ std::string KnownKeys() {
 }  // namespace
 
 std::span<const ParamSpec> ScenarioSpecs() { return kScenarioSpecs; }
+
+double ValveCommand::At(double t) const {
+  const double phase = 2 * std::numbers::pi * frequency * t;
+  switch (kind) {
+    case Kind::kNone: return 0.0;
+    case Kind::kConstant: return offset + amplitude;
+    case Kind::kSine: return offset + amplitude * std::sin(phase);
+    case Kind::kSquare: return offset + (std::sin(phase) >= 0 ? amplitude : -amplitude);
+  }
+  return 0.0;
+}
 
 Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir,
                        const std::vector<std::string>& overrides) {
@@ -110,6 +128,14 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   s.width = static_cast<int>(top.Integer("render.width"));
   s.height = static_cast<int>(top.Integer("render.height"));
   s.camera = top.Text("render.camera");
+  const std::string& valve = top.Text("valve.kind");
+  s.valve.kind = valve == "none"       ? ValveCommand::Kind::kNone
+                 : valve == "constant" ? ValveCommand::Kind::kConstant
+                 : valve == "sine"     ? ValveCommand::Kind::kSine
+                                       : ValveCommand::Kind::kSquare;
+  s.valve.offset = top.Real("valve.offset");
+  s.valve.amplitude = top.Real("valve.amplitude");
+  s.valve.frequency = top.Real("valve.frequency");
 
   // Validate the sea section as a whole (cross-checks) even though the model applies it.
   SeaStateParams sea_params = SeaStateParams::From(sea);

@@ -14,6 +14,14 @@ namespace ahc::app {
 // Keys outside the sea section, declared once like every other parameter.
 std::span<const ParamSpec> ScenarioSpecs();
 
+// Open-loop valve command u(t) for an ahc.cylinder actuator (clamped to [-1, 1] by the plant).
+struct ValveCommand {
+  enum class Kind { kNone, kConstant, kSine, kSquare };
+  Kind kind = Kind::kNone;
+  double offset = 0, amplitude = 0, frequency = 0;
+  double At(double t) const;
+};
+
 struct Scenario {
   std::string path;        // scenario file ("" when built in code)
   std::string model;       // absolute path of the MJCF
@@ -24,6 +32,7 @@ struct Scenario {
   double fps = 0;
   int width = 0, height = 0;
   std::string camera;
+  ValveCommand valve;
   // sea.* keys the scenario gives explicitly, as (attribute, text); they override the model.
   std::vector<std::pair<std::string, std::string>> sea;
 };
