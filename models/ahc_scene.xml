@@ -8,7 +8,8 @@
   down to the 4 t payload. Both pulley runs are vertical, so moving the rod by x changes the rope
   on the payload side by 2x.
   The rod is moved by the ahc.cylinder actuator (servo valve + cylinder + LuGre friction); its
-  ctrl is the open-loop valve command, so with ctrl = 0 this is the uncompensated baseline.
+  valve command comes from the ahc.controller block (state-constrained VS law); with
+  controller kind="off" ctrl is the open-loop valve command (0: centred, uncompensated).
   The cable's drawn width is 0.1 m (4x the 25 mm rope) so it reads in frames; physics uses EA only.
 -->
 <mujoco model="ahc_scene">
@@ -53,6 +54,28 @@
         <!-- static hold: A_cap p_cap - A_rod p_rod = 2 T + m_rod g = 82.40 kN -->
         <config key="initial_cap_pressure" value="13.4632e6"/>
         <config key="initial_rod_pressure" value="1e6"/>
+        <config key="controller" value="controller"/>
+      </instance>
+    </plugin>
+    <plugin plugin="ahc.controller">
+      <!-- The controller's own block: its nominal model of the plant (which may differ from the
+           plant above), gains and the paper's bounds. Measured signals only. -->
+      <instance name="controller">
+        <config key="kind" value="vs"/>
+        <config key="control_period" value="0.001"/>
+        <config key="nominal_mass" value="16400"/>
+        <config key="nominal_rod_mass" value="400"/>
+        <config key="position_min" value="-0.12"/>
+        <config key="position_max" value="0.12"/>
+        <config key="velocity_min" value="-0.09"/>
+        <config key="velocity_max" value="0.09"/>
+        <config key="acceleration_max" value="0.1"/>
+        <config key="heave_joint" value="vessel_heave"/>
+        <config key="tension_sensor" value="cable_tension"/>
+        <config key="tension_filter_time" value="0"/>
+        <config key="k1" value="4"/>
+        <config key="observer_gain" value="1"/>
+        <config key="observer_eps" value="0.01"/>
       </instance>
     </plugin>
     <plugin plugin="ahc.cylinder_sensor"/>
@@ -207,7 +230,8 @@
   </tendon>
 
   <actuator>
-    <!-- ctrl: the valve command u in [-1, 1], open loop (0: valve centred, the rod holds) -->
+    <!-- closed loop (the cylinder names a controller): ctrl is the compensation switch,
+         ctrl <= -0.5 off (valve centred), else on. With kind="off": ctrl is the valve command. -->
     <plugin name="cylinder" joint="rod" plugin="ahc.cylinder" instance="cylinder"
             ctrlrange="-1 1" ctrllimited="true"/>
   </actuator>
@@ -242,6 +266,26 @@
     <plugin name="friction_force" plugin="ahc.cylinder_sensor">
       <config key="actuator" value="cylinder"/>
       <config key="quantity" value="friction_force"/>
+    </plugin>
+    <plugin name="ctrl_mode" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="ctrl_mode"/>
+    </plugin>
+    <plugin name="friction_est" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="friction_est"/>
+    </plugin>
+    <plugin name="position_ref" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="position_ref"/>
+    </plugin>
+    <plugin name="velocity_ref" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="velocity_ref"/>
+    </plugin>
+    <plugin name="heave_input" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="heave_input"/>
     </plugin>
   </sensor>
 </mujoco>

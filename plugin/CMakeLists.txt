@@ -8,6 +8,7 @@ add_library(ahc_plugin SHARED
   sensor/heave.cc
   hydraulics/cylinder.cc
   hydraulics/cylinder_sensor.cc
+  control/controller.cc
 )
 target_include_directories(ahc_plugin PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(ahc_plugin PRIVATE ahc_core ahc::mujoco)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "src/core/cable.h"
+#include "src/core/controller.h"
 #include "src/core/friction.h"
 #include "src/core/hydraulics.h"
 #include "src/core/params.h"
@@ -23,9 +24,19 @@ inline constexpr ParamSpec kCableMapping[] = {
     Text("tendon", "cable", "the spatial tendon along which the rope runs"),
 };
 
+inline constexpr ParamSpec kCylinderMapping[] = {
+    Text("controller", "", "ahc.controller instance that closes the loop (empty: open loop)"),
+};
+inline constexpr ParamSpec kControllerMapping[] = {
+    Text("heave_joint", "vessel_heave",
+         "slide joint whose position, velocity, acceleration are the crane-tip heave w (empty: 0)"),
+    Text("tension_sensor", "cable_tension", "sensor of the measured rope tension (empty: 0)"),
+};
 inline constexpr ParamSpec kCylinderSensorAttributes[] = {
     Text("actuator", "cylinder", "the ahc.cylinder actuator to read"),
-    Choice("quantity", "p_cap", "p_cap|p_rod|valve_cmd|spool|cylinder_force|friction_force",
+    Choice("quantity", "p_cap",
+           "p_cap|p_rod|valve_cmd|spool|cylinder_force|friction_force|ctrl_mode|friction_est|"
+           "position_ref|velocity_ref|heave_input",
            "what to measure (see plugin/hydraulics/cylinder_sensor.h)"),
 };
 
@@ -42,7 +53,9 @@ inline std::vector<PluginAttributes> AllPluginAttributes() {
       {"ahc.cable", "tension-only elastic hoisting rope along a spatial tendon",
        {RopeParams::Specs(), kCableMapping}},
       {"ahc.cylinder", "servo valve + differential cylinder + LuGre rod friction (the plant)",
-       {CylinderParams::Specs(), LuGreParams::Specs()}},
+       {CylinderParams::Specs(), LuGreParams::Specs(), kCylinderMapping}},
+      {"ahc.controller", "state-constrained VS controller: its own nominal model, gains, bounds",
+       {ControllerParams::Specs(), kControllerMapping}},
       {"ahc.cylinder_sensor", "sensor: one quantity of an ahc.cylinder actuator",
        {kCylinderSensorAttributes}},
       {"ahc.heave", "sensor: vertical displacement of a site from its reference pose", {}},

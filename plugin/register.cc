@@ -1,6 +1,7 @@
 #include <mujoco/mjplugin.h>
 
 #include "plugin/cable/cable.h"
+#include "plugin/control/controller.h"
 #include "plugin/hydraulics/cylinder.h"
 #include "plugin/hydraulics/cylinder_sensor.h"
 #include "plugin/sensor/heave.h"
@@ -14,6 +15,7 @@ mjPLUGIN_LIB_INIT(ahc) {
   HeaveSensor::RegisterPlugin();
   CylinderActuator::RegisterPlugin();
   CylinderSensor::RegisterPlugin();
+  ControllerBlock::RegisterPlugin();
 }
 
 }  // namespace ahc::plugin

@@ -36,3 +36,10 @@ add_dependencies(cylinder_test ahc_plugin)
 target_compile_definitions(cylinder_test PRIVATE AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(cylinder_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "AHC_PLUGIN_LIB=$<TARGET_FILE:ahc_plugin>")
+
+add_executable(controller_test controller_test.cc)
+target_link_libraries(controller_test PRIVATE ahc_app GTest::gtest_main)
+add_dependencies(controller_test ahc_plugin)
+target_compile_definitions(controller_test PRIVATE AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(controller_test DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "AHC_PLUGIN_LIB=$<TARGET_FILE:ahc_plugin>")

@@ -99,7 +99,7 @@ nlohmann::json RunRegular(const std::string& name, const std::string& extra) {
 }
 
 TEST(Runner, RegularHeaveUncompensatedBaseline) {
-  const nlohmann::json j = RunRegular("regular", "");
+  const nlohmann::json j = RunRegular("regular", "controller:\n  kind: off\n");
   const double vessel = j["vessel_heave_rms"], reduction = j["heave_reduction"];
   std::printf("regular 0.2 m / 8 s: vessel rms %.5f m (0.2/sqrt2 = %.5f), reduction %.4f\n",
               vessel, 0.2 / std::sqrt(2.0), reduction);
@@ -211,7 +211,8 @@ TEST(Params, ResolvedParamsOfTheScene) {
   EXPECT_EQ(j["ea"]["unit"], "N");
   EXPECT_EQ(j["period"]["value"], 8.0);
   EXPECT_EQ(j["gamma"]["value"], 3.3);  // a default, resolved
-  EXPECT_EQ(j["kind"]["value"], "regular");
+  EXPECT_EQ(j["vessel/kind"]["value"], "regular");
+  EXPECT_EQ(j["controller/kind"]["value"], "vs");
 }
 
 std::string Between(const std::string& text, const std::string& begin, const std::string& end) {

@@ -42,6 +42,8 @@ struct Sim {
 
 Sim Make(const std::string& path, Attrs cylinder = {}, Attrs sea = {}, double dt = 0) {
   std::vector<PluginOverride> o = {{"ahc.cylinder", cylinder}};
+  // Open-loop plant tests: the scene's controller is switched off, ctrl is the valve command.
+  if (path == kScene) o.push_back({"ahc.controller", {{"kind", "off"}}});
   if (!sea.empty()) o.push_back({"ahc.vessel", sea});
   Sim s;
   s.model = LoadModel(path, o);

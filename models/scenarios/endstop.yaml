@@ -7,6 +7,8 @@ sea:
   kind: regular
   amplitude: 0.2
   period: 8
+controller:
+  kind: off
 valve:
   kind: square
   amplitude: 0.6

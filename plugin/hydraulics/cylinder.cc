@@ -1,9 +1,12 @@
 #include "plugin/hydraulics/cylinder.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "plugin/attributes.h"
+#include "plugin/control/controller.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
 
@@ -15,6 +18,7 @@ constexpr char kName[] = "ahc.cylinder";
 std::vector<const char*> Attributes() {
   std::vector<const char*> names = AttributeNames(CylinderParams::Specs());
   for (const char* n : AttributeNames(LuGreParams::Specs())) names.push_back(n);
+  for (const char* n : AttributeNames(kCylinderMapping)) names.push_back(n);
   return names;
 }
 
@@ -59,11 +63,43 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
       m->actuator_ctrlrange[2 * ctrl + 1] > 1) {
     FailConfig(what + ": ctrlrange must lie within [-1, 1] (the valve command)");
   }
-  Cylinder cylinder(params, m->jnt_range[2 * joint], m->jnt_range[2 * joint + 1],
-                    m->opt.timestep);
+  const double x_min = m->jnt_range[2 * joint], x_max = m->jnt_range[2 * joint + 1];
+  Cylinder cylinder(params, x_min, x_max, m->opt.timestep);
+
+  std::optional<Loop> loop;
+  const ParamSet map = ReadConfig(m, instance, kCylinderMapping, kName);
+  if (const std::string& name = map.Text("controller"); !name.empty()) {
+    const std::string attr = std::string(kName) + " attribute 'controller'";
+    const int ci = RequireId(m, mjOBJ_PLUGIN, name, attr);
+    const mjpPlugin* cp = mjp_getPluginAtSlot(m->plugin[ci]);
+    if (!cp || std::string(cp->name) != "ahc.controller") {
+      FailConfig(attr + " = \"" + name + "\": not an ahc.controller instance");
+    }
+    const ControllerParams cparams = ControllerBlock::Parse(m, ci);
+    const double n = cparams.control_period / m->opt.timestep;
+    if (std::abs(n - std::round(n)) > 1e-6 * n || std::round(n) < 1) {
+      FailConfig("ahc.controller attribute control_period = " +
+                 FormatNumber(cparams.control_period) + " s: must be a multiple of the model " +
+                 "timestep " + FormatNumber(m->opt.timestep) + " s");
+    }
+    Loop l{VsController(cparams, x_min, x_max), ci, std::lround(n)};
+    const ParamSet cmap = ReadConfig(m, ci, kControllerMapping, "ahc.controller");
+    if (!cmap.Text("heave_joint").empty()) {
+      const int hj = RequireId(m, mjOBJ_JOINT, cmap.Text("heave_joint"),
+                               "ahc.controller attribute 'heave_joint'");
+      l.heave_qpos = m->jnt_qposadr[hj];
+      l.heave_dof = m->jnt_dofadr[hj];
+    }
+    if (!cmap.Text("tension_sensor").empty()) {
+      const int ts = RequireId(m, mjOBJ_SENSOR, cmap.Text("tension_sensor"),
+                               "ahc.controller attribute 'tension_sensor'");
+      l.tension_adr = m->sensor_adr[ts];
+    }
+    loop = std::move(l);
+  }
   return std::unique_ptr<CylinderActuator>(
-      new CylinderActuator(std::move(cylinder), actuator, m->jnt_qposadr[joint],
-                           m->jnt_dofadr[joint], ctrl, m->actuator_outadr[actuator]));
+      new CylinderActuator(std::move(cylinder), m->jnt_qposadr[joint], m->jnt_dofadr[joint], ctrl,
+                           m->actuator_outadr[actuator], std::move(loop)));
 }
 
 void CylinderActuator::Reset(mjtNum* plugin_state) const {
@@ -75,7 +111,49 @@ CylinderState CylinderActuator::State(const mjModel* m, const mjData* d, int ins
   return {s[0], s[1], s[2], s[3], s[4]};
 }
 
-double CylinderActuator::Command(const mjData* d) const { return d->ctrl[ctrl_adr_]; }
+double CylinderActuator::Command(const mjModel* m, const mjData* d) const {
+  if (loop_ && loop_->law.params().kind != ControllerKind::kOff) {
+    return d->plugin_state[m->plugin_stateadr[loop_->instance] + ControllerBlock::kU];
+  }
+  return std::clamp(d->ctrl[ctrl_adr_], -1.0, 1.0);
+}
+
+double CylinderActuator::ControllerValue(const mjModel* m, const mjData* d, int slot) const {
+  if (!loop_) return std::nan("");
+  return d->plugin_state[m->plugin_stateadr[loop_->instance] + slot];
+}
+
+void CylinderActuator::Tick(const mjModel* m, mjData* d, const CylinderState& s) const {
+  mjtNum* cs = d->plugin_state + m->plugin_stateadr[loop_->instance];
+  ControlInput in;
+  in.x = d->qpos[qpos_adr_];
+  in.v = d->qvel[dof_adr_];
+  in.p_cap = s.p_cap;
+  in.p_rod = s.p_rod;
+  in.tension = loop_->tension_adr >= 0 ? d->sensordata[loop_->tension_adr] : 0.0;
+  if (loop_->heave_qpos >= 0) {
+    in.heave = d->qpos[loop_->heave_qpos];
+    in.heave_rate = d->qvel[loop_->heave_dof];
+    in.heave_accel = d->qacc[loop_->heave_dof];
+  }
+  in.enabled = d->ctrl[ctrl_adr_] > -0.5;
+  const ControllerState state{cs[0], cs[1], cs[2], cs[3], cs[4], cs[5], cs[6]};
+  ControllerState next;
+  const ControlOutput out = loop_->law.Update(state, in, &next);
+  cs[0] = next.z_f;
+  cs[1] = next.phi3;
+  cs[2] = next.phi3_rate;
+  cs[3] = next.mode;
+  cs[4] = next.primed;
+  cs[5] = next.tension;
+  cs[6] = next.primed_tension;
+  cs[ControllerBlock::kU] = out.u;
+  cs[ControllerBlock::kMode] = out.mode;
+  cs[ControllerBlock::kFrictionEst] = out.friction_est;
+  cs[ControllerBlock::kPositionRef] = out.x_ref;
+  cs[ControllerBlock::kPhi2] = out.phi2;
+  cs[ControllerBlock::kHeave] = in.heave;
+}
 double CylinderActuator::Velocity(const mjData* d) const { return d->qvel[dof_adr_]; }
 
 void CylinderActuator::Compute(const mjModel* m, mjData* d, int instance, int) const {
@@ -83,9 +161,14 @@ void CylinderActuator::Compute(const mjModel* m, mjData* d, int instance, int) c
 }
 
 void CylinderActuator::Advance(const mjModel* m, mjData* d, int instance) const {
-  const CylinderInput in{d->qpos[qpos_adr_], d->qvel[dof_adr_], d->ctrl[ctrl_adr_]};
-  StoreState(cylinder_.Step(State(m, d, instance), in),
-             d->plugin_state + m->plugin_stateadr[instance]);
+  // The command held over the step just taken, then (at a tick) the next one.
+  const CylinderInput in{d->qpos[qpos_adr_], d->qvel[dof_adr_], Command(m, d)};
+  const CylinderState next = cylinder_.Step(State(m, d, instance), in);
+  StoreState(next, d->plugin_state + m->plugin_stateadr[instance]);
+  if (loop_) {
+    const long step = std::lround(d->time / m->opt.timestep);
+    if (step % loop_->period_steps == 0) Tick(m, d, next);
+  }
 }
 
 void CylinderActuator::RegisterPlugin() {

@@ -13,14 +13,22 @@
 //     bristle state (exact) and the pressures (backward Euler) to the new rod position and velocity.
 //   plugin_state (5): p_cap [Pa], p_rod [Pa], spool [1], spool rate [1/s], LuGre z [m]; reset to
 //     the initial pressures with the spool centred. plugin_data holds config only.
+//   Closed loop: with `controller` naming an ahc.controller instance, the valve command is the
+//     controller's (held between ticks, computed in advance from the measured rod position and
+//     velocity, both pressures, the rope tension sensor and the heave joint, never from the
+//     plant's parameters). ctrl is then the compensation switch: ctrl <= -0.5 is off (valve
+//     centred, mode 3), anything else is on. The control period must be a multiple of the
+//     timestep.
 //   Sensors: ahc.cylinder_sensor (plugin/hydraulics/cylinder_sensor.h) reads this state.
 #ifndef AHC_PLUGIN_HYDRAULICS_CYLINDER_H_
 #define AHC_PLUGIN_HYDRAULICS_CYLINDER_H_
 
 #include <memory>
+#include <optional>
 
 #include <mujoco/mujoco.h>
 
+#include "src/core/controller.h"
 #include "src/core/hydraulics.h"
 
 namespace ahc::plugin {
@@ -37,18 +45,29 @@ class CylinderActuator {
 
   // State and signals of this instance in d (used by the sensor plugin).
   CylinderState State(const mjModel* m, const mjData* d, int instance) const;
-  double Command(const mjData* d) const;
+  double Command(const mjModel* m, const mjData* d) const;  // the valve command in force
   double Velocity(const mjData* d) const;
+  // A slot of the controller's state (ControllerBlock::Slot); NaN when open loop.
+  double ControllerValue(const mjModel* m, const mjData* d, int slot) const;
   const Cylinder& cylinder() const { return cylinder_; }
 
  private:
-  CylinderActuator(Cylinder cylinder, int actuator, int qpos_adr, int dof_adr, int ctrl_adr,
-                   int out_adr)
-      : cylinder_(std::move(cylinder)), actuator_(actuator), qpos_adr_(qpos_adr),
-        dof_adr_(dof_adr), ctrl_adr_(ctrl_adr), out_adr_(out_adr) {}
+  struct Loop {
+    VsController law;
+    int instance;       // the ahc.controller instance (owns the state)
+    long period_steps;  // control period / timestep
+    int heave_qpos = -1, heave_dof = -1;
+    int tension_adr = -1;
+  };
+  CylinderActuator(Cylinder cylinder, int qpos_adr, int dof_adr, int ctrl_adr, int out_adr,
+                   std::optional<Loop> loop)
+      : cylinder_(std::move(cylinder)), qpos_adr_(qpos_adr), dof_adr_(dof_adr),
+        ctrl_adr_(ctrl_adr), out_adr_(out_adr), loop_(std::move(loop)) {}
+  void Tick(const mjModel* m, mjData* d, const CylinderState& s) const;
 
   Cylinder cylinder_;
-  int actuator_, qpos_adr_, dof_adr_, ctrl_adr_, out_adr_;
+  int qpos_adr_, dof_adr_, ctrl_adr_, out_adr_;
+  std::optional<Loop> loop_;
 };
 
 }  // namespace ahc::plugin

@@ -6,6 +6,7 @@
 
 #include "plugin/attributes.h"
 #include "plugin/config.h"
+#include "plugin/control/controller.h"
 #include "plugin/hydraulics/cylinder.h"
 #include "plugin/lifecycle.h"
 
@@ -24,7 +25,12 @@ std::unique_ptr<CylinderSensor> CylinderSensor::Create(const mjModel* m, int ins
                             : q == "valve_cmd"      ? Quantity::kValveCmd
                             : q == "spool"          ? Quantity::kSpool
                             : q == "cylinder_force" ? Quantity::kCylinderForce
-                                                    : Quantity::kFrictionForce;
+                            : q == "friction_force" ? Quantity::kFrictionForce
+                            : q == "ctrl_mode"      ? Quantity::kCtrlMode
+                            : q == "friction_est"   ? Quantity::kFrictionEst
+                            : q == "position_ref"   ? Quantity::kPositionRef
+                            : q == "velocity_ref"   ? Quantity::kVelocityRef
+                                                    : Quantity::kHeaveInput;
   const std::string attr = std::string(kName) + " attribute 'actuator'";
   const int actuator = RequireId(m, mjOBJ_ACTUATOR, set.Text("actuator"), attr);
   const int cylinder = m->actuator_plugin[actuator];
@@ -47,10 +53,19 @@ void CylinderSensor::Compute(const mjModel* m, mjData* d, int, int) const {
   switch (quantity_) {
     case Quantity::kPCap: value = s.p_cap; break;
     case Quantity::kPRod: value = s.p_rod; break;
-    case Quantity::kValveCmd: value = std::clamp(act.Command(d), -1.0, 1.0); break;
+    case Quantity::kValveCmd: value = act.Command(m, d); break;
     case Quantity::kSpool: value = s.spool; break;
     case Quantity::kCylinderForce: value = act.cylinder().HydraulicForce(s); break;
     case Quantity::kFrictionForce: value = act.cylinder().FrictionForce(s, act.Velocity(d)); break;
+    case Quantity::kCtrlMode: value = act.ControllerValue(m, d, ControllerBlock::kMode); break;
+    case Quantity::kFrictionEst:
+      value = act.ControllerValue(m, d, ControllerBlock::kFrictionEst);
+      break;
+    case Quantity::kPositionRef:
+      value = act.ControllerValue(m, d, ControllerBlock::kPositionRef);
+      break;
+    case Quantity::kVelocityRef: value = act.ControllerValue(m, d, ControllerBlock::kPhi2); break;
+    case Quantity::kHeaveInput: value = act.ControllerValue(m, d, ControllerBlock::kHeave); break;
   }
   d->sensordata[sensor_adr_] = value;
 }

@@ -7,7 +7,13 @@
 //       valve_cmd [1]            the valve command u (ctrl, clamped to [-1, 1])
 //       spool [1]                the spool position x_v
 //       cylinder_force [N]       A_cap p_cap - A_rod p_rod
-//       friction_force [N]       the LuGre force (opposes the rod's motion)
+//       friction_force [N]       the LuGre force (opposes the rod's motion; plant truth)
+//     with an ahc.controller (NaN when open loop):
+//       ctrl_mode [1]            0 tracking, +-1 position bound, +-2 velocity bound, 3 off
+//       friction_est [N]         the observer's friction estimate
+//       position_ref [m]         x_d = -w/2
+//       velocity_ref [m/s]       phi2, the velocity the VS law asks for
+//       heave_input [m]          the heave w the controller was given
 //   Output: one value, computed at the acceleration stage. No state.
 #ifndef AHC_PLUGIN_HYDRAULICS_CYLINDER_SENSOR_H_
 #define AHC_PLUGIN_HYDRAULICS_CYLINDER_SENSOR_H_
@@ -20,7 +26,8 @@ namespace ahc::plugin {
 
 class CylinderSensor {
  public:
-  enum class Quantity { kPCap, kPRod, kValveCmd, kSpool, kCylinderForce, kFrictionForce };
+  enum class Quantity { kPCap, kPRod, kValveCmd, kSpool, kCylinderForce, kFrictionForce,
+                        kCtrlMode, kFrictionEst, kPositionRef, kVelocityRef, kHeaveInput };
   static void RegisterPlugin();
   static std::unique_ptr<CylinderSensor> Create(const mjModel* m, int instance);  // throws
 

@@ -131,7 +131,7 @@ class Progress {
 }  // namespace
 
 std::vector<PluginOverride> ScenarioOverrides(const Scenario& s) {
-  return {{"ahc.vessel", s.sea}};
+  return {{"ahc.vessel", s.sea}, {"ahc.controller", s.controller}};
 }
 
 RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOptions& options) {
@@ -156,6 +156,13 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
     const int inst = m->actuator_plugin[i];
     const mjpPlugin* p = inst >= 0 ? mjp_getPluginAtSlot(m->plugin[inst]) : nullptr;
     if (p && std::string(p->name) == "ahc.cylinder") valve_ctrl = m->actuator_ctrladr[i];
+  }
+  const bool closed_loop = [&] {
+    for (const auto& [k, v] : s.controller) if (k == "kind") return v != "off";
+    return false;
+  }();
+  if (s.valve.kind != ValveCommand::Kind::kNone && closed_loop) {
+    FailConfig("valve.kind: an open-loop valve command needs controller.kind = off");
   }
   if (s.valve.kind != ValveCommand::Kind::kNone && valve_ctrl < 0) {
     FailConfig("valve.kind: the scenario drives a valve but model \"" + s.model +

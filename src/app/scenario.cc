@@ -26,6 +26,8 @@ constexpr ParamSpec kScenarioSpecs[] = {
     Integer("render.width", 640, 16, 3840, "frame width [px]"),
     Integer("render.height", 360, 16, 2160, "frame height [px]"),
     Text("render.camera", "overview", "camera name in the model"),
+    Choice("controller.kind", "vs", "vs|backstepping|off",
+           "sets the ahc.controller kind (when given; otherwise the model's)"),
     Choice("valve.kind", "none", "none|constant|sine|square",
            "open-loop valve command of the ahc.cylinder actuator (none: centred)"),
     Real("valve.offset", "1", 0.0, -1.0, 1.0, "valve command: constant part"),
@@ -129,6 +131,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   s.height = static_cast<int>(top.Integer("render.height"));
   s.camera = top.Text("render.camera");
   const std::string& valve = top.Text("valve.kind");
+  if (top.IsSet("controller.kind")) s.controller.emplace_back("kind", top.Text("controller.kind"));
   s.valve.kind = valve == "none"       ? ValveCommand::Kind::kNone
                  : valve == "constant" ? ValveCommand::Kind::kConstant
                  : valve == "sine"     ? ValveCommand::Kind::kSine

@@ -35,6 +35,8 @@ struct Scenario {
   ValveCommand valve;
   // sea.* keys the scenario gives explicitly, as (attribute, text); they override the model.
   std::vector<std::pair<std::string, std::string>> sea;
+  // controller.* keys given explicitly, as ahc.controller attributes.
+  std::vector<std::pair<std::string, std::string>> controller;
 };
 
 // Parses a scenario file, then applies "key=value" overrides (same keys, same checks).

@@ -6,6 +6,7 @@ add_library(ahc_core STATIC
   cable.cc
   friction.cc
   hydraulics.cc
+  controller.cc
 )
 target_include_directories(ahc_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ahc_core PUBLIC Eigen3::Eigen)

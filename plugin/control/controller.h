@@ -1,0 +1,44 @@
+// ahc.controller: the controller's parameter block and discrete state. The ahc.cylinder actuator
+// that names this instance in its `controller` attribute runs the law (src/core/controller.h) at
+// every control tick; this plugin only validates the block and owns the state.
+//
+// Contract
+//   <extension><plugin plugin="ahc.controller"><instance name=...>: the controller table of
+//     plugin/README.md (kind, control period, the controller's own nominal plant, gains, bounds,
+//     friction observer) and the measured-signal mapping (`heave_joint`, `tension_sensor`).
+//   No capabilities: compute is never called.
+//   plugin_state (13): observer z_f, phi3, phi3', mode (law), primed, filtered tension, primed,
+//     held valve command u,
+//     reported mode, friction estimate [N], position reference [m], phi2 [m/s], heave input [m];
+//     reset to "off" with u = 0.
+#ifndef AHC_PLUGIN_CONTROL_CONTROLLER_H_
+#define AHC_PLUGIN_CONTROL_CONTROLLER_H_
+
+#include <memory>
+
+#include <mujoco/mujoco.h>
+
+#include "src/core/controller.h"
+
+namespace ahc::plugin {
+
+class ControllerBlock {
+ public:
+  static constexpr int kStateSize = 13;
+  // Offsets into the state of what ahc.cylinder writes at each tick.
+  enum Slot { kU = 7, kMode = 8, kFrictionEst = 9, kPositionRef = 10, kPhi2 = 11, kHeave = 12 };
+  static void RegisterPlugin();
+  static std::unique_ptr<ControllerBlock> Create(const mjModel* m, int instance);  // throws
+  // Parses the block of `instance` (also used by ahc.cylinder). Throws ConfigError.
+  static ControllerParams Parse(const mjModel* m, int instance);
+  static void Reset(mjtNum* state);
+
+  void Compute(const mjModel*, mjData*, int, int) const {}
+
+ private:
+  ControllerBlock() = default;
+};
+
+}  // namespace ahc::plugin
+
+#endif  // AHC_PLUGIN_CONTROL_CONTROLLER_H_

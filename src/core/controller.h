@@ -1,0 +1,125 @@
+// The state-constrained variable-structure (VS) controller of Yu et al. (2019), section IV, with
+// the modified decoupled friction observer of section II-C, eq. (11)-(13).
+//
+// Sign convention. Our rod position x points up (the paper's x_pt points down). A pulley that
+// rises by x shortens the payload's rope by 2x, so the payload stays still in the world when
+// x = -w/2 (w: crane-tip heave): the reference is x_d = -w/2 (the paper's "1/2 w").
+//
+// Model used by the controller (nominal parameters only; x3 is the hydraulic force):
+//   x1' = x2,   m x2' = x3 - F_f + f2,   f2 = -2T - m_rod (g + w'')  (T: measured rope tension)
+//   m = m_eq, the inertia reflected to the piston (rod + 4 x payload: the payload moves 2x);
+//   the rod's own weight uses m_rod.
+//   x3' = f4 u - f3 - f5                                              eq. (1)-(3) in force units
+//   f3 = (A_cap^2 h_cap + A_rod^2 h_rod) v,  f5 = (A_cap h_cap + A_rod h_rod) C_int (p_cap - p_rod),
+//   f4 = k (A_cap h_cap g_cap + A_rod h_rod g_rod),  h = beta / V,  g = the orifice square roots
+//   of eq. (3) for the sign of u (the valve is taken as fast: u is the spool opening).
+// Backstepping, eq. (31)-(40):
+//   e1 = x1 - x_d,  phi2 = x_d' - k1 e1,  alpha2 = x2 - phi2,
+//   phi3 = F_f_hat - f2 - m e1 + m (phi2' + nu),  nu = -rho tanh(alpha2 / boundary)     (36)
+//   alpha3 = x3 - phi3,  u = (f3 + f5 + phi3' - alpha2 / m - k2 alpha3) / f4               (39)
+//   phi3' is a filtered difference over control ticks (dynamic surface: the analytic one needs
+//   jerks of the heave and of the measured tension).
+// Boundary controllers, eq. (41)-(45): the same law with phi2 replaced by the bound it rides:
+//   position bounds: the sub-time-optimal surface of eq. (22)-(27), mirrored for the upper bound,
+//     v_allow(x) = k_OA (x_ub - x)                 for x_A <= x      (linear approach, eq. 23)
+//                = sqrt(2 a_max (x_P - x))          for x < x_A       (max deceleration, eq. 22)
+//     x_A = x_ub - a_max / k_OA^2, x_P = x_ub - a_max / (2 k_OA^2)   (tangency, eq. 24)
+//   velocity bounds: phi2 = v_ub or v_lb.
+// VS law (Fig. 4, Fig. 7): when phi2 of tracking leaves [max(v_lb, -v_allow_lb(x)),
+// min(v_ub, v_allow_ub(x))], the controller of the bound it crosses takes over; otherwise it
+// tracks. phi2' is limited to the acceleration bound.
+// Friction observer, eq. (11)-(13), per unit mass (k, mu, eps):
+//   w_F = (x3 + f2) / m,  a_hat = z_f - k |v|^mu,  z_f' = k mu |v|^(mu-1) (w_F - a_hat tanh(v/eps))
+//   sign(v),  F_f_hat = m a_hat tanh(v / eps).
+#ifndef AHC_CORE_CONTROLLER_H_
+#define AHC_CORE_CONTROLLER_H_
+
+#include <span>
+
+#include "core/params.h"
+
+namespace ahc {
+
+enum class ControllerKind { kVs, kBackstepping, kOff };
+
+// Modes reported as ctrl_mode: 0 tracking, +-1 position bound, +-2 velocity bound, 3 off.
+enum ControllerMode { kTracking = 0, kPositionUpper = 1, kPositionLower = -1,
+                      kVelocityUpper = 2, kVelocityLower = -2, kOffMode = 3 };
+
+struct ControllerParams {
+  ControllerKind kind = ControllerKind::kVs;
+  double control_period = 0;  // [s]
+  // The controller's own nominal model of the plant.
+  double mass = 0;            // m_eq: inertia reflected to the piston [kg]
+  double rod_mass = 0;        // rod + pulley [kg]
+  double tension_filter_time = 0;  // [s]
+  double bulk_modulus = 0, bore_diameter = 0, rod_diameter = 0;
+  double dead_volume_cap = 0, dead_volume_rod = 0;
+  double supply_pressure = 0, tank_pressure = 0, internal_leakage = 0;
+  double valve_rated_flow = 0, valve_rated_pressure_drop = 0;
+  // Gains.
+  double k1 = 0, k2 = 0, rho = 0, rho_boundary = 0, derivative_time = 0, k_oa = 0;
+  // Bounds (the mechanical stroke lies beyond the position bounds).
+  double position_min = 0, position_max = 0, velocity_min = 0, velocity_max = 0;
+  double acceleration_max = 0;
+  // Friction observer.
+  bool observer = true;
+  double observer_gain = 0, observer_exponent = 0, observer_eps = 0;
+
+  static std::span<const ParamSpec> Specs();
+  static ControllerParams From(const ParamSet& set);  // cross checks (min < max, ...)
+};
+
+// What the controller measures at a tick (plus the stroke geometry it knows: x_min, x_max).
+struct ControlInput {
+  double x = 0, v = 0;             // rod position [m], velocity [m/s]
+  double p_cap = 0, p_rod = 0;     // [Pa]
+  double tension = 0;              // rope tension [N]
+  double heave = 0, heave_rate = 0, heave_accel = 0;  // crane-tip w, w', w'' [m, m/s, m/s^2]
+  bool enabled = true;             // compensation switch
+};
+
+// Discrete state, changed only at control ticks.
+struct ControllerState {
+  double z_f = 0;        // observer internal state [m/s^2]
+  double phi3 = 0;       // last phi3 [N]
+  double phi3_rate = 0;  // filtered phi3' [N/s]
+  double mode = kOffMode;
+  double primed = 0;     // 1 once phi3 has a previous value
+  double tension = 0;    // filtered tension [N]
+  double primed_tension = 0;
+};
+
+struct ControlOutput {
+  double u = 0;             // valve command [-1, 1]
+  int mode = kOffMode;
+  double friction_est = 0;  // F_f_hat [N]
+  double x_ref = 0;         // x_d [m]
+  double phi2 = 0;          // velocity the law asks for [m/s]
+};
+
+class VsController {
+ public:
+  // x_min, x_max: the stroke (for the chamber volumes). Throws ConfigError on inconsistent
+  // bounds (position bounds outside the stroke, ...).
+  VsController(const ControllerParams& params, double x_min, double x_max);
+
+  // One control tick: allocation-free, const. Writes the next state.
+  ControlOutput Update(const ControllerState& state, const ControlInput& in,
+                       ControllerState* next) const;
+
+  // The allowed velocity toward the upper (lower) position bound at x, eq. (22)-(26) [m/s].
+  double UpperApproach(double x, double* slope = nullptr) const;
+  double LowerApproach(double x, double* slope = nullptr) const;
+
+  const ControllerParams& params() const { return p_; }
+
+ private:
+  ControllerParams p_;
+  double x_min_, x_max_;
+  double a_cap_, a_rod_, k_valve_;
+};
+
+}  // namespace ahc
+
+#endif  // AHC_CORE_CONTROLLER_H_

@@ -1,0 +1,139 @@
+// The VS controller closing the loop in the scene (issue: state-constrained VS controller).
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include "src/app/metrics.h"
+#include "src/app/model.h"
+#include "src/core/controller.h"
+
+namespace ahc::app {
+namespace {
+
+const std::string kScene = std::string(AHC_SOURCE_DIR) + "/models/ahc_scene.xml";
+using Attrs = std::vector<std::pair<std::string, std::string>>;
+
+struct Result {
+  nlohmann::json metrics;
+  std::set<int> modes;
+  int resumed = 0;  // bound -> tracking handovers
+};
+
+Result Simulate(Attrs sea, Attrs controller, double duration, Attrs plant = {},
+           std::function<void(mjData*)> each = nullptr) {
+  ModelPtr model = LoadModel(kScene, {{"ahc.vessel", sea}, {"ahc.controller", controller},
+                                      {"ahc.cylinder", plant}});
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  Metrics metrics(m, 20.0);
+  const int mode_adr = m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "ctrl_mode")];
+  Result r;
+  int last = 0;
+  while (d->time < duration) {
+    const double t = d->time;
+    if (each) each(d);
+    mj_step(m, d);
+    metrics.Add(t, d->sensordata);
+    const int mode = static_cast<int>(d->sensordata[mode_adr]);
+    if (t >= 20.0) {
+      r.modes.insert(mode);
+      if (mode == kTracking && last != kTracking && last != kOffMode) ++r.resumed;
+    }
+    last = mode;
+  }
+  r.metrics = metrics.Finish();
+  return r;
+}
+
+const Attrs kRegular = {{"kind", "regular"}, {"amplitude", "0.2"}, {"period", "8"}};
+const Attrs kOverRange = {{"kind", "regular"}, {"amplitude", "0.4"}, {"period", "8"}};
+
+TEST(Controller, InRangeResidualIsWithinFiveMillimetres) {
+  const Result r = Simulate(kRegular, {{"kind", "vs"}}, 60);
+  const double peak = r.metrics["payload_heave_peak"];
+  std::printf("in range (0.2 m, 8 s), true heave: payload peak %.2f mm, reduction %.4f\n",
+              1e3 * peak, r.metrics["heave_reduction"].get<double>());
+  EXPECT_LE(peak, 5e-3);
+  EXPECT_EQ(r.modes, std::set<int>{kTracking});  // feasible: it never needs a bound
+}
+
+TEST(Controller, OverRangeRidesTheBoundsWhereBacksteppingHitsTheStops) {
+  const Result vs = Simulate(kOverRange, {{"kind", "vs"}}, 60);
+  const auto& j = vs.metrics;
+  std::printf("over range (0.4 m, 8 s), vs: x in [%.4f, %.4f] m, v in [%.4f, %.4f] m/s, "
+              "hits %d, bound->tracking handovers %d\n",
+              j["piston_position_min"].get<double>(), j["piston_position_max"].get<double>(),
+              j["piston_velocity_min"].get<double>(), j["piston_velocity_max"].get<double>(),
+              j["endstop_hits"].get<int>(), vs.resumed);
+  EXPECT_EQ(j["endstop_hits"], 0);
+  EXPECT_LE(std::abs(j["piston_position_min"].get<double>()), 1.04 * 0.12);
+  EXPECT_LE(std::abs(j["piston_position_max"].get<double>()), 1.04 * 0.12);
+  EXPECT_LE(std::abs(j["piston_velocity_min"].get<double>()), 1.05 * 0.09);
+  EXPECT_LE(std::abs(j["piston_velocity_max"].get<double>()), 1.05 * 0.09);
+  EXPECT_TRUE(vs.modes.count(kPositionUpper) && vs.modes.count(kPositionLower));
+  EXPECT_GE(vs.resumed, 4);  // resumes tracking every time the motion is feasible again
+
+  const Result bs = Simulate(kOverRange, {{"kind", "backstepping"}}, 60);
+  std::printf("over range, backstepping: hits %d, x in [%.4f, %.4f] m\n",
+              bs.metrics["endstop_hits"].get<int>(),
+              bs.metrics["piston_position_min"].get<double>(),
+              bs.metrics["piston_position_max"].get<double>());
+  EXPECT_GE(bs.metrics["endstop_hits"].get<int>(), 4);
+}
+
+TEST(Controller, NominalMismatchOfTwentyPercent) {
+  for (const Attrs& mismatch : std::vector<Attrs>{
+           {{"nominal_mass", "13120"}, {"nominal_bulk_modulus", "0.96e9"}},
+           {{"nominal_mass", "19680"}, {"nominal_bulk_modulus", "1.44e9"}}}) {
+    Attrs c = mismatch;
+    c.push_back({"kind", "vs"});
+    const Result in = Simulate(kRegular, c, 60);
+    const Result over = Simulate(kOverRange, c, 60);
+    std::printf("m_eq %s, beta %s: in-range peak %.2f mm, over-range hits %d\n",
+                mismatch[0].second.c_str(), mismatch[1].second.c_str(),
+                1e3 * in.metrics["payload_heave_peak"].get<double>(),
+                over.metrics["endstop_hits"].get<int>());
+    EXPECT_LE(in.metrics["payload_heave_peak"].get<double>(), 10e-3);
+    EXPECT_EQ(over.metrics["endstop_hits"], 0);
+  }
+}
+
+TEST(Controller, SliderSwitchesCompensationOff) {
+  const Result off =
+      Simulate(kRegular, {{"kind", "vs"}}, 40, {}, [](mjData* d) { d->ctrl[0] = -1; });
+  EXPECT_EQ(off.modes, std::set<int>{kOffMode});
+  EXPECT_NEAR(off.metrics["heave_reduction"].get<double>(), 0.0, 0.02);
+}
+
+std::string LoadError(Attrs controller) {
+  try {
+    LoadModel(kScene, {{"ahc.controller", controller}});
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Controller, BadConfigIsRefusedWithANamedError) {
+  const std::string bounds = LoadError({{"position_min", "0.2"}});
+  EXPECT_NE(bounds.find("position_min = 0.2 m: must be below position_max"), std::string::npos)
+      << bounds;
+  const std::string gain = LoadError({{"k1", "-1"}});
+  EXPECT_NE(gain.find("ahc.controller attribute k1 = \"-1\": out of range"), std::string::npos)
+      << gain;
+  const std::string period = LoadError({{"control_period", "0.0015"}});
+  EXPECT_NE(period.find("control_period = 0.0015 s: must be a multiple of the model timestep"),
+            std::string::npos) << period;
+  const std::string stroke = LoadError({{"position_max", "0.2"}});
+  EXPECT_NE(stroke.find("must lie within the mechanical stroke"), std::string::npos) << stroke;
+}
+
+}  // namespace
+}  // namespace ahc::app
