@@ -74,8 +74,6 @@
         <config key="tension_sensor" value="cable_tension"/>
         <config key="tension_filter_time" value="0"/>
         <config key="k1" value="4"/>
-        <config key="observer_gain" value="1"/>
-        <config key="observer_eps" value="0.01"/>
       </instance>
     </plugin>
     <plugin plugin="ahc.cylinder_sensor"/>

@@ -54,6 +54,23 @@ Result Simulate(Attrs sea, Attrs controller, double duration, Attrs plant = {},
 
 const Attrs kRegular = {{"kind", "regular"}, {"amplitude", "0.2"}, {"period", "8"}};
 const Attrs kOverRange = {{"kind", "regular"}, {"amplitude", "0.4"}, {"period", "8"}};
+const Attrs kJonswap = {{"kind", "irregular"}, {"hs", "1.0"}, {"tp", "7"}, {"gamma", "3.3"},
+                        {"seed", "1"}};
+
+void ExpectWithinBounds(const Result& r, const char* what) {
+  const auto& j = r.metrics;
+  std::printf("%s: x in [%.4f, %.4f] m, v in [%.4f, %.4f] m/s, hits %d, handovers %d\n", what,
+              j["piston_position_min"].get<double>(), j["piston_position_max"].get<double>(),
+              j["piston_velocity_min"].get<double>(), j["piston_velocity_max"].get<double>(),
+              j["endstop_hits"].get<int>(), r.resumed);
+  EXPECT_EQ(j["endstop_hits"], 0) << what;
+  EXPECT_LE(std::abs(j["piston_position_min"].get<double>()), 1.04 * 0.12) << what;
+  EXPECT_LE(std::abs(j["piston_position_max"].get<double>()), 1.04 * 0.12) << what;
+  EXPECT_LE(std::abs(j["piston_velocity_min"].get<double>()), 1.05 * 0.09) << what;
+  EXPECT_LE(std::abs(j["piston_velocity_max"].get<double>()), 1.05 * 0.09) << what;
+  EXPECT_TRUE(r.modes.count(kPositionUpper) && r.modes.count(kPositionLower)) << what;
+  EXPECT_GE(r.resumed, 4) << what;  // resumes tracking each time the motion is feasible again
+}
 
 TEST(Controller, InRangeResidualIsWithinFiveMillimetres) {
   const Result r = Simulate(kRegular, {{"kind", "vs"}}, 60);
@@ -88,21 +105,75 @@ TEST(Controller, OverRangeRidesTheBoundsWhereBacksteppingHitsTheStops) {
   EXPECT_GE(bs.metrics["endstop_hits"].get<int>(), 4);
 }
 
+TEST(Controller, JonswapOverRangeRidesTheBoundsWhereBacksteppingHitsTheStops) {
+  ExpectWithinBounds(Simulate(kJonswap, {{"kind", "vs"}}, 1200), "JONSWAP Hs 1 m, Tp 7 s, vs");
+  const Result bs = Simulate(kJonswap, {{"kind", "backstepping"}}, 1200);
+  std::printf("JONSWAP, backstepping: hits %d\n", bs.metrics["endstop_hits"].get<int>());
+  EXPECT_GE(bs.metrics["endstop_hits"].get<int>(), 1);
+}
+
 TEST(Controller, NominalMismatchOfTwentyPercent) {
+  // The plant leaks; the controller's nominal m_eq, bulk modulus and leakage are all 20% off.
+  const Attrs plant = {{"internal_leakage", "1e-13"}};
   for (const Attrs& mismatch : std::vector<Attrs>{
-           {{"nominal_mass", "13120"}, {"nominal_bulk_modulus", "0.96e9"}},
-           {{"nominal_mass", "19680"}, {"nominal_bulk_modulus", "1.44e9"}}}) {
+           {{"nominal_mass", "13120"}, {"nominal_bulk_modulus", "0.96e9"},
+            {"nominal_internal_leakage", "0.8e-13"}},
+           {{"nominal_mass", "19680"}, {"nominal_bulk_modulus", "1.44e9"},
+            {"nominal_internal_leakage", "1.2e-13"}}}) {
     Attrs c = mismatch;
     c.push_back({"kind", "vs"});
-    const Result in = Simulate(kRegular, c, 60);
-    const Result over = Simulate(kOverRange, c, 60);
-    std::printf("m_eq %s, beta %s: in-range peak %.2f mm, over-range hits %d\n",
-                mismatch[0].second.c_str(), mismatch[1].second.c_str(),
-                1e3 * in.metrics["payload_heave_peak"].get<double>(),
-                over.metrics["endstop_hits"].get<int>());
+    const Result in = Simulate(kRegular, c, 60, plant);
+    std::printf("m_eq %s, beta %s, C_int %s: in-range peak %.2f mm\n", mismatch[0].second.c_str(),
+                mismatch[1].second.c_str(), mismatch[2].second.c_str(),
+                1e3 * in.metrics["payload_heave_peak"].get<double>());
     EXPECT_LE(in.metrics["payload_heave_peak"].get<double>(), 10e-3);
-    EXPECT_EQ(over.metrics["endstop_hits"], 0);
+    ExpectWithinBounds(Simulate(kOverRange, c, 60, plant), "  over range 0.4 m");
+    const Result jon = Simulate(kJonswap, c, 1200, plant);
+    std::printf("  JONSWAP: hits %d\n", jon.metrics["endstop_hits"].get<int>());
+    EXPECT_EQ(jon.metrics["endstop_hits"], 0);
   }
+}
+
+TEST(Controller, FrictionObserverConvergesToThePlantFriction) {
+  ModelPtr model = LoadModel(kScene, {{"ahc.vessel", kRegular}});
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  auto adr = [&](const char* n) { return m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, n)]; };
+  const int est = adr("friction_est"), truth = adr("friction_force"), vel = adr("piston_vel");
+  const double eps = 0.01, coulomb = 1500;  // the defaults of the scene's blocks
+  double sum2 = 0;
+  int n = 0;
+  while (d->time < 60) {
+    mj_step(m, d);
+    if (d->time > 20 && std::abs(d->sensordata[vel]) > 5 * eps) {
+      const double e = d->sensordata[est] - d->sensordata[truth];
+      sum2 += e * e;
+      ++n;
+    }
+  }
+  const double rms = std::sqrt(sum2 / n);
+  std::printf("friction observer: rms error %.1f N = %.2f%% of Coulomb (%d samples, |v| > 5 eps)\n",
+              rms, 100 * rms / coulomb, n);
+  EXPECT_GT(n, 1000);
+  EXPECT_LT(rms, 0.15 * coulomb);
+}
+
+TEST(Controller, ObserverLowersTheRobustGainNeeded) {
+  // Smallest rho on a grid that keeps the in-range residual within 5 mm.
+  auto needed = [](const char* observer) {
+    for (const char* rho : {"0.05", "0.1", "0.15", "0.2", "0.25", "0.3", "0.35", "0.4", "0.5",
+                            "0.7", "1.0"}) {
+      const Result r = Simulate(kRegular, {{"kind", "vs"}, {"observer", observer}, {"rho", rho}},
+                                40);
+      if (r.metrics["payload_heave_peak"].get<double>() <= 5e-3) return std::stod(rho);
+    }
+    return 1e9;
+  };
+  const double with = needed("on"), without = needed("off");
+  std::printf("rho needed for <= 5 mm: %.2f m/s^2 with the observer, %.2f without\n", with,
+              without);
+  EXPECT_LT(with, without);
 }
 
 TEST(Controller, SliderSwitchesCompensationOff) {

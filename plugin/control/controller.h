@@ -7,8 +7,8 @@
 //     plugin/README.md (kind, control period, the controller's own nominal plant, gains, bounds,
 //     friction observer) and the measured-signal mapping (`heave_joint`, `tension_sensor`).
 //   No capabilities: compute is never called.
-//   plugin_state (13): observer z_f, phi3, phi3', mode (law), primed, filtered tension, primed,
-//     held valve command u,
+//   plugin_state (14): observer z_f, phi3, phi3', mode (law), primed, filtered tension, primed,
+//     last phi2, held valve command u,
 //     reported mode, friction estimate [N], position reference [m], phi2 [m/s], heave input [m];
 //     reset to "off" with u = 0.
 #ifndef AHC_PLUGIN_CONTROL_CONTROLLER_H_
@@ -24,9 +24,9 @@ namespace ahc::plugin {
 
 class ControllerBlock {
  public:
-  static constexpr int kStateSize = 13;
+  static constexpr int kStateSize = 14;
   // Offsets into the state of what ahc.cylinder writes at each tick.
-  enum Slot { kU = 7, kMode = 8, kFrictionEst = 9, kPositionRef = 10, kPhi2 = 11, kHeave = 12 };
+  enum Slot { kU = 8, kMode = 9, kFrictionEst = 10, kPositionRef = 11, kPhi2 = 12, kHeave = 13 };
   static void RegisterPlugin();
   static std::unique_ptr<ControllerBlock> Create(const mjModel* m, int instance);  // throws
   // Parses the block of `instance` (also used by ahc.cylinder). Throws ConfigError.

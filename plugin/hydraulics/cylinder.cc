@@ -137,7 +137,7 @@ void CylinderActuator::Tick(const mjModel* m, mjData* d, const CylinderState& s)
     in.heave_accel = d->qacc[loop_->heave_dof];
   }
   in.enabled = d->ctrl[ctrl_adr_] > -0.5;
-  const ControllerState state{cs[0], cs[1], cs[2], cs[3], cs[4], cs[5], cs[6]};
+  const ControllerState state{cs[0], cs[1], cs[2], cs[3], cs[4], cs[5], cs[6], cs[7]};
   ControllerState next;
   const ControlOutput out = loop_->law.Update(state, in, &next);
   cs[0] = next.z_f;
@@ -147,6 +147,7 @@ void CylinderActuator::Tick(const mjModel* m, mjData* d, const CylinderState& s)
   cs[4] = next.primed;
   cs[5] = next.tension;
   cs[6] = next.primed_tension;
+  cs[7] = next.phi2;
   cs[ControllerBlock::kU] = out.u;
   cs[ControllerBlock::kMode] = out.mode;
   cs[ControllerBlock::kFrictionEst] = out.friction_est;

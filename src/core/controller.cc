@@ -14,7 +14,7 @@ constexpr ParamSpec kControllerSpecs[] = {
            "vs: state-constrained VS law; backstepping: tracking only, no bounds; off: open loop"),
     Real("control_period", "s", 0.001, 1.0e-4, 0.1,
          "control tick (a multiple of the model timestep)"),
-    Real("nominal_rod_mass", "kg", 400.0, 0.0, 1.0e6,
+    Real("nominal_rod_mass", "kg", 400.0, 1.0, 1.0e6,
          "rod + pulley mass (its weight and the deck's acceleration act on it)"),
     Real("nominal_mass", "kg", 16400.0, 1.0, 1.0e7,
          "m_eq: inertia reflected to the piston, rod + 4 x payload (the payload moves 2x)"),
@@ -42,7 +42,7 @@ constexpr ParamSpec kControllerSpecs[] = {
     Real("velocity_max", "m/s", 0.09, -100.0, 100.0, "upper velocity bound"),
     Real("acceleration_max", "m/s^2", 0.1, 1.0e-4, 100.0, "acceleration bound |x2'|"),
     Choice("observer", "on", "on|off", "friction observer, eq. (11)-(13)"),
-    Real("observer_gain", "1/s", 1.0, 0.0, 1.0e4, "observer gain k"),
+    Real("observer_gain", "1/s", 20.0, 0.0, 1.0e4, "observer gain k"),
     Real("observer_exponent", "1", 1.0, 0.1, 5.0, "observer exponent mu"),
     Real("observer_eps", "m/s", 0.01, 1.0e-6, 1.0, "eps of tanh(v / eps), eq. (11)"),
 };
@@ -164,14 +164,15 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   next->primed_tension = 1;
   const double f2 = -2.0 * tension - p_.rod_mass * (kGravity + in.heave_accel);
 
-  // Friction observer, eq. (12)-(13), explicit over the tick.
+  // Friction observer, eq. (12)-(13), explicit over the tick. It watches the rod's free body
+  // (the measured tension is one of its forces), so its mass is the rod's.
   double friction = 0.0;
   if (p_.observer) {
-    const double k = p_.observer_gain, mu = p_.observer_exponent;
+    const double k = p_.observer_gain, mu = p_.observer_exponent, mo = p_.rod_mass;
     const double av = std::abs(in.v), th = std::tanh(in.v / p_.observer_eps);
     const double a_hat = s.z_f - k * std::pow(av, mu);
-    friction = m * a_hat * th;
-    const double w_f = (x3 + f2) / m;
+    friction = mo * a_hat * th;
+    const double w_f = (x3 + f2) / mo;
     const double rate = av > 0 ? k * mu * std::pow(av, mu - 1) * (w_f - a_hat * th) * Sign(in.v)
                                : 0.0;
     next->z_f = s.z_f + tc * rate;
@@ -209,8 +210,19 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
       default: break;
     }
     if (mode != kTracking) e1_term = 0.0;  // the bound, not x_d, is the target now
+    // The acceleration bound |x2'| <= a_max: phi2 may not move faster than a_max between ticks
+    // (a switch of law would otherwise ask for a velocity step).
     phi2_dot = std::clamp(phi2_dot, -p_.acceleration_max, p_.acceleration_max);
+    if (s.primed > 0) {
+      const double step = p_.acceleration_max * tc;
+      const double limited = std::clamp(phi2, s.phi2 - step, s.phi2 + step);
+      if (limited != phi2) {
+        phi2_dot = (limited - s.phi2) / tc;
+        phi2 = limited;
+      }
+    }
   }
+  next->phi2 = phi2;
   out.mode = mode;
   out.phi2 = phi2;
 

@@ -28,9 +28,10 @@
 // VS law (Fig. 4, Fig. 7): when phi2 of tracking leaves [max(v_lb, -v_allow_lb(x)),
 // min(v_ub, v_allow_ub(x))], the controller of the bound it crosses takes over; otherwise it
 // tracks. phi2' is limited to the acceleration bound.
-// Friction observer, eq. (11)-(13), per unit mass (k, mu, eps):
-//   w_F = (x3 + f2) / m,  a_hat = z_f - k |v|^mu,  z_f' = k mu |v|^(mu-1) (w_F - a_hat tanh(v/eps))
-//   sign(v),  F_f_hat = m a_hat tanh(v / eps).
+// Friction observer, eq. (11)-(13), per unit of the rod's mass m_rod (its free body carries the
+// measured tension, so that is the mass that the forces accelerate):
+//   w_F = (x3 + f2) / m_rod,  a_hat = z_f - k |v|^mu,
+//   z_f' = k mu |v|^(mu-1) (w_F - a_hat tanh(v/eps)) sign(v),  F_f_hat = m_rod a_hat tanh(v / eps).
 #ifndef AHC_CORE_CONTROLLER_H_
 #define AHC_CORE_CONTROLLER_H_
 
@@ -88,6 +89,7 @@ struct ControllerState {
   double primed = 0;     // 1 once phi3 has a previous value
   double tension = 0;    // filtered tension [N]
   double primed_tension = 0;
+  double phi2 = 0;       // last phi2 [m/s] (rate-limited by the acceleration bound)
 };
 
 struct ControlOutput {
