@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <set>
@@ -255,6 +256,26 @@ TEST(Runner, OpenLoopValveRunsTheRodIntoItsStops) {
   });
   EXPECT_NE(e.find("valve.amplitude = \"1.5\": out of range; allowed: [-1, 1]"), std::string::npos)
       << e;
+}
+
+}  // namespace
+}  // namespace ahc::app
+
+#include "src/app/study.h"
+
+namespace ahc::app {
+namespace {
+
+TEST(Study, DoubleIntegratorWritesTheCsvAndPlots) {
+  const fs::path out = TempDir("study");
+  const nlohmann::json s = DoubleIntegratorStudy(out.string(), true);
+  const std::string csv = Slurp(out / "double_integrator.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,x_d,x1_A,x2_A,u_A,x1_B,x2_B,u_B,x1_ideal,x2_ideal");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1002);
+  EXPECT_TRUE(s["plots"].get<bool>());
+  EXPECT_GT(fs::file_size(out / "fig5_states.png"), 10000u);
+  EXPECT_GT(fs::file_size(out / "fig6_errors.png"), 10000u);
+  EXPECT_LT(s["rms_error_to_ideal_B"].get<double>(), s["rms_error_to_ideal_A"].get<double>());
 }
 
 }  // namespace

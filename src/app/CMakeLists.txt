@@ -13,12 +13,15 @@ add_library(ahc_app STATIC
   renderer.cc
   runner.cc
   params_cmd.cc
+  study.cc
 )
 target_include_directories(ahc_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ahc_app PUBLIC ahc_core ahc::mujoco yaml-cpp tinyxml2::tinyxml2
+target_link_libraries(ahc_app PUBLIC ahc_core ahc_study ahc::mujoco yaml-cpp tinyxml2::tinyxml2
                       nlohmann_json::nlohmann_json PNG::PNG ${OSMESA_LIBRARY})
 
 set(AHC_VENV_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python")
+target_compile_definitions(ahc_app PRIVATE AHC_PYTHON="${AHC_VENV_PYTHON}"
+                           AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(ahc main.cc)
 target_link_libraries(ahc PRIVATE ahc_app CLI11::CLI11)
 target_compile_definitions(ahc PRIVATE AHC_PYTHON="${AHC_VENV_PYTHON}")

@@ -13,6 +13,7 @@
 #include "src/app/params_cmd.h"
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
+#include "src/app/study.h"
 #include "src/core/params.h"
 
 #ifndef AHC_PYTHON
@@ -98,6 +99,14 @@ int main(int argc, char** argv) {
   auto* view = app.add_subcommand("view", "open MuJoCo's interactive viewer with the plugin");
   view->add_option("model", view_model, "MJCF model")->required()->check(CLI::ExistingFile);
 
+  std::string study_out, study_name;
+  bool no_plots = false;
+  auto* study = app.add_subcommand("study", "studies: double-integrator (paper section III)");
+  study->add_option("name", study_name, "study name")
+      ->required()->check(CLI::IsMember({"double-integrator"}));
+  study->add_option("--out", study_out, "output folder")->required();
+  study->add_flag("--no-plots", no_plots, "skip the PNG plots");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return Run(scenario, out, sets, no_render);
@@ -115,6 +124,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*view) return View(view_model);
+    if (*study) {
+      std::cout << ahc::app::DoubleIntegratorStudy(study_out, !no_plots).dump(2) << "\n";
+      return 0;
+    }
   } catch (const ahc::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

@@ -1,0 +1,18 @@
+// `ahc study double-integrator`: the paper's section III comparison, written as CSV + plots.
+#ifndef AHC_APP_STUDY_H_
+#define AHC_APP_STUDY_H_
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace ahc::app {
+
+// Writes DIR/double_integrator.csv (t, x_d, x1_A, x2_A, u_A, x1_B, x2_B, u_B, x1_ideal,
+// x2_ideal), DIR/double_integrator.json (summary) and, when python with matplotlib is available,
+// DIR/fig5_states.png and DIR/fig6_errors.png. Returns the summary.
+nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots);
+
+}  // namespace ahc::app
+
+#endif  // AHC_APP_STUDY_H_
