@@ -176,6 +176,15 @@
             material="steel"/>
       <geom name="barrel_foot" type="box" pos="0 2 3.1" size="0.35 0.35 0.08" material="frame"/>
 
+      <!-- stroke gauge beside the rod: orange marks at the controller's +-0.12 m bounds, red at
+           the +-0.15 m end stops; the pointer on the yoke reads the rod position -->
+      <geom name="gauge" type="box" pos="0.32 2.2 6.85" size="0.012 0.012 0.17" material="white"/>
+      <geom name="gauge_bound_hi" type="box" pos="0.32 2.2 6.97" size="0.03 0.03 0.005" material="frame"/>
+      <geom name="gauge_bound_lo" type="box" pos="0.32 2.2 6.73" size="0.03 0.03 0.005" material="frame"/>
+      <geom name="gauge_stop_hi" type="box" pos="0.32 2.2 7.0" size="0.035 0.035 0.005" rgba="0.8 0.1 0.1 1"/>
+      <geom name="gauge_stop_lo" type="box" pos="0.32 2.2 6.7" size="0.035 0.035 0.005" rgba="0.8 0.1 0.1 1"/>
+      <camera name="stroke" pos="1.3 1.1 6.95" xyaxes="0.7241 0.6897 -0.0000 -0.0474 0.0498 0.9976"/>
+
       <!-- deck deflector sheave: takes the rope from the pulley's right run up to the A-frame -->
       <geom name="deflector" class="sheave" pos="0 2.8 4.2" zaxis="1 0 0" size="0.4 0.1"/>
       <geom name="deflector_plate_fwd" type="box" pos="0.2 2.8 3.6" size="0.04 0.3 0.6"
@@ -192,6 +201,8 @@
         <inertial pos="0 0 -0.5" mass="400" diaginertia="60 60 5"/>
         <geom name="rod" type="cylinder" fromto="0 0 -2.3 0 0 -0.35" size="0.07" material="chrome"/>
         <geom name="yoke" type="box" pos="0 0 -0.35" size="0.2 0.12 0.06" material="steel"/>
+        <geom name="gauge_pointer" type="box" pos="0.26 0.2 -0.35" size="0.06 0.012 0.004"
+              rgba="0.05 0.05 0.05 1"/>
         <geom name="yoke_fwd" type="box" pos="0.16 0 -0.1" size="0.03 0.1 0.3" material="steel"/>
         <geom name="yoke_aft" type="box" pos="-0.16 0 -0.1" size="0.03 0.1 0.3" material="steel"/>
         <geom name="pulley" class="sheave" zaxis="1 0 0" size="0.4 0.1"/>

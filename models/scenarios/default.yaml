@@ -1,5 +1,5 @@
 # Default scenario (scripts/demo): regular 0.2 m / 8 s heave at the crane tip, the rig case of the
-# paper. The rod is held fixed in this model, so this is the uncompensated baseline.
+# paper, compensated by the state-constrained VS controller (true heave, no MRU delay).
 model: ../ahc_scene.xml
 duration: 60
 settle: 20
@@ -8,6 +8,8 @@ sea:
   amplitude: 0.2
   period: 8
   ramp: 10
+controller:
+  kind: vs
 render:
   enabled: true
   fps: 10

@@ -5,6 +5,9 @@
 #include <cstring>
 #include <string>
 
+#include "src/core/controller.h"
+#include "src/core/params.h"
+
 namespace ahc::app {
 namespace {
 
@@ -53,6 +56,7 @@ Metrics::Metrics(const mjModel* m, double settle) : settle_(settle) {
       stroke_max_ = m->jnt_range[2 * j + 1];
     }
   }
+  ReadBounds(m);
   // Static tension: weight of the body that the rope's last site hangs, from the model's masses.
   if (tension_id >= 0 && m->sensor_type[tension_id] == mjSENS_PLUGIN) {
     const char* tendon_name = mj_getPluginConfig(m, m->sensor_plugin[tension_id], "tendon");
@@ -64,6 +68,22 @@ Metrics::Metrics(const mjModel* m, double settle) : settle_(settle) {
         static_tension_ = m->body_subtreemass[body] * mju_norm3(m->opt.gravity);
       }
     }
+  }
+}
+
+void Metrics::ReadBounds(const mjModel* m) {
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    if (!p || std::string(p->name) != "ahc.controller") continue;
+    ParamSet set(ControllerParams::Specs(), "ahc.controller attribute ");
+    for (const ParamSpec& spec : ControllerParams::Specs()) {
+      const char* v = mj_getPluginConfig(m, i, std::string(spec.name).c_str());
+      if (v && *v) set.Set(spec.name, v);
+    }
+    if (set.Text("kind") == "off") return;
+    position_bound_ = std::max(std::abs(set.Real("position_min")), set.Real("position_max"));
+    velocity_bound_ = std::max(std::abs(set.Real("velocity_min")), set.Real("velocity_max"));
+    return;
   }
 }
 
@@ -117,9 +137,9 @@ nlohmann::json Metrics::Finish() const {
   };
   minmax(piston_pos_, "piston_position_min", "piston_position_max");
   minmax(piston_vel_, "piston_velocity_min", "piston_velocity_max");
-  // Bounds belong to the controller (ahc.cylinder); without one there are none.
-  j["position_bound"] = nullptr;
-  j["velocity_bound"] = nullptr;
+  // Bounds belong to the controller (ahc.controller); without one there are none.
+  j["position_bound"] = OrNull(position_bound_ > 0, position_bound_);
+  j["velocity_bound"] = OrNull(velocity_bound_ > 0, velocity_bound_);
   j["endstop_hits"] = has_stroke_ && piston_pos_.adr >= 0 ? nlohmann::json(endstop_hits_)
                                                           : nlohmann::json();
   minmax(tension_, "cable_tension_min", "cable_tension_max");

@@ -26,12 +26,14 @@ class Metrics {
     std::vector<double> values;
   };
   void Sample(Channel& c, const mjtNum* sensordata);
+  void ReadBounds(const mjModel* m);  // from the ahc.controller block, if any
 
   double settle_;
   Channel crane_, payload_, piston_pos_, piston_vel_, tension_;
   double stroke_min_ = 0, stroke_max_ = 0;
   bool has_stroke_ = false;
   double static_tension_ = -1;
+  double position_bound_ = -1, velocity_bound_ = -1;
   int endstop_hits_ = 0, slack_events_ = 0;
   bool on_stop_ = false, slack_ = false;
 };
