@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Core: MuJoCo-free, links nothing from MuJoCo.
-add_executable(core_test core_test.cc hydraulics_core_test.cc double_integrator_test.cc)
+add_executable(core_test core_test.cc hydraulics_core_test.cc double_integrator_test.cc
+  predictor_test.cc)
 target_link_libraries(core_test PRIVATE ahc_core ahc_study GTest::gtest_main)
 gtest_discover_tests(core_test DISCOVERY_TIMEOUT 60)
 

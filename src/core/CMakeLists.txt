@@ -7,6 +7,7 @@ add_library(ahc_core STATIC
   friction.cc
   hydraulics.cc
   controller.cc
+  predictor.cc
 )
 target_include_directories(ahc_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ahc_core PUBLIC Eigen3::Eigen)

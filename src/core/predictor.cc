@@ -1,0 +1,277 @@
+#include "core/predictor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/FFT>
+#include <unsupported/Eigen/MatrixFunctions>
+
+namespace ahc {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+constexpr ParamSpec kMruSpecs[] = {
+    Real("mru_delay", "s", 0.0, 0.0, 5.0, "MRU output delay (0.5 s in the paper's sea trial)"),
+    Real("mru_noise", "m", 0.0, 0.0, 1.0, "white measurement noise (standard deviation)"),
+    Real("mru_bias", "m", 0.0, -1.0, 1.0, "constant measurement bias"),
+    Real("mru_sample_rate", "Hz", 20.0, 1.0, 1000.0, "MRU output rate"),
+    Integer("mru_seed", 1, 0, 4294967295.0, "noise seed"),
+};
+
+constexpr ParamSpec kPredictorSpecs[] = {
+    Integer("predictor_modes", 3, 1, kMaxModes, "N: sinusoidal modes of the heave model, eq. (4)"),
+    Real("predictor_window", "s", 120.0, 20.0, 3600.0, "frequency identification window"),
+    Real("predictor_update_interval", "s", 10.0, 0.5, 600.0, "identification period"),
+    Real("predictor_band_low", "Hz", 0.04, 0.005, 1.0, "lowest mode frequency searched"),
+    Real("predictor_band_high", "Hz", 0.4, 0.01, 5.0, "highest mode frequency searched"),
+    Real("predictor_observer_pole", "1/s", 1.0, 0.01, 100.0,
+         "lambda: observer poles (-lambda, spread by 25% each)"),
+    Real("predictor_smo_gain", "m/s", 20.0, 1.0e-4, 1000.0,
+         "M: sliding-mode gain; the boundary layer is M / k"),
+};
+
+uint64_t SplitMix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+std::span<const ParamSpec> MruParams::Specs() { return kMruSpecs; }
+MruParams MruParams::From(const ParamSet& s) {
+  return {s.Real("mru_delay"), s.Real("mru_noise"), s.Real("mru_bias"),
+          s.Real("mru_sample_rate"), static_cast<uint64_t>(s.Integer("mru_seed"))};
+}
+
+double GaussianNoise(uint64_t seed, uint64_t index) {
+  // Box-Muller on two counter-based uniforms in (0, 1).
+  const uint64_t a = SplitMix(seed * 0x100000001b3ULL ^ (2 * index));
+  const uint64_t b = SplitMix(seed * 0x100000001b3ULL ^ (2 * index + 1));
+  const double u1 = ((a >> 11) + 0.5) * 0x1.0p-53, u2 = (b >> 11) * 0x1.0p-53;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+}
+
+std::span<const ParamSpec> PredictorParams::Specs() { return kPredictorSpecs; }
+PredictorParams PredictorParams::From(const ParamSet& s) {
+  PredictorParams p;
+  p.modes = static_cast<int>(s.Integer("predictor_modes"));
+  p.window = s.Real("predictor_window");
+  p.update_interval = s.Real("predictor_update_interval");
+  p.band_low = s.Real("predictor_band_low");
+  p.band_high = s.Real("predictor_band_high");
+  p.observer_pole = s.Real("predictor_observer_pole");
+  p.smo_gain = s.Real("predictor_smo_gain");
+  if (!(p.band_high > p.band_low)) {
+    FailConfig(s.prefix() + "predictor_band_high = " + FormatNumber(p.band_high) +
+               " Hz: must exceed predictor_band_low = " + FormatNumber(p.band_low) + " Hz");
+  }
+  return p;
+}
+
+SmopaPredictor::SmopaPredictor(const PredictorParams& p) : p_(p), n_(2 * p.modes) {
+  ts_ = 1.0 / p_.sample_rate;
+  history_.assign(static_cast<size_t>(std::lround(p_.window * p_.sample_rate)), 0.0);
+  size_t nfft = 1;
+  while (nfft < 8 * history_.size()) nfft *= 2;
+  fft_in_.assign(nfft, 0.0);
+  fft_out_.resize(nfft);
+  Reset();
+}
+
+void SmopaPredictor::Reset() {
+  count_ = 0;
+  n_ = 2 * p_.modes;
+  locked_ = false;
+  freq_.resize(p_.modes);
+  for (int i = 0; i < p_.modes; ++i) {  // before lock-on: spread over the band (geometric)
+    freq_[i] = p_.band_low * std::pow(p_.band_high / p_.band_low, (i + 1.0) / (p_.modes + 1));
+  }
+  xhat_ = Vec::Zero(n_);
+  Rebuild();
+}
+
+void SmopaPredictor::Rebuild() {
+  const int n = n_;
+  // prod (s^2 + w_i^2), ascending coefficients a_0 .. a_n.
+  std::vector<double> poly = {1.0};
+  for (double f : freq_) {
+    const double w2 = std::pow(2 * kPi * f, 2);
+    std::vector<double> next(poly.size() + 2, 0.0);
+    for (size_t j = 0; j < poly.size(); ++j) {
+      next[j] += w2 * poly[j];
+      next[j + 2] += poly[j];
+    }
+    poly = next;
+  }
+  Mat az = Mat::Zero(n, n);  // z' = A_z z, z = (w, w', ...)
+  for (int k = 0; k + 1 < n; ++k) az(k, k + 1) = 1.0;
+  for (int j = 0; j < n; ++j) az(n - 1, j) = -poly[j];
+  Mat perm = Mat::Zero(n, n);  // xbar = reverse(z): T_c
+  for (int k = 0; k < n; ++k) perm(k, n - 1 - k) = 1.0;
+  const Mat abar = perm * az * perm;
+  // Gain by Ackermann on the dual pair (Abar^T, Cbar^T): eig(Abar + K Cbar) = -lambda (spread),
+  // then written in Utkin's form K = k [L; -1]: k = -K_n is the output gain inside the boundary
+  // layer and L shapes the rest, so that on the sliding surface e1' = (A11 + L A21) e1.
+  const Mat at = abar.transpose();
+  Vec cbar = Vec::Zero(n);
+  cbar(n - 1) = 1.0;
+  Mat ctrb(n, n);
+  Vec col = cbar;
+  for (int k = 0; k < n; ++k) {
+    ctrb.col(k) = col;
+    col = at * col;
+  }
+  Mat phi_d = Mat::Identity(n, n);
+  for (int k = 0; k < n; ++k) {
+    phi_d = phi_d * (at + p_.observer_pole * (1.0 + 0.25 * k) * Mat::Identity(n, n));
+  }
+  Vec e_last = Vec::Zero(n);
+  e_last(n - 1) = 1.0;
+  const Vec gain = -(e_last.transpose() * ctrb.inverse() * phi_d).transpose();  // K
+  // Injection K e_n inside the layer |e_n| < phi, K phi sign(e_n) outside it (= M [L; -1] sign).
+  const double kout = std::max(std::abs(gain(n - 1)), 1e-9);
+  boundary_ = p_.smo_gain / kout;
+  // Exact discretizations: open loop with nu held (saturated), and closed loop inside the layer.
+  Mat aug = Mat::Zero(n + 1, n + 1);
+  aug.topLeftCorner(n, n) = abar * ts_;
+  aug.block(0, n, n, 1) = gain * ts_;
+  const Mat e1 = aug.exp();
+  phi_ = e1.topLeftCorner(n, n);
+  gamma_ = e1.block(0, n, n, 1);  // times the clipped error
+  Mat acl = abar;
+  acl.col(n - 1) += gain;  // Abar + K Cbar
+  Mat aug2 = Mat::Zero(n + 1, n + 1);
+  aug2.topLeftCorner(n, n) = acl * ts_;
+  aug2.block(0, n, n, 1) = -gain * ts_;
+  const Mat e2 = aug2.exp();
+  phi_cl_ = e2.topLeftCorner(n, n);
+  gamma_cl_ = e2.block(0, n, n, 1);
+  // After the update xhat is the state at t + ts, reached with y held over the sample: on
+  // average the zero-order hold lags by ts / 2, so xhat stands for t + ts / 2.
+  predict_ = (az * (p_.horizon - 0.5 * ts_)).exp();
+}
+
+void SmopaPredictor::Identify() {
+  const size_t len = history_.size();
+  const size_t have = std::min<size_t>(len, count_);
+  const size_t nfft = fft_in_.size();
+  double mean = 0;
+  for (size_t i = 0; i < have; ++i) mean += history_[(count_ - have + i) % len];
+  mean /= have;
+  std::fill(fft_in_.begin(), fft_in_.end(), 0.0);
+  for (size_t i = 0; i < have; ++i) {
+    const double wnd = 0.5 - 0.5 * std::cos(2 * kPi * i / (have - 1));
+    fft_in_[i] = (history_[(count_ - have + i) % len] - mean) * wnd;
+  }
+  Eigen::FFT<double> fft;
+  fft.fwd(fft_out_, fft_in_);
+  const double df = p_.sample_rate / nfft;
+  const size_t lo = std::max<size_t>(2, static_cast<size_t>(p_.band_low / df));
+  const size_t hi = std::min(nfft / 2 - 2, static_cast<size_t>(p_.band_high / df));
+  // Distinct modes only: closely spaced ones are barely observable apart and make the observer
+  // gain ill-conditioned, and weak side peaks are noise.
+  const double cell = p_.sample_rate / have;  // resolution [Hz]
+  std::vector<std::pair<double, double>> peaks;  // (magnitude, refined frequency)
+  for (size_t k = lo; k <= hi; ++k) {
+    const double m0 = std::abs(fft_out_[k - 1]), m1 = std::abs(fft_out_[k]);
+    const double m2 = std::abs(fft_out_[k + 1]);
+    if (m1 > m0 && m1 >= m2 && m1 > 0) {
+      const double a = std::log(m0 + 1e-300), b = std::log(m1), c = std::log(m2 + 1e-300);
+      const double den = a - 2 * b + c;
+      const double shift = den != 0 ? 0.5 * (a - c) / den : 0.0;
+      peaks.emplace_back(m1, (k + shift) * df);
+    }
+  }
+  std::sort(peaks.begin(), peaks.end(), [](auto& x, auto& y) { return x.first > y.first; });
+  std::vector<double> chosen;
+  for (const auto& [mag, f] : peaks) {
+    if (static_cast<int>(chosen.size()) == p_.modes) break;
+    if (mag < 0.1 * peaks.front().first) break;
+    bool far = true;
+    for (double c : chosen) far &= std::abs(c - f) > std::max(4 * cell, 0.2 * std::min(c, f));
+    if (far) chosen.push_back(f);
+  }
+  if (chosen.empty()) return;
+  std::sort(chosen.begin(), chosen.end());
+  // The state z = (w, w', ...) keeps its meaning when the model order changes: keep its head.
+  const int n_new = 2 * static_cast<int>(chosen.size());
+  Vec z(n_);
+  for (int k = 0; k < n_; ++k) z(k) = xhat_(n_ - 1 - k);
+  Vec z_new = Vec::Zero(n_new);
+  z_new.head(std::min(n_, n_new)) = z.head(std::min(n_, n_new));
+  n_ = n_new;
+  xhat_.resize(n_);
+  for (int k = 0; k < n_; ++k) xhat_(k) = z_new(n_ - 1 - k);
+  freq_ = chosen;
+  locked_ = true;
+  Rebuild();
+}
+
+Prediction SmopaPredictor::Sample(double y) {
+  history_[count_ % history_.size()] = y;
+  ++count_;
+  const long per_update = std::lround(p_.update_interval * p_.sample_rate);
+  const long first = std::lround(std::min(p_.window, 30.0) * p_.sample_rate);
+  if (count_ >= first && (count_ - first) % per_update == 0) Identify();
+  if (count_ == 1) xhat_(n_ - 1) = y;  // start on the first measurement
+  // Observer, eq. (7): sliding-mode injection outside the boundary layer, linear inside it.
+  const double e = xhat_(n_ - 1) - y;
+  if (std::abs(e) > boundary_) {
+    xhat_ = phi_ * xhat_ + gamma_ * (e > 0 ? boundary_ : -boundary_);
+  } else {
+    xhat_ = phi_cl_ * xhat_ + gamma_cl_ * y;
+  }
+  Vec z(n_);
+  for (int k = 0; k < n_; ++k) z(k) = xhat_(n_ - 1 - k);
+  const Vec zp = predict_ * z;
+  Prediction out;
+  out.w = zp(0);
+  out.w_rate = n_ > 1 ? zp(1) : 0.0;
+  out.w_accel = n_ > 2 ? zp(2) : -std::pow(2 * kPi * freq_[0], 2) * zp(0);
+  out.locked = locked_;
+  return out;
+}
+
+ArPredictor::ArPredictor(int order, double rate, double sample_rate, double window, double refit,
+                         double horizon)
+    : order_(order) {
+  decimate_ = std::max(1, static_cast<int>(std::lround(sample_rate / rate)));
+  ts_ = decimate_ / sample_rate;
+  steps_ = std::max(1, static_cast<int>(std::lround(horizon / ts_)));
+  window_samples_ = window / ts_;
+  refit_samples_ = refit / ts_;
+  coef_ = Eigen::VectorXd::Zero(order);
+}
+
+double ArPredictor::Sample(double y) {
+  if (count_++ % decimate_ == 0) hist_.push_back(y);
+  const long n = hist_.size();
+  if (n > 4 * order_ && (fitted_at_ < 0 || n - fitted_at_ >= refit_samples_)) {
+    const long rows = std::min<long>(n - order_, static_cast<long>(window_samples_));
+    Eigen::MatrixXd a(rows, order_);
+    Eigen::VectorXd b(rows);
+    for (long r = 0; r < rows; ++r) {
+      const long k = n - rows + r;
+      b(r) = hist_[k];
+      for (int j = 0; j < order_; ++j) a(r, j) = hist_[k - 1 - j];
+    }
+    coef_ = a.colPivHouseholderQr().solve(b);
+    fitted_at_ = n;
+  }
+  if (fitted_at_ < 0) return y;
+  std::vector<double> buf(hist_.end() - order_, hist_.end());
+  for (int s = 0; s < steps_; ++s) {
+    double next = 0;
+    for (int j = 0; j < order_; ++j) next += coef_(j) * buf[buf.size() - 1 - j];
+    buf.push_back(next);
+  }
+  return buf.back();
+}
+
+}  // namespace ahc

@@ -1,0 +1,128 @@
+// The MRU model and heave prediction (Yu et al. 2019, section II-B).
+//
+// SMOPA: the heave is N sinusoidal modes, eq. (4)-(6): x' = A x, w = C x with
+// A = diag([0 1; -w_i^2 0]). In derivative coordinates z = (w, w', ..., w^(2N-1)) this is the
+// companion system z' = A_z z whose characteristic polynomial is prod (s^2 + w_i^2). The observable
+// canonical coordinates of eq. (7) are xbar = T_c x = reverse(z), so the output is the last state
+// (Cbar = [0 ... 0 1]), and Abar = [A11 A12; A21 A22] with A21 = [0 ... 0 1], A22 = 0.
+// Utkin's sliding-mode observer, eq. (7): xhat' = Abar xhat + [L; -1] nu, nu = M sat(e_n / phi),
+// e_n = xhat_n - y. With M large enough e_n reaches 0 in finite time; on the sliding surface the
+// remaining error obeys e1' = (A11 + L A21) e1. Inside the boundary layer (phi = M / k) the
+// injection is linear, k e_n: k and L come from placing all 2N poles of Abar + k [L; -1] Cbar at
+// -lambda (so the layer, which filters the sensor noise, is stable too).
+// Mode frequencies: every `update_interval`, a Hann-windowed, zero-padded FFT (Eigen) of the last
+// `window` seconds; the N largest local maxima in the band, refined by a parabola through the
+// log-magnitude. A slowly changing spectrum is followed because the window slides; the state z
+// (the heave and its derivatives) carries over unchanged when the frequencies change.
+// Prediction at horizon H: z(t + H) = exp(A_z H) z(t), so w, w', w'' come out together.
+#ifndef AHC_CORE_PREDICTOR_H_
+#define AHC_CORE_PREDICTOR_H_
+
+#include <complex>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/params.h"
+
+namespace ahc {
+
+// --- MRU -----------------------------------------------------------------------------------------
+
+struct MruParams {
+  double delay = 0;        // [s]
+  double noise = 0;        // white noise std [m]
+  double bias = 0;         // [m]
+  double sample_rate = 0;  // [Hz]
+  uint64_t seed = 0;
+  static std::span<const ParamSpec> Specs();  // names prefixed "mru_"
+  static MruParams From(const ParamSet& set);
+};
+
+// Zero-mean, unit-variance Gaussian from (seed, index): counter-based, so the noise needs no state
+// and is the same on every platform.
+double GaussianNoise(uint64_t seed, uint64_t index);
+
+// --- SMOPA ---------------------------------------------------------------------------------------
+
+constexpr int kMaxModes = 4;
+constexpr int kMaxOrder = 2 * kMaxModes;
+using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxOrder + 1, 1>;
+using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxOrder + 1, kMaxOrder + 1>;
+
+struct PredictorParams {
+  int modes = 3;                // N
+  double horizon = 0.5;         // H [s]
+  double sample_rate = 20.0;    // of the measurement [Hz]
+  double window = 120.0;        // identification window [s]
+  double update_interval = 10;  // [s]
+  double band_low = 0.04, band_high = 0.4;  // identification band [Hz]
+  double observer_pole = 1.0;   // lambda [1/s]
+  double smo_gain = 20.0;       // M [m/s]
+  static std::span<const ParamSpec> Specs();  // names prefixed "predictor_"
+  static PredictorParams From(const ParamSet& set);
+};
+
+struct Prediction {
+  double w = 0, w_rate = 0, w_accel = 0;  // at t + H [m, m/s, m/s^2]
+  bool locked = false;                    // frequencies identified at least once
+};
+
+// One SMOPA instance. Configure allocates (history, FFT plan); Sample() allocates nothing except
+// inside the FFT at identification ticks, whose buffers are sized here.
+class SmopaPredictor {
+ public:
+  explicit SmopaPredictor(const PredictorParams& p);
+  void Reset();
+  // Feeds one measurement (taken every 1 / sample_rate) and returns the prediction.
+  Prediction Sample(double y);
+  const std::vector<double>& frequencies() const { return freq_; }  // [Hz]
+  const PredictorParams& params() const { return p_; }
+
+ private:
+  void Identify();
+  void Rebuild();
+
+  PredictorParams p_;
+  int n_;                       // 2N
+  double ts_;
+  // History (ring buffer) at the measurement rate, for identification.
+  std::vector<double> history_;
+  long count_ = 0;
+  std::vector<double> freq_;
+  bool locked_ = false;
+  // Observer in canonical coordinates.
+  Vec xhat_;
+  Mat phi_;      // exp(Abar ts)
+  Vec gamma_;    // integral of exp(Abar s) ds [L; -1]
+  Mat phi_cl_;   // inside the boundary layer (linear injection), exact over ts
+  Vec gamma_cl_;
+  Mat predict_;  // exp(A_z H) in z coordinates
+  double boundary_ = 1.0;  // phi = M / k [m]
+  // FFT scratch.
+  std::vector<double> fft_in_;
+  std::vector<std::complex<double>> fft_out_;
+};
+
+// Least-squares autoregressive baseline: AR(order) on samples decimated to `rate`, refitted every
+// `refit` seconds on the last `window` seconds, iterated to the horizon.
+class ArPredictor {
+ public:
+  ArPredictor(int order, double rate, double sample_rate, double window, double refit,
+              double horizon);
+  double Sample(double y);  // prediction of y(t + H)
+
+ private:
+  int order_, decimate_, steps_;
+  double ts_;
+  long count_ = 0, fitted_at_ = -1;
+  std::vector<double> hist_;  // decimated
+  Eigen::VectorXd coef_;
+  double refit_samples_, window_samples_;
+};
+
+}  // namespace ahc
+
+#endif  // AHC_CORE_PREDICTOR_H_

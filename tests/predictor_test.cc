@@ -1,0 +1,115 @@
+// Heave prediction (issue: MRU and SMOPA): SMOPA against the delayed measurement and an AR model.
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/params.h"
+#include "core/predictor.h"
+#include "core/sea_state.h"
+
+namespace ahc {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kRate = 20.0, kHorizon = 0.5, kNoise = 0.005, kLockOn = 120.0;
+
+struct Errors {
+  double smopa, delayed, ar;
+};
+
+PredictorParams Defaults(double horizon) {
+  ParamSet set(PredictorParams::Specs(), "");
+  PredictorParams p = PredictorParams::From(set);
+  p.horizon = horizon;
+  p.sample_rate = kRate;
+  return p;
+}
+
+// Relative RMS errors over t >= lock-on of the prediction of z(t + H) from noisy samples up to t.
+Errors Evaluate(const std::function<double(double)>& heave, double duration, double horizon,
+                uint64_t seed = 7) {
+  SmopaPredictor smopa(Defaults(horizon));
+  ArPredictor ar(40, kRate, kRate, 120.0, 10.0, horizon);
+  double es = 0, ed = 0, ea = 0, rms = 0;
+  long n = 0;
+  const long steps = std::lround(duration * kRate);
+  for (long i = 0; i < steps; ++i) {
+    const double t = i / kRate;
+    const double y = heave(t) + kNoise * GaussianNoise(seed, i);
+    const double ps = smopa.Sample(y).w, pa = ar.Sample(y);
+    if (t < kLockOn) continue;
+    const double future = heave(t + horizon);
+    es += (ps - future) * (ps - future);
+    ed += (y - future) * (y - future);
+    ea += (pa - future) * (pa - future);
+    rms += future * future;
+    ++n;
+  }
+  return {std::sqrt(es / rms), std::sqrt(ed / rms), std::sqrt(ea / rms)};
+}
+
+std::function<double(double)> SeaHeave(std::vector<std::pair<std::string, std::string>> kv) {
+  ParamSet set(SeaStateParams::Specs(), "sea.");
+  for (auto& [k, v] : kv) set.Set(k, v);
+  set.Set("ramp", "0");
+  auto sea = std::make_shared<SeaState>(SeaStateParams::From(set));
+  return [sea](double t) { return sea->Heave(t).z; };
+}
+
+void Report(const char* name, const Errors& e) {
+  std::printf("%-24s SMOPA %.4f  delayed %.4f  AR %.4f\n", name, e.smopa, e.delayed, e.ar);
+}
+
+TEST(Predictor, RegularHeave) {
+  const Errors e = Evaluate([](double t) { return 0.2 * std::sin(2 * kPi * t / 8.0); }, 600,
+                            kHorizon);
+  Report("regular 0.2 m / 8 s", e);
+  EXPECT_LE(e.smopa, 0.02);
+  EXPECT_LE(e.smopa, 0.5 * e.delayed);
+  EXPECT_LT(e.smopa, e.ar);
+}
+
+TEST(Predictor, TwoComponentHeave) {
+  const Errors e = Evaluate([](double t) {
+    return 0.15 * std::sin(2 * kPi * t / 9.0) + 0.08 * std::sin(2 * kPi * t / 5.5 + 1.0);
+  }, 600, kHorizon);
+  Report("two components", e);
+  EXPECT_LE(e.smopa, 0.05);
+  EXPECT_LE(e.smopa, 0.5 * e.delayed);
+  EXPECT_LT(e.smopa, e.ar);
+}
+
+TEST(Predictor, JonswapHeave) {
+  const Errors e = Evaluate(SeaHeave({{"kind", "irregular"}, {"hs", "2"}, {"tp", "8"},
+                                      {"gamma", "3.3"}, {"seed", "5"}}), 1200, kHorizon);
+  Report("JONSWAP Tp 8 s", e);
+  EXPECT_LE(e.smopa, 0.15);
+  EXPECT_LE(e.smopa, 0.5 * e.delayed);
+  // Not asserted: the AR(40) baseline is better here (0.044 vs 0.089); see the README table.
+}
+
+TEST(Predictor, MruNoiseIsWhiteGaussianAndReproducible) {
+  double sum = 0, sum2 = 0, lag = 0, prev = 0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double g = GaussianNoise(3, i);
+    EXPECT_EQ(g, GaussianNoise(3, i));
+    sum += g;
+    sum2 += g * g;
+    lag += g * prev;
+    prev = g;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.01);
+  EXPECT_NEAR(sum2 / n, 1.0, 0.01);
+  EXPECT_NEAR(lag / n, 0.0, 0.01);
+  EXPECT_NE(GaussianNoise(3, 5), GaussianNoise(4, 5));
+}
+
+}  // namespace
+}  // namespace ahc
