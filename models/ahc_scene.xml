@@ -296,5 +296,13 @@
       <config key="actuator" value="cylinder"/>
       <config key="quantity" value="heave_input"/>
     </plugin>
+    <plugin name="heave_measured" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="heave_measured"/>
+    </plugin>
+    <plugin name="heave_pred" plugin="ahc.cylinder_sensor">
+      <config key="actuator" value="cylinder"/>
+      <config key="quantity" value="heave_pred"/>
+    </plugin>
   </sensor>
 </mujoco>

@@ -13,6 +13,7 @@
 #include "src/core/friction.h"
 #include "src/core/hydraulics.h"
 #include "src/core/params.h"
+#include "src/core/predictor.h"
 #include "src/core/sea_state.h"
 
 namespace ahc::plugin {
@@ -31,12 +32,16 @@ inline constexpr ParamSpec kControllerMapping[] = {
     Text("heave_joint", "vessel_heave",
          "slide joint whose position, velocity, acceleration are the crane-tip heave w (empty: 0)"),
     Text("tension_sensor", "cable_tension", "sensor of the measured rope tension (empty: 0)"),
+    Choice("heave_source", "joint", "joint|mru",
+           "joint: the true heave of heave_joint; mru: the MRU model (delay, noise) + predictor"),
+    Choice("prediction", "on", "on|off",
+           "mru: SMOPA predicts one MRU delay ahead (off: the delayed estimate is used)"),
 };
 inline constexpr ParamSpec kCylinderSensorAttributes[] = {
     Text("actuator", "cylinder", "the ahc.cylinder actuator to read"),
     Choice("quantity", "p_cap",
            "p_cap|p_rod|valve_cmd|spool|cylinder_force|friction_force|ctrl_mode|friction_est|"
-           "position_ref|velocity_ref|heave_input",
+           "position_ref|velocity_ref|heave_input|heave_measured|heave_pred",
            "what to measure (see plugin/hydraulics/cylinder_sensor.h)"),
 };
 
@@ -55,7 +60,8 @@ inline std::vector<PluginAttributes> AllPluginAttributes() {
       {"ahc.cylinder", "servo valve + differential cylinder + LuGre rod friction (the plant)",
        {CylinderParams::Specs(), LuGreParams::Specs(), kCylinderMapping}},
       {"ahc.controller", "state-constrained VS controller: its own nominal model, gains, bounds",
-       {ControllerParams::Specs(), kControllerMapping}},
+       {ControllerParams::Specs(), kControllerMapping, MruParams::Specs(),
+        PredictorParams::Specs()}},
       {"ahc.cylinder_sensor", "sensor: one quantity of an ahc.cylinder actuator",
        {kCylinderSensorAttributes}},
       {"ahc.heave", "sensor: vertical displacement of a site from its reference pose", {}},

@@ -44,3 +44,10 @@ add_dependencies(controller_test ahc_plugin)
 target_compile_definitions(controller_test PRIVATE AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(controller_test DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "AHC_PLUGIN_LIB=$<TARGET_FILE:ahc_plugin>")
+
+add_executable(mru_test mru_test.cc)
+target_link_libraries(mru_test PRIVATE ahc_app GTest::gtest_main)
+add_dependencies(mru_test ahc_plugin)
+target_compile_definitions(mru_test PRIVATE AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(mru_test DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "AHC_PLUGIN_LIB=$<TARGET_FILE:ahc_plugin>")

@@ -1,5 +1,6 @@
 #include "plugin/control/controller.h"
 
+#include <cmath>
 #include <vector>
 
 #include "plugin/attributes.h"
@@ -14,6 +15,8 @@ constexpr char kName[] = "ahc.controller";
 std::vector<const char*> Attributes() {
   std::vector<const char*> names = AttributeNames(ControllerParams::Specs());
   for (const char* n : AttributeNames(kControllerMapping)) names.push_back(n);
+  for (const char* n : AttributeNames(MruParams::Specs())) names.push_back(n);
+  for (const char* n : AttributeNames(PredictorParams::Specs())) names.push_back(n);
   return names;
 }
 
@@ -23,8 +26,29 @@ ControllerParams ControllerBlock::Parse(const mjModel* m, int instance) {
   return ControllerParams::From(ReadConfig(m, instance, ControllerParams::Specs(), kName));
 }
 
+ControllerBlock::MruLayout ControllerBlock::Layout(const mjModel* m, int instance) {
+  MruLayout l;
+  const ParamSet map = ReadConfig(m, instance, kControllerMapping, kName);
+  l.enabled = map.Text("heave_source") == "mru";
+  l.mru = MruParams::From(ReadConfig(m, instance, MruParams::Specs(), kName));
+  l.predictor = PredictorParams::From(ReadConfig(m, instance, PredictorParams::Specs(), kName));
+  l.predictor.sample_rate = l.mru.sample_rate;
+  l.predictor.horizon = map.Text("prediction") == "on" ? l.mru.delay : 0.0;
+  const double d = l.mru.delay * l.mru.sample_rate;
+  l.delay = static_cast<int>(std::lround(d));
+  if (std::abs(d - l.delay) > 1e-6 * std::max(1.0, d)) {
+    FailConfig(std::string(kName) + " attribute mru_delay = " + FormatNumber(l.mru.delay) +
+               " s: must be a multiple of the MRU sample period " +
+               FormatNumber(1.0 / l.mru.sample_rate) + " s");
+  }
+  l.line = l.delay + 1;
+  l.predictor_state = l.enabled ? SmopaPredictor(l.predictor).StateSize() : 0;
+  return l;
+}
+
 std::unique_ptr<ControllerBlock> ControllerBlock::Create(const mjModel* m, int instance) {
   Parse(m, instance);
+  Layout(m, instance);
   const ParamSet map = ReadConfig(m, instance, kControllerMapping, kName);
   if (!map.Text("heave_joint").empty()) {
     RequireId(m, mjOBJ_JOINT, map.Text("heave_joint"), std::string(kName) + " attribute 'heave_joint'");
@@ -36,8 +60,8 @@ std::unique_ptr<ControllerBlock> ControllerBlock::Create(const mjModel* m, int i
   return std::unique_ptr<ControllerBlock>(new ControllerBlock());
 }
 
-void ControllerBlock::Reset(mjtNum* state) {
-  for (int i = 0; i < kStateSize; ++i) state[i] = 0;
+void ControllerBlock::Reset(mjtNum* state, int size) {
+  for (int i = 0; i < size; ++i) state[i] = 0;
   state[3] = kOffMode;
   state[kMode] = kOffMode;
 }
@@ -51,8 +75,16 @@ void ControllerBlock::RegisterPlugin() {
   plugin.nattribute = attributes.size();
   plugin.attributes = attributes.data();
   BindLifecycle<ControllerBlock>(&plugin);
-  plugin.nstate = +[](const mjModel*, int) { return kStateSize; };
-  plugin.reset = +[](const mjModel*, mjtNum* state, void*, int) { Reset(state); };
+  plugin.nstate = +[](const mjModel* m, int instance) {
+    try {
+      return kStateSize + Layout(m, instance).size();
+    } catch (const ConfigError&) {
+      return kStateSize;  // init reports the error
+    }
+  };
+  plugin.reset = +[](const mjModel* m, mjtNum* state, void*, int instance) {
+    Reset(state, m->plugin_statenum[instance]);
+  };
   mjp_registerPlugin(&plugin);
 }
 

@@ -19,19 +19,34 @@
 #include <mujoco/mujoco.h>
 
 #include "src/core/controller.h"
+#include "src/core/predictor.h"
 
 namespace ahc::plugin {
 
 class ControllerBlock {
  public:
-  static constexpr int kStateSize = 14;
+  static constexpr int kStateSize = 14;  // without the MRU + predictor part
+  // With heave_source = mru, after the first kStateSize: sample count, time of the last MRU
+  // sample, measured heave, predicted w, w', w'', the delay line, then the predictor's state.
+  enum MruSlot { kMruCount = 0, kMruTime = 1, kMruMeasured = 2, kMruPred = 3, kMruPredRate = 4,
+                 kMruPredAccel = 5, kMruLine = 6 };
+  struct MruLayout {
+    bool enabled = false;
+    MruParams mru;
+    PredictorParams predictor;
+    int line = 0;       // delay-line length
+    int delay = 0;      // delay in MRU samples
+    int predictor_state = 0;
+    int size() const { return enabled ? kMruLine + line + predictor_state : 0; }
+  };
+  static MruLayout Layout(const mjModel* m, int instance);  // throws ConfigError
   // Offsets into the state of what ahc.cylinder writes at each tick.
   enum Slot { kU = 8, kMode = 9, kFrictionEst = 10, kPositionRef = 11, kPhi2 = 12, kHeave = 13 };
   static void RegisterPlugin();
   static std::unique_ptr<ControllerBlock> Create(const mjModel* m, int instance);  // throws
   // Parses the block of `instance` (also used by ahc.cylinder). Throws ConfigError.
   static ControllerParams Parse(const mjModel* m, int instance);
-  static void Reset(mjtNum* state);
+  static void Reset(mjtNum* state, int size);
 
   void Compute(const mjModel*, mjData*, int, int) const {}
 

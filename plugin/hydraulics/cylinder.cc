@@ -95,6 +95,21 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
                                "ahc.controller attribute 'tension_sensor'");
       l.tension_adr = m->sensor_adr[ts];
     }
+    l.mru = ControllerBlock::Layout(m, ci);
+    if (l.mru.enabled) {
+      if (l.heave_qpos < 0) {
+        FailConfig("ahc.controller attribute heave_source = mru: needs a heave_joint to measure");
+      }
+      const double n_mru = 1.0 / (l.mru.mru.sample_rate * m->opt.timestep);
+      l.mru_period_steps = std::lround(n_mru);
+      if (std::abs(n_mru - l.mru_period_steps) > 1e-6 * n_mru || l.mru_period_steps < 1 ||
+          l.mru_period_steps % l.period_steps != 0) {
+        FailConfig("ahc.controller attribute mru_sample_rate = " +
+                   FormatNumber(l.mru.mru.sample_rate) + " Hz: its period must be a multiple of "
+                   "the control period " + FormatNumber(cparams.control_period) + " s");
+      }
+      l.predictor = std::make_shared<SmopaPredictor>(l.mru.predictor);
+    }
     loop = std::move(l);
   }
   return std::unique_ptr<CylinderActuator>(
@@ -123,7 +138,15 @@ double CylinderActuator::ControllerValue(const mjModel* m, const mjData* d, int 
   return d->plugin_state[m->plugin_stateadr[loop_->instance] + slot];
 }
 
-void CylinderActuator::Tick(const mjModel* m, mjData* d, const CylinderState& s) const {
+double CylinderActuator::MruValue(const mjModel* m, const mjData* d, int slot) const {
+  if (!loop_) return std::nan("");
+  // Without the MRU model the controller measures the heave ideally: measured = predicted = input.
+  if (!loop_->mru.enabled) return ControllerValue(m, d, ControllerBlock::kHeave);
+  return d->plugin_state[m->plugin_stateadr[loop_->instance] + ControllerBlock::kStateSize + slot];
+}
+
+void CylinderActuator::Tick(const mjModel* m, mjData* d, const CylinderState& s,
+                            long step) const {
   mjtNum* cs = d->plugin_state + m->plugin_stateadr[loop_->instance];
   ControlInput in;
   in.x = d->qpos[qpos_adr_];
@@ -131,10 +154,38 @@ void CylinderActuator::Tick(const mjModel* m, mjData* d, const CylinderState& s)
   in.p_cap = s.p_cap;
   in.p_rod = s.p_rod;
   in.tension = loop_->tension_adr >= 0 ? d->sensordata[loop_->tension_adr] : 0.0;
-  if (loop_->heave_qpos >= 0) {
+  if (loop_->heave_qpos >= 0 && !loop_->mru.enabled) {
     in.heave = d->qpos[loop_->heave_qpos];
     in.heave_rate = d->qvel[loop_->heave_dof];
     in.heave_accel = d->qacc[loop_->heave_dof];
+  } else if (loop_->mru.enabled) {
+    // MRU: sample the true heave into the delay line, read the sample `delay` periods old, add
+    // noise and bias; SMOPA predicts it one delay ahead. Between samples, extrapolate.
+    const auto& lay = loop_->mru;
+    mjtNum* ms = cs + ControllerBlock::kStateSize;
+    if (step % loop_->mru_period_steps == 0) {
+      const long k = static_cast<long>(ms[ControllerBlock::kMruCount]);
+      mjtNum* line = ms + ControllerBlock::kMruLine;
+      line[k % lay.line] = d->qpos[loop_->heave_qpos];
+      const double old = line[(k >= lay.delay ? k - lay.delay : 0) % lay.line];
+      const double measured = lay.mru.Output(old, static_cast<uint64_t>(k), d->time,
+                                             ms[ControllerBlock::kMruMeasured]);
+      double* pstate = ms + ControllerBlock::kMruLine + lay.line;
+      loop_->predictor->Load(pstate);
+      const Prediction pr = loop_->predictor->Sample(measured);
+      loop_->predictor->Save(pstate);
+      ms[ControllerBlock::kMruCount] = k + 1;
+      ms[ControllerBlock::kMruTime] = d->time;
+      ms[ControllerBlock::kMruMeasured] = measured;
+      ms[ControllerBlock::kMruPred] = pr.w;
+      ms[ControllerBlock::kMruPredRate] = pr.w_rate;
+      ms[ControllerBlock::kMruPredAccel] = pr.w_accel;
+    }
+    const double dt = d->time - ms[ControllerBlock::kMruTime];
+    const double a = ms[ControllerBlock::kMruPredAccel], r = ms[ControllerBlock::kMruPredRate];
+    in.heave = ms[ControllerBlock::kMruPred] + r * dt + 0.5 * a * dt * dt;
+    in.heave_rate = r + a * dt;
+    in.heave_accel = a;
   }
   in.enabled = d->ctrl[ctrl_adr_] > -0.5;
   const ControllerState state{cs[0], cs[1], cs[2], cs[3], cs[4], cs[5], cs[6], cs[7]};
@@ -168,7 +219,7 @@ void CylinderActuator::Advance(const mjModel* m, mjData* d, int instance) const 
   StoreState(next, d->plugin_state + m->plugin_stateadr[instance]);
   if (loop_) {
     const long step = std::lround(d->time / m->opt.timestep);
-    if (step % loop_->period_steps == 0) Tick(m, d, next);
+    if (step % loop_->period_steps == 0) Tick(m, d, next, step);
   }
 }
 

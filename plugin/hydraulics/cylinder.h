@@ -28,6 +28,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "plugin/control/controller.h"
 #include "src/core/controller.h"
 #include "src/core/hydraulics.h"
 
@@ -49,6 +50,8 @@ class CylinderActuator {
   double Velocity(const mjData* d) const;
   // A slot of the controller's state (ControllerBlock::Slot); NaN when open loop.
   double ControllerValue(const mjModel* m, const mjData* d, int slot) const;
+  // A slot of the MRU part; without the MRU model, the (ideally measured) heave input.
+  double MruValue(const mjModel* m, const mjData* d, int slot) const;
   const Cylinder& cylinder() const { return cylinder_; }
 
  private:
@@ -58,12 +61,17 @@ class CylinderActuator {
     long period_steps;  // control period / timestep
     int heave_qpos = -1, heave_dof = -1;
     int tension_adr = -1;
+    ControllerBlock::MruLayout mru;
+    long mru_period_steps = 0;
+    // Working copy of the predictor; its state lives in plugin_state (Load/Save around each
+    // sample), so this object is scratch owned by this mjData.
+    std::shared_ptr<SmopaPredictor> predictor;
   };
   CylinderActuator(Cylinder cylinder, int qpos_adr, int dof_adr, int ctrl_adr, int out_adr,
                    std::optional<Loop> loop)
       : cylinder_(std::move(cylinder)), qpos_adr_(qpos_adr), dof_adr_(dof_adr),
         ctrl_adr_(ctrl_adr), out_adr_(out_adr), loop_(std::move(loop)) {}
-  void Tick(const mjModel* m, mjData* d, const CylinderState& s) const;
+  void Tick(const mjModel* m, mjData* d, const CylinderState& s, long step) const;
 
   Cylinder cylinder_;
   int qpos_adr_, dof_adr_, ctrl_adr_, out_adr_;

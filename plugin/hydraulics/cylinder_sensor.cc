@@ -30,7 +30,9 @@ std::unique_ptr<CylinderSensor> CylinderSensor::Create(const mjModel* m, int ins
                             : q == "friction_est"   ? Quantity::kFrictionEst
                             : q == "position_ref"   ? Quantity::kPositionRef
                             : q == "velocity_ref"   ? Quantity::kVelocityRef
-                                                    : Quantity::kHeaveInput;
+                            : q == "heave_input"    ? Quantity::kHeaveInput
+                            : q == "heave_measured" ? Quantity::kHeaveMeasured
+                                                    : Quantity::kHeavePred;
   const std::string attr = std::string(kName) + " attribute 'actuator'";
   const int actuator = RequireId(m, mjOBJ_ACTUATOR, set.Text("actuator"), attr);
   const int cylinder = m->actuator_plugin[actuator];
@@ -66,6 +68,10 @@ void CylinderSensor::Compute(const mjModel* m, mjData* d, int, int) const {
       break;
     case Quantity::kVelocityRef: value = act.ControllerValue(m, d, ControllerBlock::kPhi2); break;
     case Quantity::kHeaveInput: value = act.ControllerValue(m, d, ControllerBlock::kHeave); break;
+    case Quantity::kHeaveMeasured:
+      value = act.MruValue(m, d, ControllerBlock::kMruMeasured);
+      break;
+    case Quantity::kHeavePred: value = act.MruValue(m, d, ControllerBlock::kMruPred); break;
   }
   d->sensordata[sensor_adr_] = value;
 }

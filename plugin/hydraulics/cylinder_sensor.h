@@ -14,6 +14,9 @@
 //       position_ref [m]         x_d = -w/2
 //       velocity_ref [m/s]       phi2, the velocity the VS law asks for
 //       heave_input [m]          the heave w the controller was given
+//     with heave_source = mru (otherwise both equal heave_input: an ideal MRU):
+//       heave_measured [m]       the MRU output (delayed, noisy)
+//       heave_pred [m]           SMOPA's prediction one delay ahead
 //   Output: one value, computed at the acceleration stage. No state.
 #ifndef AHC_PLUGIN_HYDRAULICS_CYLINDER_SENSOR_H_
 #define AHC_PLUGIN_HYDRAULICS_CYLINDER_SENSOR_H_
@@ -27,7 +30,8 @@ namespace ahc::plugin {
 class CylinderSensor {
  public:
   enum class Quantity { kPCap, kPRod, kValveCmd, kSpool, kCylinderForce, kFrictionForce,
-                        kCtrlMode, kFrictionEst, kPositionRef, kVelocityRef, kHeaveInput };
+                        kCtrlMode, kFrictionEst, kPositionRef, kVelocityRef, kHeaveInput,
+                        kHeaveMeasured, kHeavePred };
   static void RegisterPlugin();
   static std::unique_ptr<CylinderSensor> Create(const mjModel* m, int instance);  // throws
 

@@ -14,6 +14,7 @@
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
 #include "src/app/study.h"
+#include "src/app/predict_cmd.h"
 #include "src/core/params.h"
 
 #ifndef AHC_PYTHON
@@ -107,6 +108,13 @@ int main(int argc, char** argv) {
   study->add_option("--out", study_out, "output folder")->required();
   study->add_flag("--no-plots", no_plots, "skip the PNG plots");
 
+  std::string pred_in, pred_out;
+  double horizon = 0.5;
+  auto* predict = app.add_subcommand("predict", "SMOPA heave prediction on a t,z record");
+  predict->add_option("--input", pred_in, "t,z CSV (uniform samples)")->required();
+  predict->add_option("--horizon", horizon, "prediction horizon H [s]")->required();
+  predict->add_option("--out", pred_out, "output t,z_pred CSV")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return Run(scenario, out, sets, no_render);
@@ -124,6 +132,15 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*view) return View(view_model);
+    if (*predict) {
+      const nlohmann::json e = ahc::app::Predict(pred_in, horizon, pred_out);
+      std::printf("relative RMS error of z(t+%.3g s), after %.0f s lock-on (%ld samples):\n",
+                  horizon, e["lock_on"].get<double>(), e["samples_scored"].get<long>());
+      std::printf("  SMOPA                %.4f\n", e["smopa"].get<double>());
+      std::printf("  delayed measurement  %.4f\n", e["delayed"].get<double>());
+      std::printf("  AR(40) least squares %.4f\n", e["ar"].get<double>());
+      return 0;
+    }
     if (*study) {
       std::cout << ahc::app::DoubleIntegratorStudy(study_out, !no_plots).dump(2) << "\n";
       return 0;

@@ -28,6 +28,11 @@ constexpr ParamSpec kScenarioSpecs[] = {
     Text("render.camera", "overview", "camera name in the model"),
     Choice("controller.kind", "vs", "vs|backstepping|off",
            "sets the ahc.controller kind (when given; otherwise the model's)"),
+    Choice("controller.prediction", "on", "on|off",
+           "SMOPA prediction of the MRU heave (when given; otherwise the model's)"),
+    Real("mru.delay", "s", 0.5, 0.0, 5.0,
+         "MRU delay; giving mru.* switches the controller to the MRU heave source"),
+    Real("mru.noise", "m", 0.0, 0.0, 1.0, "MRU white noise (standard deviation)"),
     Choice("valve.kind", "none", "none|constant|sine|square",
            "open-loop valve command of the ahc.cylinder actuator (none: centred)"),
     Real("valve.offset", "1", 0.0, -1.0, 1.0, "valve command: constant part"),
@@ -132,6 +137,14 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   s.camera = top.Text("render.camera");
   const std::string& valve = top.Text("valve.kind");
   if (top.IsSet("controller.kind")) s.controller.emplace_back("kind", top.Text("controller.kind"));
+  if (top.IsSet("controller.prediction")) {
+    s.controller.emplace_back("prediction", top.Text("controller.prediction"));
+  }
+  if (top.IsSet("mru.delay") || top.IsSet("mru.noise")) {
+    s.controller.emplace_back("heave_source", "mru");
+    if (top.IsSet("mru.delay")) s.controller.emplace_back("mru_delay", top.ValueText("mru.delay"));
+    if (top.IsSet("mru.noise")) s.controller.emplace_back("mru_noise", top.ValueText("mru.noise"));
+  }
   s.valve.kind = valve == "none"       ? ValveCommand::Kind::kNone
                  : valve == "constant" ? ValveCommand::Kind::kConstant
                  : valve == "sine"     ? ValveCommand::Kind::kSine

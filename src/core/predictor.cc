@@ -20,6 +20,11 @@ constexpr ParamSpec kMruSpecs[] = {
     Real("mru_bias", "m", 0.0, -1.0, 1.0, "constant measurement bias"),
     Real("mru_sample_rate", "Hz", 20.0, 1.0, 1000.0, "MRU output rate"),
     Integer("mru_seed", 1, 0, 4294967295.0, "noise seed"),
+    Choice("mru_fault", "none", "none|dropout|spike",
+           "fault injection: output frozen (dropout) or one sample offset (spike)"),
+    Real("mru_fault_time", "s", 0.0, 0.0, 1.0e6, "when the fault starts"),
+    Real("mru_fault_duration", "s", 2.0, 0.0, 600.0, "dropout length"),
+    Real("mru_fault_size", "m", 0.5, -10.0, 10.0, "spike offset"),
 };
 
 constexpr ParamSpec kPredictorSpecs[] = {
@@ -45,8 +50,21 @@ uint64_t SplitMix(uint64_t x) {
 
 std::span<const ParamSpec> MruParams::Specs() { return kMruSpecs; }
 MruParams MruParams::From(const ParamSet& s) {
-  return {s.Real("mru_delay"), s.Real("mru_noise"), s.Real("mru_bias"),
-          s.Real("mru_sample_rate"), static_cast<uint64_t>(s.Integer("mru_seed"))};
+  MruParams p{s.Real("mru_delay"), s.Real("mru_noise"), s.Real("mru_bias"),
+              s.Real("mru_sample_rate"), static_cast<uint64_t>(s.Integer("mru_seed"))};
+  const std::string& f = s.Text("mru_fault");
+  p.fault = f == "none" ? 0 : f == "dropout" ? 1 : 2;
+  p.fault_time = s.Real("mru_fault_time");
+  p.fault_duration = s.Real("mru_fault_duration");
+  p.fault_size = s.Real("mru_fault_size");
+  return p;
+}
+
+double MruParams::Output(double delayed_heave, uint64_t index, double t, double previous) const {
+  if (fault == 1 && t >= fault_time && t < fault_time + fault_duration) return previous;
+  double y = delayed_heave + bias + noise * GaussianNoise(seed, index);
+  if (fault == 2 && t >= fault_time && t < fault_time + 1.0 / sample_rate) y += fault_size;
+  return y;
 }
 
 double GaussianNoise(uint64_t seed, uint64_t index) {
@@ -272,6 +290,40 @@ double ArPredictor::Sample(double y) {
     buf.push_back(next);
   }
   return buf.back();
+}
+
+}  // namespace ahc
+
+namespace ahc {
+
+int SmopaPredictor::StateSize() const {
+  return static_cast<int>(history_.size()) + 3 + kMaxModes + kMaxOrder;
+}
+
+void SmopaPredictor::Save(double* out) const {
+  std::copy(history_.begin(), history_.end(), out);
+  double* p = out + history_.size();
+  p[0] = static_cast<double>(count_);
+  p[1] = n_;
+  p[2] = locked_ ? 1 : 0;
+  for (int i = 0; i < kMaxModes; ++i) p[3 + i] = i < static_cast<int>(freq_.size()) ? freq_[i] : 0;
+  for (int i = 0; i < kMaxOrder; ++i) p[3 + kMaxModes + i] = i < n_ ? xhat_(i) : 0;
+}
+
+void SmopaPredictor::Load(const double* in) {
+  std::copy(in, in + history_.size(), history_.begin());
+  const double* p = in + history_.size();
+  count_ = static_cast<long>(p[0]);
+  const int n = static_cast<int>(p[1]);
+  locked_ = p[2] > 0;
+  std::vector<double> freq(n / 2);
+  for (int i = 0; i < n / 2; ++i) freq[i] = p[3 + i];
+  const bool same = n == n_ && freq == freq_;
+  n_ = n;
+  freq_ = freq;
+  xhat_.resize(n_);
+  for (int i = 0; i < n_; ++i) xhat_(i) = p[3 + kMaxModes + i];
+  if (!same) Rebuild();
 }
 
 }  // namespace ahc

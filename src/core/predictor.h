@@ -37,8 +37,13 @@ struct MruParams {
   double bias = 0;         // [m]
   double sample_rate = 0;  // [Hz]
   uint64_t seed = 0;
+  int fault = 0;  // 0 none, 1 dropout (output frozen), 2 spike (one sample offset)
+  double fault_time = 0, fault_duration = 0, fault_size = 0;
   static std::span<const ParamSpec> Specs();  // names prefixed "mru_"
   static MruParams From(const ParamSet& set);
+  // The MRU output at time t for sample `index`, from the heave measured `delay` ago; previous
+  // is the last output (what a frozen MRU repeats).
+  double Output(double delayed_heave, uint64_t index, double t, double previous) const;
 };
 
 // Zero-mean, unit-variance Gaussian from (seed, index): counter-based, so the noise needs no state
@@ -80,6 +85,12 @@ class SmopaPredictor {
   Prediction Sample(double y);
   const std::vector<double>& frequencies() const { return freq_; }  // [Hz]
   const PredictorParams& params() const { return p_; }
+  // The whole state as a flat array (history, count, order, frequencies, observer), so a host
+  // (the MuJoCo plugin) can keep it in mjData::plugin_state. Load() rebuilds the observer matrices
+  // only when the frequencies differ from this object's.
+  int StateSize() const;
+  void Save(double* out) const;
+  void Load(const double* in);
 
  private:
   void Identify();

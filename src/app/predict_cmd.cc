@@ -1,0 +1,65 @@
+#include "src/app/predict_cmd.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "src/core/params.h"
+#include "src/core/predictor.h"
+#include "src/core/sea_state.h"
+
+namespace ahc::app {
+
+nlohmann::json Predict(const std::string& input, double horizon, const std::string& out) {
+  if (!(horizon > 0 && horizon <= 10)) {
+    FailConfig("--horizon = " + FormatNumber(horizon) + ": out of range; allowed: (0, 10] s");
+  }
+  const HeaveRecord rec = HeaveRecord::Read(input);
+  const size_t n = rec.t.size();
+  const double dt = (rec.t.back() - rec.t.front()) / (n - 1);
+  for (size_t i = 1; i < n; ++i) {
+    if (std::abs(rec.t[i] - rec.t[i - 1] - dt) > 0.01 * dt) {
+      FailConfig("input \"" + input + "\": samples must be uniform; t = " +
+                 FormatNumber(rec.t[i]) + " breaks the step " + FormatNumber(dt) + " s");
+    }
+  }
+  ParamSet set(PredictorParams::Specs(), "");
+  PredictorParams p = PredictorParams::From(set);
+  p.horizon = horizon;
+  p.sample_rate = 1.0 / dt;
+  SmopaPredictor smopa(p);
+  ArPredictor ar(40, p.sample_rate, p.sample_rate, 120.0, 10.0, horizon);
+  std::FILE* f = std::fopen(out.c_str(), "w");
+  if (!f) FailConfig("--out \"" + out + "\": cannot be written");
+  std::fprintf(f, "t,z_pred\n");
+  const double lock_on = std::min(120.0, 0.2 * (rec.t.back() - rec.t.front()));
+  const long shift = std::lround(horizon / dt);
+  double es = 0, ed = 0, ea = 0, rms = 0;
+  long count = 0;
+  std::vector<double> pred_s(n), pred_a(n);
+  for (size_t i = 0; i < n; ++i) {
+    pred_s[i] = smopa.Sample(rec.z[i]).w;
+    pred_a[i] = ar.Sample(rec.z[i]);
+    std::fprintf(f, "%.6f,%.9g\n", rec.t[i], pred_s[i]);
+  }
+  std::fclose(f);
+  for (size_t i = 0; i + shift < n; ++i) {
+    if (rec.t[i] - rec.t.front() < lock_on) continue;
+    const double future = rec.z[i + shift];
+    es += std::pow(pred_s[i] - future, 2);
+    ed += std::pow(rec.z[i] - future, 2);
+    ea += std::pow(pred_a[i] - future, 2);
+    rms += future * future;
+    ++count;
+  }
+  if (count == 0) FailConfig("input \"" + input + "\": too short for horizon " +
+                             FormatNumber(horizon) + " s after the lock-on");
+  return {{"horizon", horizon},
+          {"samples_scored", count},
+          {"lock_on", lock_on},
+          {"smopa", std::sqrt(es / rms)},
+          {"delayed", std::sqrt(ed / rms)},
+          {"ar", std::sqrt(ea / rms)},
+          {"modes_hz", smopa.frequencies()}};
+}
+
+}  // namespace ahc::app

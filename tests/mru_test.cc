@@ -1,0 +1,98 @@
+// The MRU and SMOPA in the closed loop (issue: MRU and heave predictor).
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include "src/app/metrics.h"
+#include "src/app/model.h"
+
+namespace ahc::app {
+namespace {
+
+const std::string kScene = std::string(AHC_SOURCE_DIR) + "/models/ahc_scene.xml";
+using Attrs = std::vector<std::pair<std::string, std::string>>;
+
+struct Outcome {
+  nlohmann::json metrics;   // over t >= 150 s (after the predictor's 2-minute lock-on)
+  double late_peak = 0;     // payload peak residual over [t_late, end]
+};
+
+Outcome Simulate(Attrs sea, Attrs controller, double duration, double t_late = 1e9) {
+  ModelPtr model = LoadModel(kScene, {{"ahc.vessel", sea}, {"ahc.controller", controller}});
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  Metrics metrics(m, 150.0);
+  const int pz = m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "payload_z")];
+  std::vector<double> late;
+  while (d->time < duration) {
+    const double t = d->time;
+    mj_step(m, d);
+    metrics.Add(t, d->sensordata);
+    if (t >= t_late) late.push_back(d->sensordata[pz]);
+  }
+  Outcome r{metrics.Finish(), 0.0};
+  double mean = 0;
+  for (double z : late) mean += z / late.size();
+  for (double z : late) r.late_peak = std::max(r.late_peak, std::abs(z - mean));
+  return r;
+}
+
+const Attrs kRegular = {{"kind", "regular"}, {"amplitude", "0.2"}, {"period", "8"}};
+const Attrs kMru = {{"kind", "vs"}, {"heave_source", "mru"}, {"mru_delay", "0.5"},
+                    {"mru_noise", "0.002"}};
+
+Attrs With(Attrs a, Attrs more) {
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+
+TEST(Mru, PredictionCompensatesTheDelay) {
+  const Outcome on = Simulate(kRegular, kMru, 300);
+  const Outcome off = Simulate(kRegular, With(kMru, {{"prediction", "off"}}), 300);
+  const double p_on = on.metrics["payload_heave_peak"], p_off = off.metrics["payload_heave_peak"];
+  std::printf("0.5 s MRU delay, 2 mm noise, regular 0.2 m / 8 s: payload peak %.2f mm with "
+              "prediction, %.2f mm without (reduction %.4f vs %.4f)\n", 1e3 * p_on, 1e3 * p_off,
+              on.metrics["heave_reduction"].get<double>(),
+              off.metrics["heave_reduction"].get<double>());
+  EXPECT_LE(p_on, 10e-3);
+  EXPECT_GT(p_off, 5 * p_on);
+  EXPECT_EQ(on.metrics["endstop_hits"], 0);
+}
+
+TEST(Mru, OverRangeWithDelayStillHoldsTheBounds) {
+  const Outcome r = Simulate({{"kind", "regular"}, {"amplitude", "0.4"}, {"period", "8"}}, kMru, 300);
+  const auto& j = r.metrics;
+  std::printf("over range with MRU delay: x in [%.4f, %.4f] m, v in [%.4f, %.4f] m/s, hits %d\n",
+              j["piston_position_min"].get<double>(), j["piston_position_max"].get<double>(),
+              j["piston_velocity_min"].get<double>(), j["piston_velocity_max"].get<double>(),
+              j["endstop_hits"].get<int>());
+  EXPECT_EQ(j["endstop_hits"], 0);
+  EXPECT_LE(std::abs(j["piston_position_min"].get<double>()), 1.04 * 0.12);
+  EXPECT_LE(std::abs(j["piston_position_max"].get<double>()), 1.04 * 0.12);
+  EXPECT_LE(std::abs(j["piston_velocity_min"].get<double>()), 1.05 * 0.09);
+  EXPECT_LE(std::abs(j["piston_velocity_max"].get<double>()), 1.05 * 0.09);
+}
+
+TEST(Mru, DropoutAndSpikeDoNotHitTheStopsAndThePredictorRecovers) {
+  for (const Attrs& fault :
+       std::vector<Attrs>{{{"mru_fault", "dropout"}, {"mru_fault_time", "200"},
+                           {"mru_fault_duration", "2"}},
+                          {{"mru_fault", "spike"}, {"mru_fault_time", "200"},
+                           {"mru_fault_size", "0.5"}}}) {
+    const Outcome r = Simulate(kRegular, With(kMru, fault), 300, 230);
+    std::printf("%s at 200 s: end-stop hits %d, payload peak over the run %.1f mm, "
+                "after 230 s %.2f mm\n", fault[0].second.c_str(),
+                r.metrics["endstop_hits"].get<int>(),
+                1e3 * r.metrics["payload_heave_peak"].get<double>(), 1e3 * r.late_peak);
+    EXPECT_EQ(r.metrics["endstop_hits"], 0);
+    EXPECT_LE(r.late_peak, 10e-3);  // recovered within 30 s
+  }
+}
+
+}  // namespace
+}  // namespace ahc::app
