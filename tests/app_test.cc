@@ -280,3 +280,26 @@ TEST(Study, DoubleIntegratorWritesTheCsvAndPlots) {
 
 }  // namespace
 }  // namespace ahc::app
+
+namespace ahc::app {
+namespace {
+
+TEST(Scenario, MruKeysSwitchTheHeaveSource) {
+  const Scenario s = Parse("model: ../ahc_scene.xml\nmru:\n  delay: 0.5\n  noise: 0.002\n"
+                           "controller:\n  prediction: off\n");
+  std::map<std::string, std::string> c(s.controller.begin(), s.controller.end());
+  EXPECT_EQ(c["heave_source"], "mru");
+  EXPECT_EQ(c["mru_delay"], "0.5");
+  EXPECT_EQ(c["prediction"], "off");
+  const std::string e = ErrorOf([] { Parse("model: ../ahc_scene.xml\nmru:\n  delay: -1\n"); });
+  EXPECT_NE(e.find("mru.delay = \"-1\": out of range"), std::string::npos) << e;
+  const std::string odd = ErrorOf([] {
+    LoadModel(kSource + "/models/ahc_scene.xml",
+              {{"ahc.controller", {{"heave_source", "mru"}, {"mru_delay", "0.51"}}}});
+  });
+  EXPECT_NE(odd.find("mru_delay = 0.51 s: must be a multiple of the MRU sample period"),
+            std::string::npos) << odd;
+}
+
+}  // namespace
+}  // namespace ahc::app

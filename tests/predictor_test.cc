@@ -23,35 +23,10 @@ struct Errors {
   double smopa, delayed, ar;
 };
 
-PredictorParams Defaults(double horizon) {
-  ParamSet set(PredictorParams::Specs(), "");
-  PredictorParams p = PredictorParams::From(set);
-  p.horizon = horizon;
-  p.sample_rate = kRate;
-  return p;
-}
-
-// Relative RMS errors over t >= lock-on of the prediction of z(t + H) from noisy samples up to t.
 Errors Evaluate(const std::function<double(double)>& heave, double duration, double horizon,
                 uint64_t seed = 7) {
-  SmopaPredictor smopa(Defaults(horizon));
-  ArPredictor ar(40, kRate, kRate, 120.0, 10.0, horizon);
-  double es = 0, ed = 0, ea = 0, rms = 0;
-  long n = 0;
-  const long steps = std::lround(duration * kRate);
-  for (long i = 0; i < steps; ++i) {
-    const double t = i / kRate;
-    const double y = heave(t) + kNoise * GaussianNoise(seed, i);
-    const double ps = smopa.Sample(y).w, pa = ar.Sample(y);
-    if (t < kLockOn) continue;
-    const double future = heave(t + horizon);
-    es += (ps - future) * (ps - future);
-    ed += (y - future) * (y - future);
-    ea += (pa - future) * (pa - future);
-    rms += future * future;
-    ++n;
-  }
-  return {std::sqrt(es / rms), std::sqrt(ed / rms), std::sqrt(ea / rms)};
+  const PredictorScores s = ScorePredictors(heave, duration, horizon, kRate, kNoise, seed, kLockOn);
+  return {s.smopa, s.delayed, s.ar};
 }
 
 std::function<double(double)> SeaHeave(std::vector<std::pair<std::string, std::string>> kv) {

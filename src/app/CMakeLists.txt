@@ -15,6 +15,7 @@ add_library(ahc_app STATIC
   params_cmd.cc
   study.cc
   predict_cmd.cc
+  prediction_study.cc
 )
 target_include_directories(ahc_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ahc_app PUBLIC ahc_core ahc_study ahc::mujoco yaml-cpp tinyxml2::tinyxml2

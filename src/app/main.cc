@@ -102,9 +102,10 @@ int main(int argc, char** argv) {
 
   std::string study_out, study_name;
   bool no_plots = false;
-  auto* study = app.add_subcommand("study", "studies: double-integrator (paper section III)");
+  auto* study = app.add_subcommand(
+      "study", "studies: double-integrator (paper section III), prediction (section II-B)");
   study->add_option("name", study_name, "study name")
-      ->required()->check(CLI::IsMember({"double-integrator"}));
+      ->required()->check(CLI::IsMember({"double-integrator", "prediction"}));
   study->add_option("--out", study_out, "output folder")->required();
   study->add_flag("--no-plots", no_plots, "skip the PNG plots");
 
@@ -142,7 +143,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*study) {
-      std::cout << ahc::app::DoubleIntegratorStudy(study_out, !no_plots).dump(2) << "\n";
+      if (study_name == "prediction") {
+        std::cout << ahc::app::PredictionStudy(study_out, !no_plots).dump(2) << "\n";
+      } else {
+        std::cout << ahc::app::DoubleIntegratorStudy(study_out, !no_plots).dump(2) << "\n";
+      }
       return 0;
     }
   } catch (const ahc::ConfigError& e) {

@@ -13,6 +13,11 @@ namespace ahc::app {
 // DIR/fig5_states.png and DIR/fig6_errors.png. Returns the summary.
 nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots);
 
+// Writes DIR/prediction_horizon.csv (case, horizon, smopa, delayed, ar: relative RMS errors for
+// horizons 0.1-1.5 s, 5 mm noise, after a 2-minute lock-on), DIR/prediction_trace.csv and, with
+// matplotlib, the two plots. Returns the errors at H = 0.5 s.
+nlohmann::json PredictionStudy(const std::string& out_dir, bool plots);
+
 }  // namespace ahc::app
 
 #endif  // AHC_APP_STUDY_H_

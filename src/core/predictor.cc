@@ -327,3 +327,33 @@ void SmopaPredictor::Load(const double* in) {
 }
 
 }  // namespace ahc
+
+namespace ahc {
+
+PredictorScores ScorePredictors(const std::function<double(double)>& heave, double duration,
+                                double horizon, double rate, double noise, uint64_t seed,
+                                double lock_on, std::vector<TraceRow>* trace) {
+  ParamSet set(PredictorParams::Specs(), "");
+  PredictorParams p = PredictorParams::From(set);
+  p.horizon = horizon;
+  p.sample_rate = rate;
+  SmopaPredictor smopa(p);
+  ArPredictor ar(40, rate, rate, 120.0, 10.0, horizon);
+  double es = 0, ed = 0, ea = 0, rms = 0;
+  const long steps = std::lround(duration * rate);
+  for (long i = 0; i < steps; ++i) {
+    const double t = i / rate;
+    const double y = heave(t) + noise * GaussianNoise(seed, i);
+    const double ps = smopa.Sample(y).w, pa = ar.Sample(y);
+    if (trace) trace->push_back({t, heave(t), y, ps});
+    if (t < lock_on) continue;
+    const double future = heave(t + horizon);
+    es += (ps - future) * (ps - future);
+    ed += (y - future) * (y - future);
+    ea += (pa - future) * (pa - future);
+    rms += future * future;
+  }
+  return {std::sqrt(es / rms), std::sqrt(ed / rms), std::sqrt(ea / rms)};
+}
+
+}  // namespace ahc

@@ -20,6 +20,7 @@
 
 #include <complex>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -133,6 +134,19 @@ class ArPredictor {
   Eigen::VectorXd coef_;
   double refit_samples_, window_samples_;
 };
+
+// Scores the three predictors on a synthetic record: heave(t) sampled at `rate`, plus white noise
+// of std `noise`; relative RMS errors (to the RMS of the true heave) of the prediction of
+// heave(t + H) over t >= lock_on. If trace is given it receives (t, true, measured, SMOPA).
+struct PredictorScores {
+  double smopa = 0, delayed = 0, ar = 0;
+};
+struct TraceRow {
+  double t, truth, measured, predicted;
+};
+PredictorScores ScorePredictors(const std::function<double(double)>& heave, double duration,
+                                double horizon, double rate, double noise, uint64_t seed,
+                                double lock_on, std::vector<TraceRow>* trace = nullptr);
 
 }  // namespace ahc
 
