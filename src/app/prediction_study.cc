@@ -1,6 +1,3 @@
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,15 +9,6 @@
 #include "src/core/params.h"
 #include "src/core/predictor.h"
 #include "src/core/sea_state.h"
-
-extern char** environ;
-
-#ifndef AHC_PYTHON
-#define AHC_PYTHON "python3"
-#endif
-#ifndef AHC_SOURCE_DIR
-#define AHC_SOURCE_DIR "."
-#endif
 
 namespace ahc::app {
 
@@ -71,19 +59,7 @@ nlohmann::json PredictionStudy(const std::string& out_dir, bool plots) {
        << cases[2].heave(r.t + 0.5) << "\n";
   }
   tr.close();
-  if (plots) {
-    const char* env = std::getenv("AHC_PYTHON");
-    std::string python = env && *env ? env : AHC_PYTHON;
-    std::string script = std::string(AHC_SOURCE_DIR) + "/scripts/plot_prediction.py";
-    std::string dir = out_dir;
-    std::vector<char*> argv = {python.data(), script.data(), dir.data(), nullptr};
-    pid_t pid;
-    int status = -1;
-    if (posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) == 0) {
-      waitpid(pid, &status, 0);
-    }
-    summary["plots"] = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  }
+  if (plots) summary["plots"] = RunPlotScript("plot_prediction.py", {out_dir});
   std::ofstream(fs::path(out_dir) / "prediction.json") << summary.dump(2) << "\n";
   return summary;
 }

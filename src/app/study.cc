@@ -23,6 +23,25 @@ extern char** environ;
 
 namespace ahc::app {
 
+bool RunPlotScript(const std::string& script, std::vector<std::string> args) {
+  const char* env = std::getenv("AHC_PYTHON");
+  std::string python = env && *env ? env : AHC_PYTHON;
+  args.insert(args.begin(), std::string(AHC_SOURCE_DIR) + "/scripts/" + script);
+  args.insert(args.begin(), python);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  int status = -1;
+  if (posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) == 0) {
+    waitpid(pid, &status, 0);
+  }
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (!ok) std::fprintf(stderr, "warning: %s failed (needs %s with matplotlib)\n", script.c_str(),
+                        python.c_str());
+  return ok;
+}
+
 nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots) {
   namespace fs = std::filesystem;
   using namespace ahc::di;
@@ -70,22 +89,7 @@ nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots) {
   }
   s["tracking_error_B_after_0.75s"] = late;
   std::ofstream(fs::path(out_dir) / "double_integrator.json") << s.dump(2) << "\n";
-  if (plots) {
-    const char* env = std::getenv("AHC_PYTHON");
-    std::string python = env && *env ? env : AHC_PYTHON;
-    std::string script = std::string(AHC_SOURCE_DIR) + "/scripts/plot_double_integrator.py";
-    std::string csv_arg = csv_path.string(), out_arg = out_dir;
-    std::vector<char*> argv = {python.data(), script.data(), csv_arg.data(), out_arg.data(),
-                               nullptr};
-    pid_t pid;
-    int status = -1;
-    if (posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) == 0) {
-      waitpid(pid, &status, 0);
-    }
-    s["plots"] = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (!s["plots"]) std::fprintf(stderr, "warning: plotting failed (needs %s with matplotlib)\n",
-                                  python.c_str());
-  }
+  if (plots) s["plots"] = RunPlotScript("plot_double_integrator.py", {csv_path.string(), out_dir});
   return s;
 }
 

@@ -3,6 +3,7 @@
 #define AHC_APP_STUDY_H_
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -17,6 +18,10 @@ nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots);
 // horizons 0.1-1.5 s, 5 mm noise, after a 2-minute lock-on), DIR/prediction_trace.csv and, with
 // matplotlib, the two plots. Returns the errors at H = 0.5 s.
 nlohmann::json PredictionStudy(const std::string& out_dir, bool plots);
+
+// Runs scripts/<script> with .venv's python (or $AHC_PYTHON) and the given arguments; true when
+// it exits 0.
+bool RunPlotScript(const std::string& script, std::vector<std::string> args);
 
 }  // namespace ahc::app
 
