@@ -61,7 +61,7 @@ Image OffscreenRenderer::Render(const mjModel* m, mjData* d, const std::string& 
   const mjrRect viewport = {0, 0, width_, height_};
   mjr_render(viewport, &scene_, &context_);
   if (!labels.empty()) {
-    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, labels.c_str(), values.c_str(),
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPRIGHT, viewport, labels.c_str(), values.c_str(),
                 &context_);
   }
   Image image;

@@ -26,7 +26,7 @@ class OffscreenRenderer {
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
-  // Renders d as it stands (positions from its last forward pass). The overlay is drawn top-left
+  // Renders d as it stands (positions from its last forward pass). The overlay is drawn top-right
   // as two columns (labels, values); empty strings draw nothing.
   Image Render(const mjModel* m, mjData* d, const std::string& labels,
                const std::string& values);
