@@ -165,11 +165,9 @@ void CylinderActuator::Tick(const mjModel* m, mjData* d, const CylinderState& s,
     mjtNum* ms = cs + ControllerBlock::kStateSize;
     if (step % loop_->mru_period_steps == 0) {
       const long k = static_cast<long>(ms[ControllerBlock::kMruCount]);
-      mjtNum* line = ms + ControllerBlock::kMruLine;
-      line[k % lay.line] = d->qpos[loop_->heave_qpos];
-      const double old = line[(k >= lay.delay ? k - lay.delay : 0) % lay.line];
-      const double measured = lay.mru.Output(old, static_cast<uint64_t>(k), d->time,
-                                             ms[ControllerBlock::kMruMeasured]);
+      const double measured =
+          lay.mru.Sample(ms + ControllerBlock::kMruLine, lay.delay, k, d->qpos[loop_->heave_qpos],
+                         d->time, ms[ControllerBlock::kMruMeasured]);
       double* pstate = ms + ControllerBlock::kMruLine + lay.line;
       loop_->predictor->Load(pstate);
       const Prediction pr = loop_->predictor->Sample(measured);

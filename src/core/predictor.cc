@@ -75,6 +75,14 @@ double GaussianNoise(uint64_t seed, uint64_t index) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
 }
 
+double MruParams::Sample(double* line, int delay, long k, double heave, double t,
+                         double previous) const {
+  const int len = delay + 1;
+  line[k % len] = heave;
+  const double old = line[(k >= delay ? k - delay : 0) % len];
+  return Output(old, static_cast<uint64_t>(k), t, previous);
+}
+
 std::span<const ParamSpec> PredictorParams::Specs() { return kPredictorSpecs; }
 PredictorParams PredictorParams::From(const ParamSet& s) {
   PredictorParams p;

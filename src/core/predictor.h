@@ -45,6 +45,9 @@ struct MruParams {
   // The MRU output at time t for sample `index`, from the heave measured `delay` ago; previous
   // is the last output (what a frozen MRU repeats).
   double Output(double delayed_heave, uint64_t index, double t, double previous) const;
+  // One MRU sample k at time t: stores the true heave in the delay line (length delay + 1, kept
+  // by the caller) and returns the output, from the sample `delay` periods old.
+  double Sample(double* line, int delay, long k, double heave, double t, double previous) const;
 };
 
 // Zero-mean, unit-variance Gaussian from (seed, index): counter-based, so the noise needs no state
