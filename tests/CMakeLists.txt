@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(core_test core_test.cc hydraulics_core_test.cc double_integrator_test.cc
   predictor_test.cc)
 target_link_libraries(core_test PRIVATE ahc_core ahc_study GTest::gtest_main)
+target_include_directories(core_test PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(core_test DISCOVERY_TIMEOUT 60)
 
 # Tests that load build/lib/libahc_plugin.so like any MuJoCo user would.

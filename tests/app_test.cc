@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_util.h"
+
 #include "src/app/model.h"
 #include "src/app/params_cmd.h"
 #include "src/app/renderer.h"
@@ -24,14 +26,7 @@ namespace fs = std::filesystem;
 const std::string kSource = AHC_SOURCE_DIR;
 const std::string kScenarios = kSource + "/models/scenarios";
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using ahc::testing::ErrorOf;
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

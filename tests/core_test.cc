@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_util.h"
+
 #include "core/cable.h"
 #include "core/params.h"
 #include "core/sea_state.h"
@@ -26,14 +28,7 @@ SeaStateParams Sea(std::vector<std::pair<std::string, std::string>> kv) {
   return SeaStateParams::From(set);
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using ahc::testing::ErrorOf;
 
 TEST(Params, StrictNumbers) {
   double v;

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_util.h"
+
 #include "core/friction.h"
 #include "core/hydraulics.h"
 #include "core/params.h"
@@ -21,14 +23,7 @@ CylinderParams Defaults(std::vector<std::pair<std::string, std::string>> kv = {}
   return CylinderParams::From(c, f);
 }
 
-std::string ErrorOf(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using ahc::testing::ErrorOf;
 
 TEST(CylinderParams, CrossChecksNameTheParameters) {
   EXPECT_EQ(ErrorOf([] { Defaults(); }), "");

@@ -84,6 +84,24 @@ Bool EvalH(Index n, Number*, Bool, Number obj_factor, Index, Number*, Bool, Inde
   return true;
 }
 
+// x1' = x2, x2' = u(t, x1, x2) from (x1, x2) by semi-implicit Euler, u saturated at u_ub.
+template <typename Law>
+Trajectory Integrate(const Problem& p, double x1, double x2, double dt, Law law) {
+  Trajectory tr;
+  const long n = std::lround(p.t_end / dt);
+  for (long i = 0; i <= n; ++i) {
+    const double t = i * dt;
+    const double u = std::min(law(t, x1, x2), p.u_ub);
+    tr.t.push_back(t);
+    tr.x1.push_back(x1);
+    tr.x2.push_back(x2);
+    tr.u.push_back(u);
+    x2 += u * dt;
+    x1 += x2 * dt;
+  }
+  return tr;
+}
+
 }  // namespace
 
 Target TargetAt(double t) {
@@ -107,38 +125,21 @@ double LowerSurface(const Problem& p, const VsGains& g, double x1, double* x_a, 
 }
 
 Trajectory SimulateVs(const Problem& p, const VsGains& g, double dt) {
-  Trajectory tr;
   double xa, xp, xb;
   LowerSurface(p, g, 0, &xa, &xp, &xb);
   const Target t0 = TargetAt(0);
-  double x1 = t0.x, x2 = t0.v;
-  const long n = std::lround(p.t_end / dt);
-  for (long i = 0; i <= n; ++i) {
-    const double t = i * dt;
+  return Integrate(p, t0.x, t0.v, dt, [&](double t, double x1, double x2) {
     const Target d = TargetAt(t);
     const double phi2 = -g.k4 * (x1 - d.x) + d.v;  // eq. (30)
-    double u;
     if (phi2 < LowerSurface(p, g, x1)) {  // VS law, Fig. 4: tracking would cross Gamma_2
-      if (x1 < xb) {
-        const double sigma = LowerSurface(p, g, x1) - x2;  // eq. (26)
-        u = x1 <= xa ? -g.k_oa * x2 + g.k1 * sigma                                  // eq. (27)
-                     : -p.u_ub * x2 / std::sqrt(2 * p.u_ub * (x1 - xp)) + g.k2 * sigma;
-      } else {
-        u = -g.k3 * (x2 - p.x2_lb);  // eq. (28)
-      }
-    } else {
-      const double phi2_dot = -g.k4 * (x2 - d.v) + d.a;
-      u = phi2_dot - (x1 - d.x) - g.k5 * (x2 - phi2);  // eq. (29)
+      if (x1 >= xb) return -g.k3 * (x2 - p.x2_lb);  // eq. (28)
+      const double sigma = LowerSurface(p, g, x1) - x2;  // eq. (26)
+      return x1 <= xa ? -g.k_oa * x2 + g.k1 * sigma      // eq. (27)
+                      : -p.u_ub * x2 / std::sqrt(2 * p.u_ub * (x1 - xp)) + g.k2 * sigma;
     }
-    u = std::min(u, p.u_ub);
-    tr.t.push_back(t);
-    tr.x1.push_back(x1);
-    tr.x2.push_back(x2);
-    tr.u.push_back(u);
-    x2 += u * dt;
-    x1 += x2 * dt;
-  }
-  return tr;
+    const double phi2_dot = -g.k4 * (x2 - d.v) + d.a;
+    return phi2_dot - (x1 - d.x) - g.k5 * (x2 - phi2);  // eq. (29)
+  });
 }
 
 Trajectory IdealTrajectory(const Problem& p, double dt) {
@@ -230,23 +231,12 @@ Refinement RefineTrajectory(const Problem& p, int terms, int collocation) {
 }
 
 Trajectory SimulateRefined(const Problem& p, const Refinement& r, const VsGains& g, double dt) {
-  Trajectory tr;
-  double x1 = r.Eval(0, 0), x2 = r.Eval(0, 1);
-  const long n = std::lround(p.t_end / dt);
-  for (long i = 0; i <= n; ++i) {
-    const double t = i * dt;
+  return Integrate(p, r.Eval(0, 0), r.Eval(0, 1), dt, [&](double t, double x1, double x2) {
     const double xd = r.Eval(t, 0), vd = r.Eval(t, 1), ad = r.Eval(t, 2);
     const double phi2 = -g.k4 * (x1 - xd) + vd;
     const double phi2_dot = -g.k4 * (x2 - vd) + ad;
-    const double u = std::min(phi2_dot - (x1 - xd) - g.k5 * (x2 - phi2), p.u_ub);
-    tr.t.push_back(t);
-    tr.x1.push_back(x1);
-    tr.x2.push_back(x2);
-    tr.u.push_back(u);
-    x2 += u * dt;
-    x1 += x2 * dt;
-  }
-  return tr;
+    return phi2_dot - (x1 - xd) - g.k5 * (x2 - phi2);
+  });
 }
 
 double Sample(const Trajectory& tr, const std::vector<double>& values, double t) {
