@@ -41,8 +41,16 @@ std::unique_ptr<Vessel> Vessel::Create(const mjModel* m, int instance) {
       new Vessel(std::move(sea), m->jnt_qposadr[joint], m->jnt_dofadr[joint], mass));
 }
 
+HeaveSample Vessel::HeaveAt(double t) const {
+  if (t != cached_t_) {
+    cached_ = sea_.Heave(t);
+    cached_t_ = t;
+  }
+  return cached_;
+}
+
 void Vessel::Compute(const mjModel* m, mjData* d, int instance, int capability) const {
-  const HeaveSample s = sea_.Heave(d->time);
+  const HeaveSample s = HeaveAt(d->time);
   if (capability & mjPLUGIN_PASSIVE) {
     d->qfrc_passive[dof_adr_] += HeaveDriveForce(subtree_mass_, -m->opt.gravity[2], s.zdd);
   }
@@ -56,7 +64,7 @@ void Vessel::Compute(const mjModel* m, mjData* d, int instance, int capability) 
 }
 
 void Vessel::Advance(const mjModel* m, mjData* d) const {
-  const HeaveSample s = sea_.Heave(d->time);
+  const HeaveSample s = HeaveAt(d->time);
   d->qpos[qpos_adr_] = s.z;
   d->qvel[dof_adr_] = s.zd;
 }

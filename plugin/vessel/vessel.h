@@ -35,6 +35,13 @@ class Vessel {
   Vessel(SeaState sea, int qpos_adr, int dof_adr, double subtree_mass)
       : sea_(std::move(sea)), qpos_adr_(qpos_adr), dof_adr_(dof_adr), subtree_mass_(subtree_mass) {}
 
+  // The heave at one time, memoized: compute (passive, sensor) and the next step's compute ask for
+  // the time advance() just evaluated, so a step costs one evaluation instead of three. A pure
+  // function of t, per mjData: copies and parallel data stay bit-identical.
+  HeaveSample HeaveAt(double t) const;
+  mutable double cached_t_ = -1.0;
+  mutable HeaveSample cached_;
+
   SeaState sea_;
   int qpos_adr_;
   int dof_adr_;
