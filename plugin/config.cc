@@ -1,5 +1,9 @@
 #include "plugin/config.h"
 
+#include <stdexcept>
+
+#include "plugin/attributes.h"
+
 #include <string>
 #include <vector>
 
@@ -26,6 +30,18 @@ std::vector<const char*> AttributeNames(std::span<const ParamSpec> specs) {
   std::vector<const char*> names;
   for (const ParamSpec& s : specs) names.push_back(s.name.data());
   return names;
+}
+
+std::vector<const char*> PluginAttributeNames(std::string_view plugin) {
+  for (const PluginAttributes& pa : AllPluginAttributes()) {
+    if (pa.plugin != plugin) continue;
+    std::vector<const char*> names;
+    for (const auto& table : pa.tables) {
+      for (const char* n : AttributeNames(table)) names.push_back(n);
+    }
+    return names;
+  }
+  throw std::logic_error("no attribute tables declared for " + std::string(plugin));
 }
 
 }  // namespace ahc::plugin

@@ -4,6 +4,8 @@
 
 #include <span>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -21,6 +23,8 @@ int RequireId(const mjModel* m, mjtObj type, const std::string& name, const std:
 
 // The attribute names of specs, for mjpPlugin::attributes (pointers into the static tables).
 std::vector<const char*> AttributeNames(std::span<const ParamSpec> specs);
+// All attribute names of a registered plugin, from its tables in plugin/attributes.h.
+std::vector<const char*> PluginAttributeNames(std::string_view plugin);
 
 }  // namespace ahc::plugin
 

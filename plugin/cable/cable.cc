@@ -13,12 +13,6 @@ namespace {
 
 constexpr char kName[] = "ahc.cable";
 
-std::vector<const char*> Attributes() {
-  std::vector<const char*> names = AttributeNames(RopeParams::Specs());
-  for (const char* n : AttributeNames(kCableMapping)) names.push_back(n);
-  return names;
-}
-
 }  // namespace
 
 std::unique_ptr<Cable> Cable::Create(const mjModel* m, int instance) {
@@ -59,7 +53,7 @@ void Cable::RegisterPlugin() {
   plugin.name = kName;
   plugin.capabilityflags |= mjPLUGIN_PASSIVE | mjPLUGIN_SENSOR;
   plugin.needstage = mjSTAGE_VEL;
-  static const std::vector<const char*> attributes = Attributes();
+  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
   plugin.nattribute = attributes.size();
   plugin.attributes = attributes.data();
   BindLifecycle<Cable>(&plugin);

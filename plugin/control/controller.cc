@@ -12,14 +12,6 @@ namespace {
 
 constexpr char kName[] = "ahc.controller";
 
-std::vector<const char*> Attributes() {
-  std::vector<const char*> names = AttributeNames(ControllerParams::Specs());
-  for (const char* n : AttributeNames(kControllerMapping)) names.push_back(n);
-  for (const char* n : AttributeNames(MruParams::Specs())) names.push_back(n);
-  for (const char* n : AttributeNames(PredictorParams::Specs())) names.push_back(n);
-  return names;
-}
-
 }  // namespace
 
 ControllerParams ControllerBlock::Parse(const mjModel* m, int instance) {
@@ -71,7 +63,7 @@ void ControllerBlock::RegisterPlugin() {
   mjp_defaultPlugin(&plugin);
   plugin.name = kName;
   plugin.capabilityflags = 0;  // a parameter block with state; ahc.cylinder runs it
-  static const std::vector<const char*> attributes = Attributes();
+  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
   plugin.nattribute = attributes.size();
   plugin.attributes = attributes.data();
   BindLifecycle<ControllerBlock>(&plugin);

@@ -15,13 +15,6 @@ namespace {
 
 constexpr char kName[] = "ahc.cylinder";
 
-std::vector<const char*> Attributes() {
-  std::vector<const char*> names = AttributeNames(CylinderParams::Specs());
-  for (const char* n : AttributeNames(LuGreParams::Specs())) names.push_back(n);
-  for (const char* n : AttributeNames(kCylinderMapping)) names.push_back(n);
-  return names;
-}
-
 void StoreState(const CylinderState& s, mjtNum* out) {
   out[0] = s.p_cap;
   out[1] = s.p_rod;
@@ -82,7 +75,7 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
                  FormatNumber(cparams.control_period) + " s: must be a multiple of the model " +
                  "timestep " + FormatNumber(m->opt.timestep) + " s");
     }
-    Loop l{VsController(cparams, x_min, x_max), ci, std::lround(n)};
+    Loop l{VsController(cparams, x_min, x_max), ci, std::lround(n), -1, -1, -1, {}, 0, nullptr};
     const ParamSet cmap = ReadConfig(m, ci, kControllerMapping, "ahc.controller");
     if (!cmap.Text("heave_joint").empty()) {
       const int hj = RequireId(m, mjOBJ_JOINT, cmap.Text("heave_joint"),
@@ -179,11 +172,12 @@ void CylinderActuator::Tick(const mjModel* m, mjData* d, const CylinderState& s,
       ms[ControllerBlock::kMruPredRate] = pr.w_rate;
       ms[ControllerBlock::kMruPredAccel] = pr.w_accel;
     }
-    const double dt = d->time - ms[ControllerBlock::kMruTime];
-    const double a = ms[ControllerBlock::kMruPredAccel], r = ms[ControllerBlock::kMruPredRate];
-    in.heave = ms[ControllerBlock::kMruPred] + r * dt + 0.5 * a * dt * dt;
-    in.heave_rate = r + a * dt;
-    in.heave_accel = a;
+    const Prediction held{ms[ControllerBlock::kMruPred], ms[ControllerBlock::kMruPredRate],
+                          ms[ControllerBlock::kMruPredAccel], true};
+    const Prediction now = held.Advanced(d->time - ms[ControllerBlock::kMruTime]);
+    in.heave = now.w;
+    in.heave_rate = now.w_rate;
+    in.heave_accel = now.w_accel;
   }
   in.enabled = d->ctrl[ctrl_adr_] > -0.5;
   const ControllerState state{cs[0], cs[1], cs[2], cs[3], cs[4], cs[5], cs[6], cs[7]};
@@ -226,7 +220,7 @@ void CylinderActuator::RegisterPlugin() {
   mjp_defaultPlugin(&plugin);
   plugin.name = kName;
   plugin.capabilityflags |= mjPLUGIN_ACTUATOR;
-  static const std::vector<const char*> attributes = Attributes();
+  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
   plugin.nattribute = attributes.size();
   plugin.attributes = attributes.data();
   BindLifecycle<CylinderActuator>(&plugin);

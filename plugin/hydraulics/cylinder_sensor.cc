@@ -82,7 +82,7 @@ void CylinderSensor::RegisterPlugin() {
   plugin.name = kName;
   plugin.capabilityflags |= mjPLUGIN_SENSOR;
   plugin.needstage = mjSTAGE_ACC;
-  static const std::vector<const char*> attributes = AttributeNames(kCylinderSensorAttributes);
+  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
   plugin.nattribute = attributes.size();
   plugin.attributes = attributes.data();
   BindLifecycle<CylinderSensor>(&plugin);

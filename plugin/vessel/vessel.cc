@@ -13,12 +13,6 @@ namespace {
 
 constexpr char kName[] = "ahc.vessel";
 
-std::vector<const char*> Attributes() {
-  std::vector<const char*> names = AttributeNames(SeaStateParams::Specs());
-  for (const char* n : AttributeNames(kVesselMapping)) names.push_back(n);
-  return names;
-}
-
 }  // namespace
 
 std::unique_ptr<Vessel> Vessel::Create(const mjModel* m, int instance) {
@@ -75,7 +69,7 @@ void Vessel::RegisterPlugin() {
   plugin.name = kName;
   plugin.capabilityflags |= mjPLUGIN_PASSIVE | mjPLUGIN_SENSOR;
   plugin.needstage = mjSTAGE_POS;
-  static const std::vector<const char*> attributes = Attributes();
+  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
   plugin.nattribute = attributes.size();
   plugin.attributes = attributes.data();
   BindLifecycle<Vessel>(&plugin);

@@ -77,6 +77,10 @@ struct PredictorParams {
 struct Prediction {
   double w = 0, w_rate = 0, w_accel = 0;  // at t + H [m, m/s, m/s^2]
   bool locked = false;                    // frequencies identified at least once
+  // The same prediction dt later (between samples): second-order Taylor step.
+  Prediction Advanced(double dt) const {
+    return {w + w_rate * dt + 0.5 * w_accel * dt * dt, w_rate + w_accel * dt, w_accel, locked};
+  }
 };
 
 // One SMOPA instance. Configure allocates (history, FFT plan); Sample() allocates nothing except
