@@ -66,7 +66,39 @@ TEST(Predictor, JonswapHeave) {
   Report("JONSWAP Tp 8 s", e);
   EXPECT_LE(e.smopa, 0.15);
   EXPECT_LE(e.smopa, 0.5 * e.delayed);
-  // Not asserted: the AR(40) baseline is better here (0.044 vs 0.089); see the README table.
+  // Not asserted: the AR(40) baseline is better here (0.044 vs 0.086); see the README table.
+}
+
+// A sea whose spectrum changes slowly: the period drifts from 8 to 11 s over 20 minutes. The
+// sliding window follows it; after each identification the observer re-runs on the history, so
+// the frequency updates cost no transient.
+TEST(Predictor, FollowsASlowlyDriftingPeriod) {
+  const double t0 = 8, t1 = 11, duration = 1200, k = (t1 - t0) / duration;
+  // Instantaneous frequency 1 / (t0 + k t); the phase is its integral.
+  const auto heave = [=](double t) { return 0.2 * std::sin(2 * kPi * std::log1p(k * t / t0) / k); };
+  ParamSet set(PredictorParams::Specs(), "");
+  PredictorParams p = PredictorParams::From(set);
+  p.horizon = kHorizon;
+  p.sample_rate = kRate;
+  SmopaPredictor smopa(p);
+  double e = 0, ed = 0, rms = 0;
+  for (long i = 0; i < std::lround(duration * kRate); ++i) {
+    const double t = i / kRate, y = heave(t) + kNoise * GaussianNoise(7, i);
+    const double pred = smopa.Sample(y).w;
+    if (t < kLockOn || t + kHorizon > duration) continue;
+    const double future = heave(t + kHorizon);
+    e += (pred - future) * (pred - future);
+    ed += (y - future) * (y - future);
+    rms += future * future;
+  }
+  // The identified frequency is the window's average: that of its middle, 60 s before the end.
+  const double f_mid = 1.0 / (t0 + k * (duration - 0.5 * p.window));
+  std::printf("period 8 -> 11 s: SMOPA %.4f, delayed %.4f; last frequency %.5f Hz, window middle "
+              "%.5f Hz\n", std::sqrt(e / rms), std::sqrt(ed / rms), smopa.frequencies()[0], f_mid);
+  EXPECT_LE(std::sqrt(e / rms), 0.05);
+  EXPECT_LE(std::sqrt(e / rms), 0.5 * std::sqrt(ed / rms));
+  ASSERT_EQ(smopa.frequencies().size(), 1u);
+  EXPECT_NEAR(smopa.frequencies()[0], f_mid, 0.005 * f_mid);
 }
 
 TEST(Predictor, MruNoiseIsWhiteGaussianAndReproducible) {

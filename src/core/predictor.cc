@@ -183,7 +183,7 @@ void SmopaPredictor::Rebuild() {
   predict_ = (az * (p_.horizon - 0.5 * ts_)).exp();
 }
 
-void SmopaPredictor::Identify() {
+bool SmopaPredictor::Identify() {
   const size_t len = history_.size();
   const size_t have = std::min<size_t>(len, count_);
   const size_t nfft = fft_in_.size();
@@ -223,29 +223,25 @@ void SmopaPredictor::Identify() {
     for (double c : chosen) far &= std::abs(c - f) > std::max(4 * cell, 0.2 * std::min(c, f));
     if (far) chosen.push_back(f);
   }
-  if (chosen.empty()) return;
+  if (chosen.empty()) return false;
   std::sort(chosen.begin(), chosen.end());
-  // The state z = (w, w', ...) keeps its meaning when the model order changes: keep its head.
-  const int n_new = 2 * static_cast<int>(chosen.size());
-  Vec z(n_);
-  for (int k = 0; k < n_; ++k) z(k) = xhat_(n_ - 1 - k);
-  Vec z_new = Vec::Zero(n_new);
-  z_new.head(std::min(n_, n_new)) = z.head(std::min(n_, n_new));
-  n_ = n_new;
-  xhat_.resize(n_);
-  for (int k = 0; k < n_; ++k) xhat_(k) = z_new(n_ - 1 - k);
   freq_ = chosen;
+  n_ = 2 * static_cast<int>(chosen.size());
   locked_ = true;
   Rebuild();
+  // The observer state belongs to the old model: its higher derivatives are estimates under the
+  // old frequencies (or missing when the order grows), and a slow observer would take many time
+  // constants to forget them. Re-run the new observer over the recent history instead, long
+  // enough for its slowest pole (10 time constants) to settle.
+  const size_t rerun = std::min<size_t>(
+      have, static_cast<size_t>(std::ceil(10.0 / p_.observer_pole * p_.sample_rate)));
+  xhat_ = Vec::Zero(n_);
+  xhat_(n_ - 1) = history_[(count_ - rerun) % len];
+  for (size_t i = 0; i < rerun; ++i) Observe(history_[(count_ - rerun + i) % len]);
+  return true;
 }
 
-Prediction SmopaPredictor::Sample(double y) {
-  history_[count_ % history_.size()] = y;
-  ++count_;
-  const long per_update = std::lround(p_.update_interval * p_.sample_rate);
-  const long first = std::lround(std::min(p_.window, 30.0) * p_.sample_rate);
-  if (count_ >= first && (count_ - first) % per_update == 0) Identify();
-  if (count_ == 1) xhat_(n_ - 1) = y;  // start on the first measurement
+void SmopaPredictor::Observe(double y) {
   // Observer, eq. (7): sliding-mode injection outside the boundary layer, linear inside it.
   const double e = xhat_(n_ - 1) - y;
   if (std::abs(e) > boundary_) {
@@ -253,6 +249,17 @@ Prediction SmopaPredictor::Sample(double y) {
   } else {
     xhat_ = phi_cl_ * xhat_ + gamma_cl_ * y;
   }
+}
+
+Prediction SmopaPredictor::Sample(double y) {
+  history_[count_ % history_.size()] = y;
+  ++count_;
+  const long per_update = std::lround(p_.update_interval * p_.sample_rate);
+  const long first = std::lround(std::min(p_.window, 30.0) * p_.sample_rate);
+  if (count_ == 1) xhat_(n_ - 1) = y;  // start on the first measurement
+  // An identification ends with the state observed up to and including y.
+  const bool identify = count_ >= first && (count_ - first) % per_update == 0;
+  if (!(identify && Identify())) Observe(y);
   Vec z(n_);
   for (int k = 0; k < n_; ++k) z(k) = xhat_(n_ - 1 - k);
   const Vec zp = predict_ * z;

@@ -12,8 +12,9 @@
 // -lambda (so the layer, which filters the sensor noise, is stable too).
 // Mode frequencies: every `update_interval`, a Hann-windowed, zero-padded FFT (Eigen) of the last
 // `window` seconds; the N largest local maxima in the band, refined by a parabola through the
-// log-magnitude. A slowly changing spectrum is followed because the window slides; the state z
-// (the heave and its derivatives) carries over unchanged when the frequencies change.
+// log-magnitude. A slowly changing spectrum is followed because the window slides; after each
+// identification the new observer re-runs over the recent history, so its state is settled for
+// the new model at once.
 // Prediction at horizon H: z(t + H) = exp(A_z H) z(t), so w, w', w'' come out together.
 #ifndef AHC_CORE_PREDICTOR_H_
 #define AHC_CORE_PREDICTOR_H_
@@ -101,8 +102,9 @@ class SmopaPredictor {
   void Load(const double* in);
 
  private:
-  void Identify();
+  bool Identify();  // false when no mode was found (the model is kept)
   void Rebuild();
+  void Observe(double y);  // one observer step on measurement y
 
   PredictorParams p_;
   int n_;                       // 2N
