@@ -64,10 +64,8 @@ TEST(Mru, PredictionCompensatesTheDelay) {
   EXPECT_EQ(on.metrics["endstop_hits"], 0);
 }
 
-// JONSWAP in range (Hs 0.2 m, Tp 8 s) through the delayed, noisy MRU. The issue asks for a
-// heave_reduction of 0.85; SMOPA's three-mode model reaches about 0.83 here (its broadband
-// prediction and rate errors, see README), so this test asserts what holds: no end-stop hit and
-// most of what the delay costs won back.
+// JONSWAP in range (Hs 0.2 m, Tp 8 s) through the delayed, noisy MRU: heave_reduction >= 0.85,
+// no end-stop hit, and the residual at most half of what it is without prediction.
 TEST(Mru, JonswapInRangeWithPrediction) {
   const Attrs sea = {{"kind", "irregular"}, {"hs", "0.2"}, {"tp", "8"}, {"seed", "1"}};
   const Outcome on = Simulate(sea, kMru, 600);
@@ -78,22 +76,29 @@ TEST(Mru, JonswapInRangeWithPrediction) {
               1e3 * on.metrics["payload_heave_rms"].get<double>(),
               1e3 * off.metrics["payload_heave_rms"].get<double>());
   EXPECT_EQ(on.metrics["endstop_hits"], 0);
-  EXPECT_GE(r_on, 0.8);
+  EXPECT_GE(r_on, 0.85);
   EXPECT_LT(1 - r_on, 0.5 * (1 - r_off));  // the residual at most half of the delayed one's
 }
 
+// The controller issue's over-range cases, now through the delayed MRU and SMOPA.
 TEST(Mru, OverRangeWithDelayStillHoldsTheBounds) {
-  const Outcome r = Simulate({{"kind", "regular"}, {"amplitude", "0.4"}, {"period", "8"}}, kMru, 300);
-  const auto& j = r.metrics;
-  std::printf("over range with MRU delay: x in [%.4f, %.4f] m, v in [%.4f, %.4f] m/s, hits %d\n",
-              j["piston_position_min"].get<double>(), j["piston_position_max"].get<double>(),
-              j["piston_velocity_min"].get<double>(), j["piston_velocity_max"].get<double>(),
-              j["endstop_hits"].get<int>());
-  EXPECT_EQ(j["endstop_hits"], 0);
-  EXPECT_LE(std::abs(j["piston_position_min"].get<double>()), 1.04 * 0.12);
-  EXPECT_LE(std::abs(j["piston_position_max"].get<double>()), 1.04 * 0.12);
-  EXPECT_LE(std::abs(j["piston_velocity_min"].get<double>()), 1.05 * 0.09);
-  EXPECT_LE(std::abs(j["piston_velocity_max"].get<double>()), 1.05 * 0.09);
+  const std::vector<std::pair<const char*, Attrs>> cases = {
+      {"regular 0.4 m / 8 s", {{"kind", "regular"}, {"amplitude", "0.4"}, {"period", "8"}}},
+      {"JONSWAP Hs 1 m Tp 7 s",
+       {{"kind", "irregular"}, {"hs", "1.0"}, {"tp", "7"}, {"gamma", "3.3"}, {"seed", "1"}}}};
+  for (const auto& [name, sea] : cases) {
+    const Outcome r = Simulate(sea, kMru, name[0] == 'r' ? 300 : 1200);
+    const auto& j = r.metrics;
+    std::printf("over range with MRU delay, %s: x in [%.4f, %.4f] m, v in [%.4f, %.4f] m/s, "
+                "hits %d\n", name, j["piston_position_min"].get<double>(),
+                j["piston_position_max"].get<double>(), j["piston_velocity_min"].get<double>(),
+                j["piston_velocity_max"].get<double>(), j["endstop_hits"].get<int>());
+    EXPECT_EQ(j["endstop_hits"], 0) << name;
+    EXPECT_LE(std::abs(j["piston_position_min"].get<double>()), 1.04 * 0.12) << name;
+    EXPECT_LE(std::abs(j["piston_position_max"].get<double>()), 1.04 * 0.12) << name;
+    EXPECT_LE(std::abs(j["piston_velocity_min"].get<double>()), 1.05 * 0.09) << name;
+    EXPECT_LE(std::abs(j["piston_velocity_max"].get<double>()), 1.05 * 0.09) << name;
+  }
 }
 
 TEST(Mru, DropoutAndSpikeDoNotHitTheStopsAndThePredictorRecovers) {

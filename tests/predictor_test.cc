@@ -66,7 +66,7 @@ TEST(Predictor, JonswapHeave) {
   Report("JONSWAP Tp 8 s", e);
   EXPECT_LE(e.smopa, 0.15);
   EXPECT_LE(e.smopa, 0.5 * e.delayed);
-  // Not asserted: the AR(40) baseline is better here (0.044 vs 0.086); see the README table.
+  EXPECT_LT(e.smopa, e.ar);
 }
 
 // A sea whose spectrum changes slowly: the period drifts from 8 to 11 s over 20 minutes. The

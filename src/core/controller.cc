@@ -41,6 +41,8 @@ constexpr ParamSpec kControllerSpecs[] = {
     Real("velocity_min", "m/s", -0.09, -100.0, 100.0, "lower velocity bound"),
     Real("velocity_max", "m/s", 0.09, -100.0, 100.0, "upper velocity bound"),
     Real("acceleration_max", "m/s^2", 0.1, 1.0e-4, 100.0, "acceleration bound |x2'|"),
+    Real("velocity_approach_time", "s", 0.1, 0.0, 10.0,
+         "phi2 approaches a velocity bound no faster than (bound - phi2) / this (0: at a_max)"),
     Choice("observer", "on", "on|off", "friction observer, eq. (11)-(13)"),
     Real("observer_gain", "1/s", 20.0, 0.0, 1.0e4, "observer gain k"),
     Real("observer_exponent", "1", 1.0, 0.1, 5.0, "observer exponent mu"),
@@ -84,6 +86,7 @@ ControllerParams ControllerParams::From(const ParamSet& s) {
   p.velocity_min = s.Real("velocity_min");
   p.velocity_max = s.Real("velocity_max");
   p.acceleration_max = s.Real("acceleration_max");
+  p.velocity_approach_time = s.Real("velocity_approach_time");
   p.observer = s.Text("observer") == "on";
   p.observer_gain = s.Real("observer_gain");
   p.observer_exponent = s.Real("observer_exponent");
@@ -214,8 +217,16 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
     // (a switch of law would otherwise ask for a velocity step).
     phi2_dot = std::clamp(phi2_dot, -p_.acceleration_max, p_.acceleration_max);
     if (s.primed > 0) {
-      const double step = p_.acceleration_max * tc;
-      const double limited = std::clamp(phi2, s.phi2 - step, s.phi2 + step);
+      // Near a velocity bound the ramp eases in (first order, time constant
+      // velocity_approach_time): the velocity loop lags an a_max ramp, and a ramp that stops
+      // dead at the bound would carry the piston past it.
+      double up = p_.acceleration_max * tc, down = up;
+      if (p_.velocity_approach_time > 0) {
+        const double ease = tc / (p_.velocity_approach_time + tc);
+        up = std::min(up, std::max(0.0, p_.velocity_max - s.phi2) * ease);
+        down = std::min(down, std::max(0.0, s.phi2 - p_.velocity_min) * ease);
+      }
+      const double limited = std::clamp(phi2, s.phi2 - down, s.phi2 + up);
       if (limited != phi2) {
         phi2_dot = (limited - s.phi2) / tc;
         phi2 = limited;

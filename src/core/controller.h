@@ -63,6 +63,7 @@ struct ControllerParams {
   // Bounds (the mechanical stroke lies beyond the position bounds).
   double position_min = 0, position_max = 0, velocity_min = 0, velocity_max = 0;
   double acceleration_max = 0;
+  double velocity_approach_time = 0.1;  // [s]
   // Friction observer.
   bool observer = true;
   double observer_gain = 0, observer_exponent = 0, observer_eps = 0;

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
 
 #include <Eigen/Dense>
 #include <unsupported/Eigen/FFT>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <unsupported/Eigen/NonLinearOptimization>
+#include <unsupported/Eigen/NumericalDiff>
 
 namespace ahc {
 namespace {
@@ -28,13 +31,17 @@ constexpr ParamSpec kMruSpecs[] = {
 };
 
 constexpr ParamSpec kPredictorSpecs[] = {
-    Integer("predictor_modes", 3, 1, kMaxModes, "N: sinusoidal modes of the heave model, eq. (4)"),
-    Real("predictor_window", "s", 120.0, 20.0, 3600.0, "frequency identification window"),
+    Integer("predictor_modes", 4, 1, kMaxModes,
+            "N: most sinusoidal modes of the heave model, eq. (4)"),
+    Real("predictor_window", "s", 180.0, 20.0, 3600.0, "frequency identification window"),
     Real("predictor_update_interval", "s", 10.0, 0.5, 600.0, "identification period"),
     Real("predictor_band_low", "Hz", 0.04, 0.005, 1.0, "lowest mode frequency searched"),
     Real("predictor_band_high", "Hz", 0.4, 0.01, 5.0, "highest mode frequency searched"),
-    Real("predictor_observer_pole", "1/s", 1.0, 0.01, 100.0,
-         "lambda: observer poles (-lambda, spread by 25% each)"),
+    Real("predictor_observer_pole", "1/s", 1.0, 0.05, 10.0,
+         "lambda: observer poles -lambda (1 + 0.25 k), k = 0 .. 2N-1; pem starts from it"),
+    Choice("predictor_identification", "pem", "pem|peaks",
+           "modes: FFT peaks (peaks), or the peaks refined with their observer poles by "
+           "prediction-error minimization over the window (pem)"),
     Real("predictor_smo_gain", "m/s", 20.0, 1.0e-4, 1000.0,
          "M: sliding-mode gain; the boundary layer is M / k"),
 };
@@ -93,6 +100,8 @@ PredictorParams PredictorParams::From(const ParamSet& s) {
   p.band_high = s.Real("predictor_band_high");
   p.observer_pole = s.Real("predictor_observer_pole");
   p.smo_gain = s.Real("predictor_smo_gain");
+  p.identification = s.Text("predictor_identification") == "pem" ? PredictorParams::kPem
+                                                                   : PredictorParams::kPeaks;
   if (!(p.band_high > p.band_low)) {
     FailConfig(s.prefix() + "predictor_band_high = " + FormatNumber(p.band_high) +
                " Hz: must exceed predictor_band_low = " + FormatNumber(p.band_low) + " Hz");
@@ -118,15 +127,19 @@ void SmopaPredictor::Reset() {
   for (int i = 0; i < p_.modes; ++i) {  // before lock-on: spread over the band (geometric)
     freq_[i] = p_.band_low * std::pow(p_.band_high / p_.band_low, (i + 1.0) / (p_.modes + 1));
   }
+  poles_ = {p_.observer_pole, kPoleSpread};
   xhat_ = Vec::Zero(n_);
   Rebuild();
 }
 
-void SmopaPredictor::Rebuild() {
-  const int n = n_;
+SmoModel SmopaPredictor::BuildModel(const std::vector<double>& freq,
+                                   const ObserverPoles& poles) const {
+  const int n = 2 * static_cast<int>(freq.size());
+  SmoModel m;
+  m.n = n;
   // prod (s^2 + w_i^2), ascending coefficients a_0 .. a_n.
   std::vector<double> poly = {1.0};
-  for (double f : freq_) {
+  for (double f : freq) {
     const double w2 = std::pow(2 * kPi * f, 2);
     std::vector<double> next(poly.size() + 2, 0.0);
     for (size_t j = 0; j < poly.size(); ++j) {
@@ -141,7 +154,7 @@ void SmopaPredictor::Rebuild() {
   Mat perm = Mat::Zero(n, n);  // xbar = reverse(z): T_c
   for (int k = 0; k < n; ++k) perm(k, n - 1 - k) = 1.0;
   const Mat abar = perm * az * perm;
-  // Gain by Ackermann on the dual pair (Abar^T, Cbar^T): eig(Abar + K Cbar) = -lambda (spread),
+  // Gain by Ackermann on the dual pair (Abar^T, Cbar^T): eig(Abar + K Cbar) as below,
   // then written in Utkin's form K = k [L; -1]: k = -K_n is the output gain inside the boundary
   // layer and L shapes the rest, so that on the sliding surface e1' = (A11 + L A21) e1.
   const Mat at = abar.transpose();
@@ -153,34 +166,155 @@ void SmopaPredictor::Rebuild() {
     ctrb.col(k) = col;
     col = at * col;
   }
+  // Observer poles -lambda (1 + spread k), k = 0 .. 2N-1 (Ackermann's polynomial).
   Mat phi_d = Mat::Identity(n, n);
   for (int k = 0; k < n; ++k) {
-    phi_d = phi_d * (at + p_.observer_pole * (1.0 + 0.25 * k) * Mat::Identity(n, n));
+    phi_d = phi_d * (at + poles.lambda * (1.0 + poles.spread * k) * Mat::Identity(n, n));
   }
   Vec e_last = Vec::Zero(n);
   e_last(n - 1) = 1.0;
   const Vec gain = -(e_last.transpose() * ctrb.inverse() * phi_d).transpose();  // K
   // Injection K e_n inside the layer |e_n| < phi, K phi sign(e_n) outside it (= M [L; -1] sign).
   const double kout = std::max(std::abs(gain(n - 1)), 1e-9);
-  boundary_ = p_.smo_gain / kout;
+  m.boundary = p_.smo_gain / kout;
   // Exact discretizations: open loop with nu held (saturated), and closed loop inside the layer.
   Mat aug = Mat::Zero(n + 1, n + 1);
   aug.topLeftCorner(n, n) = abar * ts_;
   aug.block(0, n, n, 1) = gain * ts_;
   const Mat e1 = aug.exp();
-  phi_ = e1.topLeftCorner(n, n);
-  gamma_ = e1.block(0, n, n, 1);  // times the clipped error
+  m.phi = e1.topLeftCorner(n, n);
+  m.gamma = e1.block(0, n, n, 1);  // times the clipped error
   Mat acl = abar;
   acl.col(n - 1) += gain;  // Abar + K Cbar
   Mat aug2 = Mat::Zero(n + 1, n + 1);
   aug2.topLeftCorner(n, n) = acl * ts_;
   aug2.block(0, n, n, 1) = -gain * ts_;
   const Mat e2 = aug2.exp();
-  phi_cl_ = e2.topLeftCorner(n, n);
-  gamma_cl_ = e2.block(0, n, n, 1);
+  m.phi_cl = e2.topLeftCorner(n, n);
+  m.gamma_cl = e2.block(0, n, n, 1);
   // After the update xhat is the state at t + ts, reached with y held over the sample: on
-  // average the zero-order hold lags by ts / 2, so xhat stands for t + ts / 2.
-  predict_ = (az * (p_.horizon - 0.5 * ts_)).exp();
+  // average the zero-order hold lags by ts / 2, so xhat stands for t + ts / 2. Only the first
+  // row of exp(A_z H) is needed for w, the next ones for w' and w''.
+  m.predict = (az * (p_.horizon - 0.5 * ts_)).exp();
+  return m;
+}
+
+void SmopaPredictor::Step(const SmoModel& m, Vec& x, double y) {
+  // Observer, eq. (7): sliding-mode injection outside the boundary layer, linear inside it.
+  const double e = x(m.n - 1) - y;
+  if (std::abs(e) > m.boundary) {
+    x = m.phi * x + m.gamma * (e > 0 ? m.boundary : -m.boundary);
+  } else {
+    x = m.phi_cl * x + m.gamma_cl * y;
+  }
+}
+
+double SmopaPredictor::History(long i) const {
+  return history_[static_cast<size_t>(i) % history_.size()];
+}
+
+long SmopaPredictor::Settle(const ObserverPoles& poles) const {
+  const long have = std::min<long>(history_.size(), count_);
+  return std::min<long>(have / 2, std::lround(10.0 / poles.lambda * p_.sample_rate));
+}
+
+long SmopaPredictor::WindowRows(long settle) const {
+  const long have = std::min<long>(history_.size(), count_);
+  const long lead_i = static_cast<long>(std::floor(p_.horizon * p_.sample_rate));
+  return std::max<long>(0, have - lead_i - 1 - settle);
+}
+
+double SmopaPredictor::WindowError(const SmoModel& m, long settle, double* residuals,
+                                   long rows) const {
+  // The identification window: the last `have` samples. The observer starts on the first one,
+  // settles, then each prediction is compared with the measurement H later (linear
+  // interpolation between samples); that measurement's noise is independent of the prediction,
+  // so it only adds a constant. Returns the mean square; residuals past the end are zero.
+  const long have = std::min<long>(history_.size(), count_);
+  const long first = count_ - have;
+  const double lead = p_.horizon * p_.sample_rate;
+  const long lead_i = static_cast<long>(std::floor(lead));
+  const double frac = lead - lead_i;
+  Vec x = Vec::Zero(m.n);
+  x(m.n - 1) = History(first);
+  double sse = 0;
+  long r = 0;
+  for (long k = first; k + lead_i + 1 < count_; ++k) {
+    Step(m, x, History(k));
+    if (k - first < settle) continue;
+    double w = 0;  // first row of exp(A_z H) times z = reverse(xhat)
+    for (int j = 0; j < m.n; ++j) w += m.predict(0, j) * x(m.n - 1 - j);
+    const double e = w - ((1 - frac) * History(k + lead_i) + frac * History(k + lead_i + 1));
+    if (residuals && r < rows) residuals[r] = e;
+    sse += e * e;
+    ++r;
+  }
+  for (; residuals && r < rows; ++r) residuals[r] = 0;
+  return r > 0 ? sse / r : std::numeric_limits<double>::infinity();
+}
+
+// Prediction-error refinement (PEM) of the mode frequencies and the observer poles:
+// parameters (log f_1 .. log f_N, log lambda, log spread), residuals the window's H-ahead
+// prediction errors, all over the same rows (the settling length fixed at the start). Outside the
+// admissible set (band, 5 % spacing, pole ranges) every residual is large, so the
+// Levenberg-Marquardt step is rejected.
+struct PemFunctor {
+  using Scalar = double;
+  using InputType = Eigen::VectorXd;
+  using ValueType = Eigen::VectorXd;
+  using JacobianType = Eigen::MatrixXd;
+  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+  const SmopaPredictor* self;
+  long settle, rows;
+  double f_lo, f_hi, penalty;
+  int values() const { return static_cast<int>(rows); }
+  static constexpr double kLambdaLo = 0.05, kLambdaHi = 10.0, kSpreadLo = 0.02, kSpreadHi = 2.0;
+  int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& fvec) const {
+    const int n_modes = static_cast<int>(x.size()) - 2;
+    std::vector<double> f(n_modes);
+    for (int i = 0; i < n_modes; ++i) f[i] = std::exp(x(i));
+    std::sort(f.begin(), f.end());
+    const ObserverPoles poles{std::exp(x(n_modes)), std::exp(x(n_modes + 1))};
+    bool ok = f.front() >= f_lo && f.back() <= f_hi && poles.lambda >= kLambdaLo &&
+              poles.lambda <= kLambdaHi && poles.spread >= kSpreadLo && poles.spread <= kSpreadHi;
+    for (int i = 1; ok && i < n_modes; ++i) ok = f[i] > 1.05 * f[i - 1];
+    if (ok) {
+      const SmoModel m = self->BuildModel(f, poles);
+      ok = m.predict.allFinite() && m.phi_cl.allFinite() && m.phi.allFinite();
+      if (ok) {
+        self->WindowError(m, settle, fvec.data(), rows);
+        ok = fvec.allFinite();
+      }
+    }
+    if (!ok) fvec.setConstant(penalty);
+    return 0;
+  }
+};
+
+double SmopaPredictor::Refine(std::vector<double>* freq, ObserverPoles* poles) const {
+  const long settle = Settle(*poles), rows = WindowRows(settle);
+  if (rows < 8 * p_.sample_rate) return std::numeric_limits<double>::infinity();
+  const long have = std::min<long>(history_.size(), count_);
+  double ms = 0;
+  for (long i = count_ - have; i < count_; ++i) ms += History(i) * History(i) / have;
+  PemFunctor fn{this, settle, rows, p_.band_low, 2 * p_.band_high, 10 * std::sqrt(ms) + 1e-3};
+  const int n_modes = static_cast<int>(freq->size());
+  Eigen::VectorXd x(n_modes + 2);
+  for (int i = 0; i < n_modes; ++i) x(i) = std::log((*freq)[i]);
+  x(n_modes) = std::log(poles->lambda);
+  x(n_modes + 1) = std::log(poles->spread);
+  Eigen::NumericalDiff<PemFunctor> diff(fn, 1e-8);
+  Eigen::LevenbergMarquardt<Eigen::NumericalDiff<PemFunctor>> lm(diff);
+  lm.parameters.maxfev = 30 * (n_modes + 3);
+  lm.parameters.xtol = 1e-4;
+  lm.parameters.ftol = 1e-6;
+  lm.minimize(x);
+  Eigen::VectorXd fvec(rows);
+  fn(x, fvec);
+  for (int i = 0; i < n_modes; ++i) (*freq)[i] = std::exp(x(i));
+  std::sort(freq->begin(), freq->end());
+  *poles = {std::exp(x(n_modes)), std::exp(x(n_modes + 1))};
+  return fvec.squaredNorm() / rows;
 }
 
 bool SmopaPredictor::Identify() {
@@ -225,7 +359,35 @@ bool SmopaPredictor::Identify() {
   }
   if (chosen.empty()) return false;
   std::sort(chosen.begin(), chosen.end());
+  ObserverPoles poles{p_.observer_pole, kPoleSpread};
+  if (p_.identification == PredictorParams::kPem && p_.horizon >= ts_) {
+    // Refine the peaks by prediction-error minimization; a broadband sea also gets a candidate
+    // with one more mode above the peaks, for the spectral tail that dominates the error of a
+    // short-horizon prediction. The candidate with the smallest window error wins, the raw
+    // peaks included (all scored over the same rows).
+    const long settle = Settle(poles);
+    const SmoModel raw = BuildModel(chosen, poles);
+    double best = raw.predict.allFinite() ? WindowError(raw, settle, nullptr, 0)
+                                          : std::numeric_limits<double>::infinity();
+    std::vector<double> pick = chosen;
+    ObserverPoles pick_poles = poles;
+    const int extras = static_cast<int>(chosen.size()) < p_.modes ? 1 : 0;
+    for (int extra = 0; extra <= extras; ++extra) {
+      std::vector<double> f = chosen;
+      if (extra) f.push_back(std::min(2 * chosen.back(), 1.9 * p_.band_high));
+      ObserverPoles pl = poles;
+      const double ms = Refine(&f, &pl);
+      if (ms < best) {
+        best = ms;
+        pick = f;
+        pick_poles = pl;
+      }
+    }
+    chosen = pick;
+    poles = pick_poles;
+  }
   freq_ = chosen;
+  poles_ = poles;
   n_ = 2 * static_cast<int>(chosen.size());
   locked_ = true;
   Rebuild();
@@ -233,23 +395,14 @@ bool SmopaPredictor::Identify() {
   // old frequencies (or missing when the order grows), and a slow observer would take many time
   // constants to forget them. Re-run the new observer over the recent history instead, long
   // enough for its slowest pole (10 time constants) to settle.
-  const size_t rerun = std::min<size_t>(
-      have, static_cast<size_t>(std::ceil(10.0 / p_.observer_pole * p_.sample_rate)));
+  const size_t rerun = std::min<size_t>(have, Settle(poles_) * 2);
   xhat_ = Vec::Zero(n_);
   xhat_(n_ - 1) = history_[(count_ - rerun) % len];
-  for (size_t i = 0; i < rerun; ++i) Observe(history_[(count_ - rerun + i) % len]);
+  for (size_t i = 0; i < rerun; ++i) Step(model_, xhat_, history_[(count_ - rerun + i) % len]);
   return true;
 }
 
-void SmopaPredictor::Observe(double y) {
-  // Observer, eq. (7): sliding-mode injection outside the boundary layer, linear inside it.
-  const double e = xhat_(n_ - 1) - y;
-  if (std::abs(e) > boundary_) {
-    xhat_ = phi_ * xhat_ + gamma_ * (e > 0 ? boundary_ : -boundary_);
-  } else {
-    xhat_ = phi_cl_ * xhat_ + gamma_cl_ * y;
-  }
-}
+void SmopaPredictor::Rebuild() { model_ = BuildModel(freq_, poles_); }
 
 Prediction SmopaPredictor::Sample(double y) {
   history_[count_ % history_.size()] = y;
@@ -259,10 +412,10 @@ Prediction SmopaPredictor::Sample(double y) {
   if (count_ == 1) xhat_(n_ - 1) = y;  // start on the first measurement
   // An identification ends with the state observed up to and including y.
   const bool identify = count_ >= first && (count_ - first) % per_update == 0;
-  if (!(identify && Identify())) Observe(y);
+  if (!(identify && Identify())) Step(model_, xhat_, y);
   Vec z(n_);
   for (int k = 0; k < n_; ++k) z(k) = xhat_(n_ - 1 - k);
-  const Vec zp = predict_ * z;
+  const Vec zp = model_.predict * z;
   Prediction out;
   out.w = zp(0);
   out.w_rate = n_ > 1 ? zp(1) : 0.0;
@@ -312,7 +465,7 @@ double ArPredictor::Sample(double y) {
 namespace ahc {
 
 int SmopaPredictor::StateSize() const {
-  return static_cast<int>(history_.size()) + 3 + kMaxModes + kMaxOrder;
+  return static_cast<int>(history_.size()) + 5 + kMaxModes + kMaxOrder;
 }
 
 void SmopaPredictor::Save(double* out) const {
@@ -323,6 +476,8 @@ void SmopaPredictor::Save(double* out) const {
   p[2] = locked_ ? 1 : 0;
   for (int i = 0; i < kMaxModes; ++i) p[3 + i] = i < static_cast<int>(freq_.size()) ? freq_[i] : 0;
   for (int i = 0; i < kMaxOrder; ++i) p[3 + kMaxModes + i] = i < n_ ? xhat_(i) : 0;
+  p[3 + kMaxModes + kMaxOrder] = poles_.lambda;
+  p[4 + kMaxModes + kMaxOrder] = poles_.spread;
 }
 
 void SmopaPredictor::Load(const double* in) {
@@ -333,9 +488,12 @@ void SmopaPredictor::Load(const double* in) {
   locked_ = p[2] > 0;
   std::vector<double> freq(n / 2);
   for (int i = 0; i < n / 2; ++i) freq[i] = p[3 + i];
-  const bool same = n == n_ && freq == freq_;
+  const ObserverPoles poles{p[3 + kMaxModes + kMaxOrder], p[4 + kMaxModes + kMaxOrder]};
+  const bool same = n == n_ && freq == freq_ && poles.lambda == poles_.lambda &&
+                    poles.spread == poles_.spread;
   n_ = n;
   freq_ = freq;
+  poles_ = poles;
   xhat_.resize(n_);
   for (int i = 0; i < n_; ++i) xhat_(i) = p[3 + kMaxModes + i];
   if (!same) Rebuild();

@@ -9,12 +9,18 @@
 // e_n = xhat_n - y. With M large enough e_n reaches 0 in finite time; on the sliding surface the
 // remaining error obeys e1' = (A11 + L A21) e1. Inside the boundary layer (phi = M / k) the
 // injection is linear, k e_n: k and L come from placing all 2N poles of Abar + k [L; -1] Cbar at
-// -lambda (so the layer, which filters the sensor noise, is stable too).
-// Mode frequencies: every `update_interval`, a Hann-windowed, zero-padded FFT (Eigen) of the last
-// `window` seconds; the N largest local maxima in the band, refined by a parabola through the
-// log-magnitude. A slowly changing spectrum is followed because the window slides; after each
-// identification the new observer re-runs over the recent history, so its state is settled for
-// the new model at once.
+// -lambda (1 + spread k) (so the layer, which filters the sensor noise, is stable too).
+// Mode frequencies (identification, which the paper leaves open): every `update_interval`, a
+// Hann-windowed, zero-padded FFT (Eigen) of the last `window` seconds; the N largest local maxima
+// in the band, refined by a parabola through the log-magnitude (the peak search, `peaks`). With
+// `pem` (the default) these peaks only start a prediction-error minimization (Ljung's PEM):
+// Levenberg-Marquardt (Eigen) adjusts the frequencies and the observer poles (lambda, spread) so
+// that the observer, run over the window, predicts the measurement H ahead with the least mean
+// square error. A candidate with one more mode above the peaks is refined too (a broadband sea's
+// tail is what a short-horizon prediction misses most); the best of the raw peaks and the
+// refined candidates is kept. A slowly changing spectrum is followed because the window slides;
+// after each identification the new observer re-runs over the recent history, so its state is
+// settled for the new model at once.
 // Prediction at horizon H: z(t + H) = exp(A_z H) z(t), so w, w', w'' come out together.
 #ifndef AHC_CORE_PREDICTOR_H_
 #define AHC_CORE_PREDICTOR_H_
@@ -57,20 +63,22 @@ double GaussianNoise(uint64_t seed, uint64_t index);
 
 // --- SMOPA ---------------------------------------------------------------------------------------
 
-constexpr int kMaxModes = 4;
+constexpr int kMaxModes = 5;
 constexpr int kMaxOrder = 2 * kMaxModes;
 using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxOrder + 1, 1>;
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxOrder + 1, kMaxOrder + 1>;
 
 struct PredictorParams {
-  int modes = 3;                // N
+  enum Identification { kPeaks, kPem };
+  int modes = 4;                // N (at most)
   double horizon = 0.5;         // H [s]
   double sample_rate = 20.0;    // of the measurement [Hz]
-  double window = 120.0;        // identification window [s]
+  double window = 180.0;        // identification window [s]
   double update_interval = 10;  // [s]
   double band_low = 0.04, band_high = 0.4;  // identification band [Hz]
   double observer_pole = 1.0;   // lambda [1/s]
   double smo_gain = 20.0;       // M [m/s]
+  Identification identification = kPem;
   static std::span<const ParamSpec> Specs();  // names prefixed "predictor_"
   static PredictorParams From(const ParamSet& set);
 };
@@ -84,6 +92,22 @@ struct Prediction {
   }
 };
 
+// Observer poles -lambda (1 + spread k), k = 0 .. 2N-1.
+constexpr double kPoleSpread = 0.25;  // with identification = peaks
+struct ObserverPoles {
+  double lambda = 1.0;  // [1/s]
+  double spread = kPoleSpread;
+};
+
+// The observer of one model (frequencies, poles), discretized at the sample period.
+struct SmoModel {
+  int n = 0;       // 2N
+  Mat phi, phi_cl;  // exp(Abar ts) with nu held; closed loop inside the boundary layer
+  Vec gamma, gamma_cl;
+  Mat predict;     // exp(A_z (H - ts / 2)) in z coordinates
+  double boundary = 1.0;  // phi = M / k [m]
+};
+
 // One SMOPA instance. Configure allocates (history, FFT plan); Sample() allocates nothing except
 // inside the FFT at identification ticks, whose buffers are sized here.
 class SmopaPredictor {
@@ -93,6 +117,7 @@ class SmopaPredictor {
   // Feeds one measurement (taken every 1 / sample_rate) and returns the prediction.
   Prediction Sample(double y);
   const std::vector<double>& frequencies() const { return freq_; }  // [Hz]
+  const ObserverPoles& observer_poles() const { return poles_; }  // in use
   const PredictorParams& params() const { return p_; }
   // The whole state as a flat array (history, count, order, frequencies, observer), so a host
   // (the MuJoCo plugin) can keep it in mjData::plugin_state. Load() rebuilds the observer matrices
@@ -104,7 +129,17 @@ class SmopaPredictor {
  private:
   bool Identify();  // false when no mode was found (the model is kept)
   void Rebuild();
-  void Observe(double y);  // one observer step on measurement y
+  static void Step(const SmoModel& m, Vec& x, double y);  // one observer step, eq. (7)
+  double History(long i) const;                            // sample i (of those kept)
+  // Mean squared H-ahead prediction error of model m over the window after `settle` samples;
+  // writes up to `rows` residuals when given. WindowRows(settle) is how many there are.
+  double WindowError(const SmoModel& m, long settle, double* residuals, long rows) const;
+  long Settle(const ObserverPoles& poles) const;  // 10 time constants, at most half the window
+  long WindowRows(long settle) const;
+  // PEM refinement of freq and poles in place; returns the window's mean squared error.
+  double Refine(std::vector<double>* freq, ObserverPoles* poles) const;
+  SmoModel BuildModel(const std::vector<double>& freq, const ObserverPoles& poles) const;
+  friend struct PemFunctor;
 
   PredictorParams p_;
   int n_;                       // 2N
@@ -114,14 +149,10 @@ class SmopaPredictor {
   long count_ = 0;
   std::vector<double> freq_;
   bool locked_ = false;
+  ObserverPoles poles_;
   // Observer in canonical coordinates.
   Vec xhat_;
-  Mat phi_;      // exp(Abar ts)
-  Vec gamma_;    // integral of exp(Abar s) ds [L; -1]
-  Mat phi_cl_;   // inside the boundary layer (linear injection), exact over ts
-  Vec gamma_cl_;
-  Mat predict_;  // exp(A_z H) in z coordinates
-  double boundary_ = 1.0;  // phi = M / k [m]
+  SmoModel model_;
   // FFT scratch.
   std::vector<double> fft_in_;
   std::vector<std::complex<double>> fft_out_;
