@@ -294,6 +294,16 @@ TEST(Scenario, MruKeysSwitchTheHeaveSource) {
   });
   EXPECT_NE(odd.find("mru_delay = 0.51 s: must be a multiple of the MRU sample period"),
             std::string::npos) << odd;
+  const Scenario a = Parse("model: ../ahc_scene.xml\nmru:\n  kind: accelerometer\n"
+                           "  highpass_period: 50\n");
+  std::map<std::string, std::string> ca(a.controller.begin(), a.controller.end());
+  EXPECT_EQ(ca["heave_source"], "mru");
+  EXPECT_EQ(ca["mru_kind"], "accelerometer");
+  EXPECT_EQ(ca["mru_highpass_period"], "50");
+  const std::string k = ErrorOf([] { Parse("model: ../ahc_scene.xml\nmru:\n  kind: gps\n"); });
+  EXPECT_NE(k.find("mru.kind"), std::string::npos) << k;
+  EXPECT_NE(k.find("gps"), std::string::npos) << k;
+  EXPECT_NE(k.find("position|accelerometer"), std::string::npos) << k;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The MRU and SMOPA in the closed loop (issue: MRU and heave predictor).
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -99,6 +100,24 @@ TEST(Mru, OverRangeWithDelayStillHoldsTheBounds) {
     EXPECT_LE(std::abs(j["piston_velocity_min"].get<double>()), 1.05 * 0.09) << name;
     EXPECT_LE(std::abs(j["piston_velocity_max"].get<double>()), 1.05 * 0.09) << name;
   }
+}
+
+// An accelerometer MRU reports H(s) z, with its high-pass phase lead. SMOPA predicts that signal
+// one delay ahead, so the controller compensates H z instead of z and the payload keeps
+// |1 - H(jw)| of the heave: A |(1 + j sqrt(2) r) / (1 - r^2 + j sqrt(2) r)|, r = w / w_c.
+TEST(Mru, AccelerometerMruLeavesItsHighPassErrorOnThePayload) {
+  const double amplitude = 0.2, period = 8, corner = 100, r = corner / period;
+  const Outcome acc = Simulate(kRegular, With(kMru, {{"mru_kind", "accelerometer"},
+                                                     {"mru_highpass_period", "100"}}), 300);
+  const double expected = amplitude * std::abs(std::complex<double>(1, std::sqrt(2.0) * r) /
+                                               std::complex<double>(1 - r * r, std::sqrt(2.0) * r));
+  const double measured = std::sqrt(2.0) * acc.metrics["payload_heave_rms"].get<double>();
+  std::printf("accelerometer MRU (T_c %.0f s), regular %.1f m / %.0f s: payload amplitude %.1f mm "
+              "(sqrt 2 x RMS), high-pass error alone %.1f mm; end-stop hits %d\n", corner,
+              amplitude, period, 1e3 * measured, 1e3 * expected,
+              acc.metrics["endstop_hits"].get<int>());
+  EXPECT_NEAR(measured, expected, 0.15 * expected);
+  EXPECT_EQ(acc.metrics["endstop_hits"], 0);
 }
 
 TEST(Mru, DropoutAndSpikeDoNotHitTheStopsAndThePredictorRecovers) {

@@ -1,5 +1,6 @@
 // Heave prediction (issue: MRU and SMOPA): SMOPA against the delayed measurement and an AR model.
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -99,6 +100,39 @@ TEST(Predictor, FollowsASlowlyDriftingPeriod) {
   EXPECT_LE(std::sqrt(e / rms), 0.5 * std::sqrt(ed / rms));
   ASSERT_EQ(smopa.frequencies().size(), 1u);
   EXPECT_NEAR(smopa.frequencies()[0], f_mid, 0.005 * f_mid);
+}
+
+// The accelerometer MRU's high-pass against the analytic Butterworth response
+// H(jw) = -r^2 / (1 - r^2 + j sqrt(2) r), r = w / w_c: gain and phase lead at a wave period and
+// at a long one.
+TEST(Predictor, AccelerometerMruHasTheHighPassGainAndPhase) {
+  ParamSet set(MruParams::Specs(), "");
+  set.Set("mru_kind", "accelerometer");
+  set.Set("mru_highpass_period", "20");
+  const MruParams mru = MruParams::From(set);
+  for (double period : {8.0, 30.0}) {
+    std::vector<double> line(MruParams::LineSize(0), 0.0);
+    const double w = 2 * kPi / period, fs = mru.sample_rate;
+    double c = 0, s = 0;
+    long n = 0;
+    const long cycles = 40, start = std::lround(20 * period * fs);  // transient gone
+    const long end = start + std::lround(cycles * period * fs);
+    for (long k = 0; k < end; ++k) {
+      const double t = k / fs, out = mru.Sample(line.data(), 0, k, std::sin(w * t), t, 0.0);
+      if (k < start) continue;
+      c += out * std::cos(w * t);
+      s += out * std::sin(w * t);
+      ++n;
+    }
+    const double gain = 2 * std::hypot(c, s) / n, phase = std::atan2(c, s);
+    const double r = 20.0 / period;  // T_c / T = w / w_c
+    const std::complex<double> h = -r * r / std::complex<double>(1 - r * r, std::sqrt(2.0) * r);
+    std::printf("accelerometer MRU, T_c 20 s, period %.0f s: gain %.4f (analytic %.4f), phase lead "
+                "%.2f deg (analytic %.2f)\n", period, gain, std::abs(h), phase * 180 / kPi,
+                std::arg(h) * 180 / kPi);
+    EXPECT_NEAR(gain, std::abs(h), 2e-3 * std::abs(h));
+    EXPECT_NEAR(phase, std::arg(h), 2e-3);
+  }
 }
 
 TEST(Predictor, MruNoiseIsWhiteGaussianAndReproducible) {

@@ -33,7 +33,7 @@ ControllerBlock::MruLayout ControllerBlock::Layout(const mjModel* m, int instanc
                " s: must be a multiple of the MRU sample period " +
                FormatNumber(1.0 / l.mru.sample_rate) + " s");
   }
-  l.line = l.delay + 1;
+  l.line = MruParams::LineSize(l.delay);
   l.predictor_state = l.enabled ? SmopaPredictor(l.predictor).StateSize() : 0;
   return l;
 }

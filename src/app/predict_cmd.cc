@@ -13,7 +13,7 @@ nlohmann::json Predict(const std::string& input, double horizon, const std::stri
   if (!(horizon > 0 && horizon <= 10)) {
     FailConfig("--horizon = " + FormatNumber(horizon) + ": out of range; allowed: (0, 10] s");
   }
-  const HeaveRecord rec = HeaveRecord::Read(input);
+  const HeaveRecord rec = HeaveRecord::Read(input, "--input");
   const size_t n = rec.t.size();
   const double dt = (rec.t.back() - rec.t.front()) / (n - 1);
   for (size_t i = 1; i < n; ++i) {

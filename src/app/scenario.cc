@@ -33,6 +33,10 @@ constexpr ParamSpec kScenarioSpecs[] = {
     Real("mru.delay", "s", 0.5, 0.0, 5.0,
          "MRU delay; giving mru.* switches the controller to the MRU heave source"),
     Real("mru.noise", "m", 0.0, 0.0, 1.0, "MRU white noise (standard deviation)"),
+    Choice("mru.kind", "position", "position|accelerometer",
+           "MRU heave: as measured, or integrated from acceleration through a high-pass"),
+    Real("mru.highpass_period", "s", 100.0, 1.0, 1000.0,
+         "accelerometer MRU: corner period of its high-pass"),
     Choice("valve.kind", "none", "none|constant|sine|square",
            "open-loop valve command of the ahc.cylinder actuator (none: centred)"),
     Real("valve.offset", "1", 0.0, -1.0, 1.0, "valve command: constant part"),
@@ -140,10 +144,13 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   if (top.IsSet("controller.prediction")) {
     s.controller.emplace_back("prediction", top.Text("controller.prediction"));
   }
-  if (top.IsSet("mru.delay") || top.IsSet("mru.noise")) {
+  if (top.IsSet("mru.delay") || top.IsSet("mru.noise") || top.IsSet("mru.kind") ||
+      top.IsSet("mru.highpass_period")) {
     s.controller.emplace_back("heave_source", "mru");
-    if (top.IsSet("mru.delay")) s.controller.emplace_back("mru_delay", top.ValueText("mru.delay"));
-    if (top.IsSet("mru.noise")) s.controller.emplace_back("mru_noise", top.ValueText("mru.noise"));
+    for (const char* key : {"delay", "noise", "kind", "highpass_period"}) {
+      const std::string name = std::string("mru.") + key;
+      if (top.IsSet(name)) s.controller.emplace_back(std::string("mru_") + key, top.ValueText(name));
+    }
   }
   s.valve.kind = valve == "none"       ? ValveCommand::Kind::kNone
                  : valve == "constant" ? ValveCommand::Kind::kConstant
@@ -171,7 +178,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
     s.sea.emplace_back(std::string(spec.name), value);
   }
   if (sea_params.kind == SeaStateParams::Kind::kFile && sea.IsSet("file")) {
-    const HeaveRecord rec = HeaveRecord::Read(sea_params.file);  // reports malformed rows
+    const HeaveRecord rec = HeaveRecord::Read(sea_params.file, "sea.file");  // malformed rows
     if (rec.t.back() < s.duration) {
       FailConfig("sea.file = \"" + sea.Text("file") + "\": record ends at t = " +
                  FormatNumber(rec.t.back()) + " s, before duration = " +

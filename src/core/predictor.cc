@@ -28,6 +28,10 @@ constexpr ParamSpec kMruSpecs[] = {
     Real("mru_fault_time", "s", 0.0, 0.0, 1.0e6, "when the fault starts"),
     Real("mru_fault_duration", "s", 2.0, 0.0, 600.0, "dropout length"),
     Real("mru_fault_size", "m", 0.5, -10.0, 10.0, "spike offset"),
+    Choice("mru_kind", "position", "position|accelerometer",
+           "heave as measured (position) or integrated from acceleration through a high-pass"),
+    Real("mru_highpass_period", "s", 100.0, 1.0, 1000.0,
+         "accelerometer MRU: corner period of its 2nd-order Butterworth high-pass"),
 };
 
 constexpr ParamSpec kPredictorSpecs[] = {
@@ -64,6 +68,12 @@ MruParams MruParams::From(const ParamSet& s) {
   p.fault_time = s.Real("mru_fault_time");
   p.fault_duration = s.Real("mru_fault_duration");
   p.fault_size = s.Real("mru_fault_size");
+  p.accelerometer = s.Text("mru_kind") == "accelerometer";
+  p.highpass_period = s.Real("mru_highpass_period");
+  if (p.accelerometer && !(p.highpass_period * p.sample_rate > 4)) {
+    FailConfig(s.prefix() + "mru_highpass_period = " + FormatNumber(p.highpass_period) +
+               " s: must exceed 4 MRU sample periods (" + FormatNumber(4 / p.sample_rate) + " s)");
+  }
   return p;
 }
 
@@ -82,10 +92,24 @@ double GaussianNoise(uint64_t seed, uint64_t index) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
 }
 
+double MruParams::Filter(double heave, double* state) const {
+  if (!accelerometer) return heave;
+  // Butterworth high-pass biquad (bilinear transform pre-warped at the corner), transposed
+  // direct form II: state = (s1, s2).
+  const double w0 = 2 * kPi / (highpass_period * sample_rate);
+  const double c = std::cos(w0), alpha = std::sin(w0) / std::sqrt(2.0), a0 = 1 + alpha;
+  const double b0 = 0.5 * (1 + c) / a0, b1 = -(1 + c) / a0, b2 = b0;
+  const double a1 = -2 * c / a0, a2 = (1 - alpha) / a0;
+  const double y = b0 * heave + state[0];
+  state[0] = b1 * heave - a1 * y + state[1];
+  state[1] = b2 * heave - a2 * y;
+  return y;
+}
+
 double MruParams::Sample(double* line, int delay, long k, double heave, double t,
                          double previous) const {
   const int len = delay + 1;
-  line[k % len] = heave;
+  line[k % len] = Filter(heave, line + len);
   const double old = line[(k >= delay ? k - delay : 0) % len];
   return Output(old, static_cast<uint64_t>(k), t, previous);
 }

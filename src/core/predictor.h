@@ -39,7 +39,15 @@ namespace ahc {
 
 // --- MRU -----------------------------------------------------------------------------------------
 
+// The MRU: the heave it reports is either the true heave (`position`), or (`accelerometer`)
+// what a strapdown MRU gets by integrating its vertical acceleration twice: to keep the
+// integrators from drifting it high-passes the result, here a second-order Butterworth with
+// corner period T_c, so the output is H(s) z with H(s) = s^2 / (s^2 + sqrt(2) w_c s + w_c^2):
+// gain (w/w_c)^2 / sqrt(1 + (w/w_c)^4) and a phase lead that grows at long periods (90 deg at
+// T = T_c). Discretized at the sample rate (bilinear, pre-warped at the corner). Then the
+// output is delayed, offset by the bias and given white noise.
 struct MruParams {
+  static constexpr int kFilterState = 2;  // slots after the delay line
   double delay = 0;        // [s]
   double noise = 0;        // white noise std [m]
   double bias = 0;         // [m]
@@ -47,14 +55,20 @@ struct MruParams {
   uint64_t seed = 0;
   int fault = 0;  // 0 none, 1 dropout (output frozen), 2 spike (one sample offset)
   double fault_time = 0, fault_duration = 0, fault_size = 0;
+  bool accelerometer = false;
+  double highpass_period = 100;  // T_c [s]
   static std::span<const ParamSpec> Specs();  // names prefixed "mru_"
   static MruParams From(const ParamSet& set);
   // The MRU output at time t for sample `index`, from the heave measured `delay` ago; previous
   // is the last output (what a frozen MRU repeats).
   double Output(double delayed_heave, uint64_t index, double t, double previous) const;
-  // One MRU sample k at time t: stores the true heave in the delay line (length delay + 1, kept
-  // by the caller) and returns the output, from the sample `delay` periods old.
+  // One MRU sample k at time t: stores the (filtered) heave in the delay line (length
+  // LineSize(delay), kept by the caller, zero at the start) and returns the output, from the
+  // sample `delay` periods old.
   double Sample(double* line, int delay, long k, double heave, double t, double previous) const;
+  static int LineSize(int delay) { return delay + 1 + kFilterState; }
+  // The accelerometer path's high-pass H on one sample (state: 2 values); identity otherwise.
+  double Filter(double heave, double* state) const;
 };
 
 // Zero-mean, unit-variance Gaussian from (seed, index): counter-based, so the noise needs no state

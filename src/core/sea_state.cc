@@ -84,9 +84,9 @@ SeaStateParams SeaStateParams::From(const ParamSet& set) {
   return p;
 }
 
-HeaveRecord HeaveRecord::Read(const std::string& path) {
+HeaveRecord HeaveRecord::Read(const std::string& path, const std::string& what) {
   std::ifstream in(path);
-  if (!in) FailConfig("sea file \"" + path + "\": cannot be opened");
+  if (!in) FailConfig(what + " \"" + path + "\": cannot be opened");
   HeaveRecord rec;
   std::string line;
   int number = 0;
@@ -100,7 +100,7 @@ HeaveRecord HeaveRecord::Read(const std::string& path) {
       std::string compact;
       for (char c : line) if (c != ' ' && c != '\t') compact += c;
       if (compact != "t,z") {
-        FailConfig("sea file \"" + path + "\" line " + std::to_string(number) + ": header \"" +
+        FailConfig(what + " \"" + path + "\" line " + std::to_string(number) + ": header \"" +
                    line + "\"; expected \"t,z\"");
       }
       continue;
@@ -109,11 +109,11 @@ HeaveRecord HeaveRecord::Read(const std::string& path) {
     double t, z;
     if (comma == std::string::npos || !ParseReal(line.substr(0, comma), &t) ||
         !ParseReal(line.substr(comma + 1), &z)) {
-      FailConfig("sea file \"" + path + "\" line " + std::to_string(number) + ": \"" + line +
+      FailConfig(what + " \"" + path + "\" line " + std::to_string(number) + ": \"" + line +
                  "\" is not two numbers t,z");
     }
     if (!rec.t.empty() && !(t > rec.t.back())) {
-      FailConfig("sea file \"" + path + "\" line " + std::to_string(number) + ": t = " +
+      FailConfig(what + " \"" + path + "\" line " + std::to_string(number) + ": t = " +
                  FormatNumber(t) + " does not increase (previous " + FormatNumber(rec.t.back()) +
                  ")");
     }
@@ -121,7 +121,7 @@ HeaveRecord HeaveRecord::Read(const std::string& path) {
     rec.z.push_back(z);
   }
   if (rec.t.size() < 4) {
-    FailConfig("sea file \"" + path + "\": " + std::to_string(rec.t.size()) +
+    FailConfig(what + " \"" + path + "\": " + std::to_string(rec.t.size()) +
                " samples; at least 4 are needed");
   }
   return rec;
@@ -153,7 +153,7 @@ SeaState::SeaState(const SeaStateParams& params) : params_(params) {
       break;
     }
     case SeaStateParams::Kind::kFile: {
-      record_ = HeaveRecord::Read(params_.file);
+      record_ = HeaveRecord::Read(params_.file, "sea.file");
       // Natural cubic spline moments (Thomas algorithm on the tridiagonal system).
       const auto& t = record_.t;
       const auto& z = record_.z;

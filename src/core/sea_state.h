@@ -56,7 +56,8 @@ struct WaveComponent {
 // A t,z record; throws ConfigError naming the file, line and value on any malformed row.
 struct HeaveRecord {
   std::vector<double> t, z;
-  static HeaveRecord Read(const std::string& path);
+  // `what` names the file in errors ("sea.file", "--input").
+  static HeaveRecord Read(const std::string& path, const std::string& what);
 };
 
 // Immutable once built: Heave() and WaveElevation() are const and allocate nothing, so one
