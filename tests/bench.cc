@@ -2,9 +2,12 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "src/app/model.h"
 #include "src/app/renderer.h"
+#include "src/core/predictor.h"
+#include "src/core/sea_state.h"
 
 int main() {
   using Clock = std::chrono::steady_clock;
@@ -18,6 +21,39 @@ int main() {
     const double s = std::chrono::duration<double>(Clock::now() - t0).count();
     std::printf("step (%s sea): %.2f us/step, %.0f x real time at dt = %g s\n", kind,
                 1e6 * s / steps, steps * model->opt.timestep / s, model->opt.timestep);
+  }
+  {
+    // The scene through the MRU + SMOPA (identification every 10 s of simulated time).
+    ahc::app::ModelPtr model = ahc::app::LoadModel(
+        scene, {{"ahc.vessel", {{"kind", "irregular"}}},
+                {"ahc.controller", {{"heave_source", "mru"}, {"mru_delay", "0.5"}}}});
+    ahc::app::DataPtr data(mj_makeData(model.get()));
+    const int steps = 200000;
+    const auto t0 = Clock::now();
+    for (int i = 0; i < steps; ++i) mj_step(model.get(), data.get());
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::printf("step (irregular sea, MRU + SMOPA, 200 s): %.2f us/step, %.0f x real time\n",
+                1e6 * s / steps, steps * model->opt.timestep / s);
+  }
+  for (const char* method : {"peaks", "pem"}) {
+    // SMOPA alone on a JONSWAP record at 20 Hz: cost per sample, identifications included.
+    ahc::ParamSet sea_set(ahc::SeaStateParams::Specs(), "sea.");
+    sea_set.Set("kind", "irregular");
+    const ahc::SeaState sea(ahc::SeaStateParams::From(sea_set));
+    ahc::ParamSet set(ahc::PredictorParams::Specs(), "");
+    set.Set("predictor_identification", method);
+    ahc::PredictorParams p = ahc::PredictorParams::From(set);
+    p.horizon = 0.5;
+    p.sample_rate = 20;
+    ahc::SmopaPredictor smopa(p);
+    std::vector<double> z(20 * 600);
+    for (size_t i = 0; i < z.size(); ++i) z[i] = sea.Heave(i / 20.0).z;
+    const auto t0 = Clock::now();
+    double sink = 0;
+    for (double v : z) sink += smopa.Sample(v).w;
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::printf("SMOPA (%s), 600 s at 20 Hz: %.1f us/sample, %.1f ms per identification "
+                "(checksum %.3g)\n", method, 1e6 * s / z.size(), 1e3 * s / 58.0, sink);
   }
   ahc::app::ModelPtr model = ahc::app::LoadModel(scene);
   ahc::app::DataPtr data(mj_makeData(model.get()));

@@ -122,8 +122,9 @@ struct SmoModel {
   double boundary = 1.0;  // phi = M / k [m]
 };
 
-// One SMOPA instance. Configure allocates (history, FFT plan); Sample() allocates nothing except
-// inside the FFT at identification ticks, whose buffers are sized here.
+// One SMOPA instance. Configure allocates (history, FFT buffers); Sample() allocates nothing
+// between identifications. An identification tick (every update_interval) allocates inside the
+// FFT and Levenberg-Marquardt (their work arrays, sized by the window) and builds the observer.
 class SmopaPredictor {
  public:
   explicit SmopaPredictor(const PredictorParams& p);
