@@ -417,8 +417,8 @@ bool SmopaPredictor::Identify() {
   Rebuild();
   // The observer state belongs to the old model: its higher derivatives are estimates under the
   // old frequencies (or missing when the order grows), and a slow observer would take many time
-  // constants to forget them. Re-run the new observer over the recent history instead, long
-  // enough for its slowest pole (10 time constants) to settle.
+  // constants to forget them. Re-run the new observer over the recent history instead: 20 time
+  // constants of its slowest pole (at most the window).
   const size_t rerun = std::min<size_t>(have, Settle(poles_) * 2);
   xhat_ = Vec::Zero(n_);
   xhat_(n_ - 1) = history_[(count_ - rerun) % len];
