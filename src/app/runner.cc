@@ -51,15 +51,19 @@ double SensorValue(const mjModel* m, const mjData* d, const char* name) {
   return id < 0 ? NAN : d->sensordata[m->sensor_adr[id]];
 }
 
-// Overlay lines, drawn when the model has the sensor.
+// Overlay lines, drawn when the model has the sensor (the MRU ones only when the controller
+// reads the MRU: otherwise they repeat the true heave).
 struct OverlayLine {
   const char* label;
   const char* sensor;
   double scale;
   const char* format;
+  bool mru = false;
 };
 constexpr OverlayLine kOverlay[] = {
     {"crane-tip heave", "crane_tip_z", 1.0, "%+.3f m"},
+    {"MRU heave", "heave_measured", 1.0, "%+.3f m", true},
+    {"predicted heave", "heave_pred", 1.0, "%+.3f m", true},
     {"payload heave", "payload_z", 1.0, "%+.3f m"},
     {"rod stroke", "piston_pos", 1.0, "%+.3f m"},
     {"valve command", "valve_cmd", 1.0, "%+.2f"},
@@ -67,6 +71,18 @@ constexpr OverlayLine kOverlay[] = {
     {"cable tension", "cable_tension", 1e-3, "%.1f kN"},
     {"controller mode", "ctrl_mode", 1.0, "%.0f"},
 };
+
+// Whether an ahc.controller in the model reads the MRU (heave_source = mru).
+bool UsesMru(const mjModel* m) {
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    if (p && std::string(p->name) == "ahc.controller") {
+      const char* v = mj_getPluginConfig(m, i, "heave_source");
+      if (v && std::string(v) == "mru") return true;
+    }
+  }
+  return false;
+}
 
 std::string FormatOverlay(const char* format, double v) {
   char buf[64];
@@ -149,6 +165,7 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   mjData* d = data.get();
   std::unique_ptr<OffscreenRenderer> renderer;
   if (render) renderer = std::make_unique<OffscreenRenderer>(m, s.width, s.height, s.camera);
+  const bool mru = UsesMru(m);
 
   // The open-loop valve command drives the first ahc.cylinder actuator.
   int valve_ctrl = -1;
@@ -207,9 +224,9 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
       std::string labels = "time", values = FormatOverlay("%.2f s", t);
       for (const OverlayLine& line : kOverlay) {
         const double v = SensorValue(m, d, line.sensor);
-        if (std::isnan(v)) continue;
-        labels += std::string("\n") + line.label;
-        values += "\n" + FormatOverlay(line.format, v * line.scale);
+        if (std::isnan(v) || (line.mru && !mru)) continue;
+        labels.append("\n").append(line.label);
+        values.append("\n").append(FormatOverlay(line.format, v * line.scale));
       }
       const Image img = renderer->Render(m, d, labels, values);
       char name[64];
