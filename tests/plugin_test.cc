@@ -195,5 +195,42 @@ TEST(Scene, CopiedDataStepsIdentically) {
   EXPECT_EQ(Trajectory(m, a.get(), 1500), Trajectory(m, b.get(), 1500));
 }
 
+// Through the MRU and SMOPA (whose identifications at 30 s and 40 s run Levenberg-Marquardt on
+// each mjData's own working copy, state in plugin_state): parallel = sequential, copy = original.
+ModelPtr MruScene() {
+  return LoadModel(kScene, {{"ahc.vessel", {{"kind", "irregular"}, {"hs", "2"}}},
+                            {"ahc.controller", {{"heave_source", "mru"}, {"mru_delay", "0.5"},
+                                                {"mru_noise", "0.002"}}}});
+}
+
+TEST(Scene, ParallelDataMatchSequentialThroughTheMru) {
+  ModelPtr model = MruScene();
+  const mjModel* m = model.get();
+  const int steps = 45000;
+  std::vector<double> seq, par_a, par_b;
+  {
+    DataPtr a(mj_makeData(m));
+    seq = Trajectory(m, a.get(), steps);
+  }
+  {
+    DataPtr a(mj_makeData(m)), b(mj_makeData(m));
+    std::thread ta([&] { par_a = Trajectory(m, a.get(), steps); });
+    std::thread tb([&] { par_b = Trajectory(m, b.get(), steps); });
+    ta.join();
+    tb.join();
+  }
+  EXPECT_EQ(seq, par_a);
+  EXPECT_EQ(seq, par_b);
+}
+
+TEST(Scene, CopiedDataStepsIdenticallyThroughTheMru) {
+  ModelPtr model = MruScene();
+  const mjModel* m = model.get();
+  DataPtr a(mj_makeData(m));
+  Trajectory(m, a.get(), 35000);
+  DataPtr b(mj_copyData(nullptr, m, a.get()));
+  EXPECT_EQ(Trajectory(m, a.get(), 10000), Trajectory(m, b.get(), 10000));
+}
+
 }  // namespace
 }  // namespace ahc::app
