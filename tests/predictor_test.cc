@@ -1,4 +1,5 @@
 // Heave prediction (issue: MRU and SMOPA): SMOPA against the delayed measurement and an AR model.
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -92,14 +93,44 @@ TEST(Predictor, FollowsASlowlyDriftingPeriod) {
     ed += (y - future) * (y - future);
     rms += future * future;
   }
-  // The identified frequency is the window's average: that of its middle, 60 s before the end.
-  const double f_mid = 1.0 / (t0 + k * (duration - 0.5 * p.window));
-  std::printf("period 8 -> 11 s: SMOPA %.4f, delayed %.4f; last frequency %.5f Hz, window middle "
-              "%.5f Hz\n", std::sqrt(e / rms), std::sqrt(ed / rms), smopa.frequencies()[0], f_mid);
+  // The identification follows the drift: its lowest mode lies among the frequencies the last
+  // window saw (0.125 Hz at the start of the run). PEM may add a mode for the chirp.
+  const double f_end = 1.0 / t1, f_window = 1.0 / (t0 + k * (duration - p.window));
+  const double f_low = smopa.frequencies().front();
+  std::printf("period 8 -> 11 s: SMOPA %.4f, delayed %.4f; modes %zu, lowest %.5f Hz, last window "
+              "[%.5f, %.5f] Hz\n", std::sqrt(e / rms), std::sqrt(ed / rms),
+              smopa.frequencies().size(), f_low, f_end, f_window);
   EXPECT_LE(std::sqrt(e / rms), 0.05);
   EXPECT_LE(std::sqrt(e / rms), 0.5 * std::sqrt(ed / rms));
-  ASSERT_EQ(smopa.frequencies().size(), 1u);
-  EXPECT_NEAR(smopa.frequencies()[0], f_mid, 0.005 * f_mid);
+  EXPECT_GE(f_low, f_end);
+  EXPECT_LE(f_low, f_window);
+}
+
+TEST(Predictor, PemIsRobustToTheStartingPole) {
+  const auto heave = SeaHeave({{"kind", "irregular"}, {"hs", "2"}, {"tp", "8"}, {"gamma", "3.3"},
+                               {"seed", "5"}});
+  for (double start : {0.3, 4.0}) {
+    ParamSet set(PredictorParams::Specs(), "");
+    set.Set("predictor_observer_pole", FormatNumber(start));
+    PredictorParams p = PredictorParams::From(set);
+    p.horizon = kHorizon;
+    p.sample_rate = kRate;
+    SmopaPredictor smopa(p);
+    double e = 0, rms = 0, worst = 0;
+    for (long i = 0; i < std::lround(900 * kRate); ++i) {
+      const double t = i / kRate, y = heave(t) + kNoise * GaussianNoise(7, i);
+      const double pred = smopa.Sample(y).w;
+      if (t < kLockOn) continue;
+      const double future = heave(t + kHorizon);
+      e += (pred - future) * (pred - future);
+      rms += future * future;
+      worst = std::max(worst, std::abs(pred - future));
+    }
+    std::printf("JONSWAP, PEM from lambda = %.1f 1/s: error %.4f, worst %.3f m\n", start,
+                std::sqrt(e / rms), worst);
+    EXPECT_LE(std::sqrt(e / rms), 0.06);
+    EXPECT_LE(worst, 0.3);
+  }
 }
 
 // The accelerometer MRU's high-pass against the analytic Butterworth response
