@@ -144,14 +144,15 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   if (top.IsSet("controller.prediction")) {
     s.controller.emplace_back("prediction", top.Text("controller.prediction"));
   }
-  if (top.IsSet("mru.delay") || top.IsSet("mru.noise") || top.IsSet("mru.kind") ||
-      top.IsSet("mru.highpass_period")) {
-    s.controller.emplace_back("heave_source", "mru");
-    for (const char* key : {"delay", "noise", "kind", "highpass_period"}) {
-      const std::string name = std::string("mru.") + key;
-      if (top.IsSet(name)) s.controller.emplace_back(std::string("mru_") + key, top.ValueText(name));
-    }
+  // Any mru.* key switches the controller to the MRU heave source.
+  bool mru = false;
+  for (const char* key : {"delay", "noise", "kind", "highpass_period"}) {
+    const std::string name = std::string("mru.") + key;
+    if (!top.IsSet(name)) continue;
+    mru = true;
+    s.controller.emplace_back(std::string("mru_") + key, top.ValueText(name));
   }
+  if (mru) s.controller.emplace_back("heave_source", "mru");
   s.valve.kind = valve == "none"       ? ValveCommand::Kind::kNone
                  : valve == "constant" ? ValveCommand::Kind::kConstant
                  : valve == "sine"     ? ValveCommand::Kind::kSine

@@ -391,73 +391,55 @@ bool SmopaPredictor::Identify() {
     // peaks, the refined ones and the model in use, refined too (so an identification does not
     // trade a good model for a worse start). Each is scored over the window after its observer
     // has settled.
-    const long settle = Settle(poles);
-    const auto score = [&](const std::vector<double>& f, const ObserverPoles& pl) {
-      const SmoModel m = BuildModel(f, pl);
-      return m.predict.allFinite() && m.phi.allFinite() ? WindowError(m, settle, nullptr, 0)
-                                                        : std::numeric_limits<double>::infinity();
-    };
-    double best = score(chosen, poles);
+    const SmoModel raw = BuildModel(chosen, poles);
+    double best = raw.predict.allFinite() && raw.phi.allFinite()
+                      ? WindowError(raw, Settle(poles), nullptr, 0)
+                      : std::numeric_limits<double>::infinity();
     std::vector<double> pick = chosen;
     ObserverPoles pick_poles = poles;
-    if (locked_) {  // the model in use, refined on the new window (a warm start)
-      std::vector<double> f = freq_;
-      ObserverPoles pl = poles_;
+    const auto consider = [&](std::vector<double> f, ObserverPoles pl) {
       const double ms = Refine(&f, &pl);
       if (ms < best) {
         best = ms;
         pick = f;
         pick_poles = pl;
       }
-    }
-    const int extras = static_cast<int>(chosen.size()) < p_.modes ? 1 : 0;
-    for (int extra = 0; extra <= extras; ++extra) {
-      std::vector<double> f = chosen;
-      if (extra) f.push_back(std::min(2 * chosen.back(), 1.9 * p_.band_high));
-      ObserverPoles pl = poles;
-      const double ms = Refine(&f, &pl);
-      if (ms < best) {
-        best = ms;
-        pick = f;
-        pick_poles = pl;
-      }
+    };
+    if (locked_) consider(freq_, poles_);  // the model in use, refined on the new window
+    consider(chosen, poles);
+    if (static_cast<int>(chosen.size()) < p_.modes) {
+      std::vector<double> tail = chosen;
+      tail.push_back(std::min(2 * chosen.back(), 1.9 * p_.band_high));
+      consider(tail, poles);
     }
     chosen = pick;
     poles = pick_poles;
   }
-  const std::vector<double> old_freq = freq_;
-  const ObserverPoles old_poles = poles_;
-  const SmoModel old_model = model_;
-  const Vec old_x = xhat_;
-  const int old_n = n_;
-  freq_ = chosen;
-  poles_ = poles;
-  n_ = 2 * static_cast<int>(chosen.size());
-  Rebuild();
   // The observer state belongs to the old model: its higher derivatives are estimates under the
   // old frequencies (or missing when the order grows), and a slow observer would take many time
   // constants to forget them. Re-run the new observer over the recent history instead: 20 time
   // constants of its slowest pole (at most the window).
-  const size_t rerun = std::min<size_t>(have, Settle(poles_) * 2);
+  const SmoModel model = BuildModel(chosen, poles);
+  const int n = 2 * static_cast<int>(chosen.size());
+  const size_t rerun = std::min<size_t>(have, Settle(poles) * 2);
   double peak = 0;
-  xhat_ = Vec::Zero(n_);
-  xhat_(n_ - 1) = history_[(count_ - rerun) % len];
+  Vec x = Vec::Zero(n);
+  x(n - 1) = history_[(count_ - rerun) % len];
   for (size_t i = 0; i < rerun; ++i) {
     const double y = history_[(count_ - rerun + i) % len];
     peak = std::max(peak, std::abs(y - mean));
-    Step(model_, xhat_, y);
+    Step(model, x, y);
   }
   // A safety net for a model the window scored well but whose re-run went astray (the relay
-  // injection of an ill-conditioned gain can chatter): keep the previous model and state.
-  const double w = (model_.predict.row(0) * xhat_.reverse())(0);
-  if (!xhat_.allFinite() || !(std::abs(w - mean) <= 10 * peak + 1e-6)) {
-    freq_ = old_freq;
-    poles_ = old_poles;
-    model_ = old_model;
-    n_ = old_n;
-    xhat_ = old_x;
-    return false;  // the caller then steps the kept observer on this sample
-  }
+  // injection of an ill-conditioned gain can chatter): keep the model and state in use; the
+  // caller then steps them on this sample.
+  const double w = (model.predict.row(0) * x.reverse())(0);
+  if (!x.allFinite() || !(std::abs(w - mean) <= 10 * peak + 1e-6)) return false;
+  freq_ = chosen;
+  poles_ = poles;
+  n_ = n;
+  model_ = model;
+  xhat_ = x;
   locked_ = true;
   return true;
 }
