@@ -17,6 +17,7 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 include(FindAhcMuJoCo)
+include(Daqp)
 # Binaries find libmujoco through their RPATH, never LD_LIBRARY_PATH.
 set(CMAKE_BUILD_RPATH "${AHC_MUJOCO_LIBDIR}")
 set(CMAKE_INSTALL_RPATH "$ORIGIN")

@@ -57,6 +57,21 @@ const Attrs kOverRange = {{"kind", "regular"}, {"amplitude", "0.4"}, {"period", 
 const Attrs kJonswap = {{"kind", "irregular"}, {"hs", "1.0"}, {"tp", "7"}, {"gamma", "3.3"},
                         {"seed", "1"}};
 
+// Bounds held, no end-stop hit (every kind that has bounds).
+void ExpectBoundsHeld(const Result& r, const char* what) {
+  const auto& j = r.metrics;
+  std::printf("%s: x in [%.4f, %.4f] m, v in [%.4f, %.4f] m/s, hits %d, reduction %.4f\n", what,
+              j["piston_position_min"].get<double>(), j["piston_position_max"].get<double>(),
+              j["piston_velocity_min"].get<double>(), j["piston_velocity_max"].get<double>(),
+              j["endstop_hits"].get<int>(), j["heave_reduction"].get<double>());
+  EXPECT_EQ(j["endstop_hits"], 0) << what;
+  EXPECT_LE(std::abs(j["piston_position_min"].get<double>()), 1.04 * 0.12) << what;
+  EXPECT_LE(std::abs(j["piston_position_max"].get<double>()), 1.04 * 0.12) << what;
+  EXPECT_LE(std::abs(j["piston_velocity_min"].get<double>()), 1.05 * 0.09) << what;
+  EXPECT_LE(std::abs(j["piston_velocity_max"].get<double>()), 1.05 * 0.09) << what;
+}
+
+// The paper's law as published: rides the bounds with its bound controllers and hands back.
 void ExpectWithinBounds(const Result& r, const char* what) {
   const auto& j = r.metrics;
   std::printf("%s: x in [%.4f, %.4f] m, v in [%.4f, %.4f] m/s, hits %d, handovers %d\n", what,
@@ -82,7 +97,7 @@ TEST(Controller, InRangeResidualIsWithinFiveMillimetres) {
 }
 
 TEST(Controller, OverRangeRidesTheBoundsWhereBacksteppingHitsTheStops) {
-  const Result vs = Simulate(kOverRange, {{"kind", "vs"}}, 60);
+  const Result vs = Simulate(kOverRange, {{"kind", "vs_published"}}, 60);
   const auto& j = vs.metrics;
   std::printf("over range (0.4 m, 8 s), vs: x in [%.4f, %.4f] m, v in [%.4f, %.4f] m/s, "
               "hits %d, bound->tracking handovers %d\n",
@@ -96,6 +111,13 @@ TEST(Controller, OverRangeRidesTheBoundsWhereBacksteppingHitsTheStops) {
   EXPECT_LE(std::abs(j["piston_velocity_max"].get<double>()), 1.05 * 0.09);
   EXPECT_TRUE(vs.modes.count(kPositionUpper) && vs.modes.count(kPositionLower));
   EXPECT_GE(vs.resumed, 4);  // resumes tracking every time the motion is feasible again
+  // The default (VS on the planned reference): the plan keeps inside the bounds, so the bound
+  // controllers never take over, and it compensates more.
+  const Result planned = Simulate(kOverRange, {{"kind", "vs"}}, 60);
+  ExpectBoundsHeld(planned, "over range (0.4 m, 8 s), vs (planned)");
+  EXPECT_EQ(planned.modes, std::set<int>{kTracking});
+  EXPECT_GT(planned.metrics["heave_reduction"].get<double>(),
+            vs.metrics["heave_reduction"].get<double>());
 
   const Result bs = Simulate(kOverRange, {{"kind", "backstepping"}}, 60);
   std::printf("over range, backstepping: hits %d, x in [%.4f, %.4f] m\n",
@@ -106,7 +128,12 @@ TEST(Controller, OverRangeRidesTheBoundsWhereBacksteppingHitsTheStops) {
 }
 
 TEST(Controller, JonswapOverRangeRidesTheBoundsWhereBacksteppingHitsTheStops) {
-  ExpectWithinBounds(Simulate(kJonswap, {{"kind", "vs"}}, 1200), "JONSWAP Hs 1 m, Tp 7 s, vs");
+  const Result published = Simulate(kJonswap, {{"kind", "vs_published"}}, 1200);
+  ExpectWithinBounds(published, "JONSWAP Hs 1 m, Tp 7 s, vs_published");
+  const Result planned = Simulate(kJonswap, {{"kind", "vs"}}, 1200);
+  ExpectBoundsHeld(planned, "JONSWAP Hs 1 m, Tp 7 s, vs (planned)");
+  EXPECT_GT(planned.metrics["heave_reduction"].get<double>(),
+            2 * published.metrics["heave_reduction"].get<double>());
   const Result bs = Simulate(kJonswap, {{"kind", "backstepping"}}, 1200);
   std::printf("JONSWAP, backstepping: hits %d\n", bs.metrics["endstop_hits"].get<int>());
   EXPECT_GE(bs.metrics["endstop_hits"].get<int>(), 1);
@@ -127,7 +154,7 @@ TEST(Controller, NominalMismatchOfTwentyPercent) {
                 mismatch[1].second.c_str(), mismatch[2].second.c_str(),
                 1e3 * in.metrics["payload_heave_peak"].get<double>());
     EXPECT_LE(in.metrics["payload_heave_peak"].get<double>(), 10e-3);
-    ExpectWithinBounds(Simulate(kOverRange, c, 60, plant), "  over range 0.4 m");
+    ExpectBoundsHeld(Simulate(kOverRange, c, 60, plant), "  over range 0.4 m");
     const Result jon = Simulate(kJonswap, c, 1200, plant);
     std::printf("  JONSWAP: hits %d\n", jon.metrics["endstop_hits"].get<int>());
     EXPECT_EQ(jon.metrics["endstop_hits"], 0);

@@ -1,5 +1,6 @@
 #include "plugin/control/controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -49,13 +50,26 @@ std::unique_ptr<ControllerBlock> ControllerBlock::Create(const mjModel* m, int i
     RequireId(m, mjOBJ_SENSOR, map.Text("tension_sensor"),
               std::string(kName) + " attribute 'tension_sensor'");
   }
-  return std::unique_ptr<ControllerBlock>(new ControllerBlock());
+  return std::unique_ptr<ControllerBlock>(new ControllerBlock(Layout(m, instance)));
 }
 
-void ControllerBlock::Reset(mjtNum* state, int size) {
-  for (int i = 0; i < size; ++i) state[i] = 0;
-  state[3] = kOffMode;
+ControllerBlock::ControllerBlock(MruLayout layout) : layout_(std::move(layout)) {
+  if (layout_.enabled) {
+    SmopaPredictor predictor(layout_.predictor);
+    predictor_initial_.resize(predictor.StateSize());
+    predictor.Save(predictor_initial_.data());
+  }
+}
+
+void ControllerBlock::Reset(mjtNum* state) const {
+  for (int i = 0; i < kStateSize + layout_.size(); ++i) state[i] = 0;
+  ControllerState::Initial().Save(state);
   state[kMode] = kOffMode;
+  if (layout_.enabled) {
+    // The predictor's own initial state (history empty, pre-lock model), not zeros.
+    std::copy(predictor_initial_.begin(), predictor_initial_.end(),
+              state + kStateSize + kMruLine + layout_.line);
+  }
 }
 
 void ControllerBlock::RegisterPlugin() {
@@ -74,8 +88,8 @@ void ControllerBlock::RegisterPlugin() {
       return kStateSize;  // init reports the error
     }
   };
-  plugin.reset = +[](const mjModel* m, mjtNum* state, void*, int instance) {
-    Reset(state, m->plugin_statenum[instance]);
+  plugin.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
+    reinterpret_cast<const ControllerBlock*>(data)->Reset(state);
   };
   mjp_registerPlugin(&plugin);
 }

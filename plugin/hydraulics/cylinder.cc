@@ -75,7 +75,9 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
                  FormatNumber(cparams.control_period) + " s: must be a multiple of the model " +
                  "timestep " + FormatNumber(m->opt.timestep) + " s");
     }
-    Loop l{VsController(cparams, x_min, x_max), ci, std::lround(n), -1, -1, -1, {}, 0, nullptr};
+    Loop l{VsController(cparams, x_min, x_max), ci, std::lround(n), -1, -1, -1, {}, 0, nullptr,
+           nullptr};
+    if (cparams.plans()) l.planner = std::make_shared<ReferencePlanner>(cparams.PlannerConfig());
     const ParamSet cmap = ReadConfig(m, ci, kControllerMapping, "ahc.controller");
     if (!cmap.Text("heave_joint").empty()) {
       const int hj = RequireId(m, mjOBJ_JOINT, cmap.Text("heave_joint"),
@@ -171,26 +173,23 @@ void CylinderActuator::Tick(const mjModel* m, mjData* d, const CylinderState& s,
       ms[ControllerBlock::kMruPred] = pr.w;
       ms[ControllerBlock::kMruPredRate] = pr.w_rate;
       ms[ControllerBlock::kMruPredAccel] = pr.w_accel;
+      ms[ControllerBlock::kMruLocked] = pr.locked ? 1 : 0;
     }
     const Prediction held{ms[ControllerBlock::kMruPred], ms[ControllerBlock::kMruPredRate],
-                          ms[ControllerBlock::kMruPredAccel], true};
+                          ms[ControllerBlock::kMruPredAccel], ms[ControllerBlock::kMruLocked] > 0};
     const Prediction now = held.Advanced(d->time - ms[ControllerBlock::kMruTime]);
     in.heave = now.w;
     in.heave_rate = now.w_rate;
     in.heave_accel = now.w_accel;
+    // Valid once the delay line holds a real sample and, with prediction, SMOPA has locked on.
+    const bool filled = ms[ControllerBlock::kMruCount] > lay.delay;
+    in.heave_valid = filled && (lay.predictor.horizon <= 0 || held.locked);
   }
   in.enabled = d->ctrl[ctrl_adr_] > -0.5;
-  const ControllerState state{cs[0], cs[1], cs[2], cs[3], cs[4], cs[5], cs[6], cs[7]};
+  const ControllerState state = ControllerState::Load(cs);
   ControllerState next;
-  const ControlOutput out = loop_->law.Update(state, in, &next);
-  cs[0] = next.z_f;
-  cs[1] = next.phi3;
-  cs[2] = next.phi3_rate;
-  cs[3] = next.mode;
-  cs[4] = next.primed;
-  cs[5] = next.tension;
-  cs[6] = next.primed_tension;
-  cs[7] = next.phi2;
+  const ControlOutput out = loop_->law.Update(state, in, &next, loop_->planner.get());
+  next.Save(cs);
   cs[ControllerBlock::kU] = out.u;
   cs[ControllerBlock::kMode] = out.mode;
   cs[ControllerBlock::kFrictionEst] = out.friction_est;

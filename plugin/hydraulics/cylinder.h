@@ -66,6 +66,8 @@ class CylinderActuator {
     // Working copy of the predictor; its state lives in plugin_state (Load/Save around each
     // sample), so this object is scratch owned by this mjData.
     std::shared_ptr<SmopaPredictor> predictor;
+    // Scratch of the reference planner (kind vs): its solve depends only on its inputs.
+    std::shared_ptr<ReferencePlanner> planner;
   };
   CylinderActuator(Cylinder cylinder, int qpos_adr, int dof_adr, int ctrl_adr, int out_adr,
                    std::optional<Loop> loop)

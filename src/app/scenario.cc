@@ -26,7 +26,7 @@ constexpr ParamSpec kScenarioSpecs[] = {
     Integer("render.width", 640, 16, 3840, "frame width [px]"),
     Integer("render.height", 360, 16, 2160, "frame height [px]"),
     Text("render.camera", "overview", "camera name in the model"),
-    Choice("controller.kind", "vs", "vs|backstepping|off",
+    Choice("controller.kind", "vs", "vs|vs_published|backstepping|off",
            "sets the ahc.controller kind (when given; otherwise the model's)"),
     Choice("controller.prediction", "on", "on|off",
            "SMOPA prediction of the MRU heave (when given; otherwise the model's)"),

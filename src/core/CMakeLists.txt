@@ -8,9 +8,10 @@ add_library(ahc_core STATIC
   hydraulics.cc
   controller.cc
   predictor.cc
+  planner.cc
 )
 target_include_directories(ahc_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(ahc_core PUBLIC Eigen3::Eigen)
+target_link_libraries(ahc_core PUBLIC Eigen3::Eigen PRIVATE ahc::daqp)
 set_target_properties(ahc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Paper section III study: needs Ipopt (a maintained NLP/QP solver, Debian coinor-libipopt-dev).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numbers>
 
 namespace ahc {
@@ -10,8 +11,9 @@ namespace {
 constexpr double kGravity = 9.81;
 
 constexpr ParamSpec kControllerSpecs[] = {
-    Choice("kind", "vs", "vs|backstepping|off",
-           "vs: state-constrained VS law; backstepping: tracking only, no bounds; off: open loop"),
+    Choice("kind", "vs", "vs|vs_published|backstepping|off",
+           "vs: VS law on the planned reference; vs_published: the paper's VS law on x_d = -w/2; "
+           "backstepping: tracking only, no bounds; off: open loop"),
     Real("control_period", "s", 0.001, 1.0e-4, 0.1,
          "control tick (a multiple of the model timestep)"),
     Real("nominal_rod_mass", "kg", 400.0, 1.0, 1.0e6,
@@ -46,8 +48,55 @@ constexpr ParamSpec kControllerSpecs[] = {
     Choice("observer", "on", "on|off", "friction observer, eq. (11)-(13)"),
     Real("observer_gain", "1/s", 20.0, 0.0, 1.0e4, "observer gain k"),
     Real("observer_exponent", "1", 1.0, 0.1, 5.0, "observer exponent mu"),
-    Real("observer_eps", "m/s", 0.01, 1.0e-6, 1.0, "eps of tanh(v / eps), eq. (11)"),
+    Real("observer_eps", "m/s", 0.002, 1.0e-6, 1.0, "eps of tanh(v / eps), eq. (11)"),
+    Real("engage_time", "s", 10.0, 0.0, 600.0,
+         "start-up: compensation fades in over this time once the heave estimate is valid"),
+    Real("plan_step", "s", 0.2, 1.0e-3, 1.0, "planner step D (a multiple of control_period)"),
+    Integer("plan_steps", 20, 2, 100, "planner horizon K, in steps"),
+    Real("plan_forecast_time", "s", 4.0, 0.01, 100.0,
+         "weight of the k-th residual: exp(-k D / this) (trust in the forecast)"),
+    Real("plan_effort", "s^4", 0.01, 0.0, 100.0, "weight of the planned acceleration squared"),
+    Real("plan_smoothness", "s^4", 1.0, 0.0, 1.0e4,
+         "weight of the planned acceleration's step-to-step change squared"),
+    Real("plan_margin", "1", 0.02, 0.0, 0.5,
+         "fraction the planner tightens the position and velocity bounds by"),
+    Real("plan_acceleration_share", "1", 0.8, 0.1, 1.0,
+         "fraction of acceleration_max the plan may use (the rest is the tracking loop's)"),
+    Real("frequency_time", "s", 60.0, 1.0, 3600.0,
+         "averaging time of the heave's mean frequency (the planner's forecast)"),
 };
+
+constexpr ControllerState::Field kStateFields[] = {
+    {"observer_z", &ControllerState::z_f, 0.0},
+    {"phi3", &ControllerState::phi3, 0.0},
+    {"phi3_rate", &ControllerState::phi3_rate, 0.0},
+    {"mode", &ControllerState::mode, kOffMode},
+    {"primed", &ControllerState::primed, 0.0},
+    {"tension", &ControllerState::tension, 0.0},
+    {"primed_tension", &ControllerState::primed_tension, 0.0},
+    {"phi2", &ControllerState::phi2, 0.0},
+    {"engaged", &ControllerState::engaged, 0.0},
+    {"plan_x", &ControllerState::plan_x, 0.0},
+    {"plan_v", &ControllerState::plan_v, 0.0},
+    {"plan_a", &ControllerState::plan_a, 0.0},
+    {"plan_ticks", &ControllerState::plan_ticks, -1.0},
+    {"heave_m2", &ControllerState::heave_m2, 0.0},
+    {"rate_m2", &ControllerState::rate_m2, 0.0},
+    {"plan_free", &ControllerState::plan_free, 0.0},
+    {"plan_w", &ControllerState::plan_w, 0.0},
+    {"plan_wd", &ControllerState::plan_wd, 0.0},
+    {"plan_omega", &ControllerState::plan_omega, 1.0},
+};
+static_assert(std::size(kStateFields) == ControllerState::kSize);
+
+// C1 fade-in 0 -> 1 over [0, 1] (smoothstep) and its derivative.
+double Smooth(double s) { return s <= 0 ? 0 : s >= 1 ? 1 : s * s * (3 - 2 * s); }
+double SmoothRate(double s) { return s <= 0 || s >= 1 ? 0 : 6 * s * (1 - s); }
+
+// Forecast over the planner's horizon: one harmonic at the heave's mean frequency through the
+// present w, w' (the frequency from the running mean squares: omega^2 = E[w'^2] / E[w^2]).
+constexpr double kPeakFactor = 3.0;  // a Gaussian sea's 99.7 % level
+constexpr double kMinOmega = 2 * std::numbers::pi / 30, kMaxOmega = 2 * std::numbers::pi / 2;
 
 double Sign(double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; }
 double Root(double v) { return std::sqrt(std::max(v, 0.0)); }
@@ -56,11 +105,42 @@ double Root(double v) { return std::sqrt(std::max(v, 0.0)); }
 
 std::span<const ParamSpec> ControllerParams::Specs() { return kControllerSpecs; }
 
+std::span<const ControllerState::Field> ControllerState::Fields() { return kStateFields; }
+
+void ControllerState::Save(double* out) const {
+  for (int i = 0; i < kSize; ++i) out[i] = this->*kStateFields[i].member;
+}
+
+ControllerState ControllerState::Load(const double* in) {
+  ControllerState s;
+  for (int i = 0; i < kSize; ++i) s.*kStateFields[i].member = in[i];
+  return s;
+}
+
+ControllerState ControllerState::Initial() {
+  ControllerState s;
+  for (const Field& f : kStateFields) s.*f.member = f.reset;
+  return s;
+}
+
+PlannerParams ControllerParams::PlannerConfig() const {
+  PlannerParams q = planner;
+  q.position_min = position_min;
+  q.position_max = position_max;
+  q.velocity_min = velocity_min;
+  q.velocity_max = velocity_max;
+  q.acceleration_max = acceleration_max;
+  q.approach_slope = k_oa;
+  return q;
+}
+
 ControllerParams ControllerParams::From(const ParamSet& s) {
   ControllerParams p;
   const std::string& kind = s.Text("kind");
-  p.kind = kind == "vs" ? ControllerKind::kVs
-           : kind == "backstepping" ? ControllerKind::kBackstepping : ControllerKind::kOff;
+  p.kind = kind == "vs"             ? ControllerKind::kVs
+           : kind == "vs_published" ? ControllerKind::kVsPublished
+           : kind == "backstepping" ? ControllerKind::kBackstepping
+                                    : ControllerKind::kOff;
   p.control_period = s.Real("control_period");
   p.mass = s.Real("nominal_mass");
   p.rod_mass = s.Real("nominal_rod_mass");
@@ -91,6 +171,15 @@ ControllerParams ControllerParams::From(const ParamSet& s) {
   p.observer_gain = s.Real("observer_gain");
   p.observer_exponent = s.Real("observer_exponent");
   p.observer_eps = s.Real("observer_eps");
+  p.engage_time = s.Real("engage_time");
+  p.planner.step = s.Real("plan_step");
+  p.planner.steps = static_cast<int>(s.Integer("plan_steps"));
+  p.planner.forecast_time = s.Real("plan_forecast_time");
+  p.planner.effort = s.Real("plan_effort");
+  p.planner.smoothness = s.Real("plan_smoothness");
+  p.planner.margin = s.Real("plan_margin");
+  p.planner.acceleration_share = s.Real("plan_acceleration_share");
+  p.frequency_time = s.Real("frequency_time");
   auto order = [&](const char* lo, const char* hi, const char* unit) {
     if (!(s.Real(lo) < s.Real(hi))) {
       FailConfig(s.prefix() + lo + " = " + FormatNumber(s.Real(lo)) + " " + unit +
@@ -122,6 +211,13 @@ VsController::VsController(const ControllerParams& params, double x_min, double 
   a_cap_ = pi / 4 * p_.bore_diameter * p_.bore_diameter;
   a_rod_ = pi / 4 * (p_.bore_diameter * p_.bore_diameter - p_.rod_diameter * p_.rod_diameter);
   k_valve_ = p_.valve_rated_flow / std::sqrt(p_.valve_rated_pressure_drop / 2);
+  const double ticks = p_.planner.step / p_.control_period;
+  if (p_.plans() && (std::abs(ticks - std::round(ticks)) > 1e-6 * ticks || std::round(ticks) < 1)) {
+    FailConfig("controller plan_step = " + FormatNumber(p_.planner.step) +
+               " s: must be a multiple of control_period = " + FormatNumber(p_.control_period) +
+               " s");
+  }
+  plan_period_ = std::max(1L, std::lround(ticks));
 }
 
 double VsController::UpperApproach(double x, double* slope) const {
@@ -149,11 +245,85 @@ double VsController::LowerApproach(double x, double* slope) const {
   return r;
 }
 
+VsController::Reference VsController::MakeReference(const ControllerState& s,
+                                                   const ControlInput& in, double g, double g_dot,
+                                                   ControllerState* next,
+                                                   ReferencePlanner* planner,
+                                                   bool* failed) const {
+  // The direct reference x_d = -g w / 2 and its derivatives (g'' neglected: g is C1 and slow).
+  Reference r;
+  r.x = -0.5 * g * in.heave;
+  r.v = -0.5 * (g * in.heave_rate + g_dot * in.heave);
+  r.a = -0.5 * (g * in.heave_accel + 2 * g_dot * in.heave_rate);
+  if (!p_.plans() || !planner) return r;
+  // The planned reference (planner.h): x_p over the plan step, plus, where the plan is free of
+  // the bounds (c = 1), the error of the forecast it was made from, e = r - r_f. e is zero with
+  // its rate at the step's start (the forecast starts from the measured w, w'), so switching c
+  // there keeps x_d smooth; in range x_d is then the direct reference, with no forecast error.
+  const double tc = p_.control_period, step = p_.planner.step;
+  auto forecast = [&](double tau, double* v) {  // r_f(tau) and r_f'(tau) of this plan step
+    const double om = next->plan_omega, c = std::cos(om * tau), sn = std::sin(om * tau);
+    *v = -0.5 * (next->plan_wd * c - next->plan_w * om * sn);
+    return -0.5 * (next->plan_w * c + next->plan_wd / om * sn);
+  };
+  if (s.plan_ticks < 0) {  // first plan: from where the rod is
+    next->plan_x = in.x;
+    next->plan_v = in.v;
+    next->plan_a = 0;
+    next->plan_free = 0;
+    next->plan_ticks = plan_period_;
+  }
+  if (next->plan_ticks >= plan_period_) {
+    if (s.plan_ticks >= 0) {  // the step is over: where the reference is now starts the next
+      double fv;
+      const double fx = forecast(step, &fv);
+      next->plan_x += next->plan_v * step + 0.5 * next->plan_a * step * step +
+                      next->plan_free * (r.x - fx);
+      next->plan_v += next->plan_a * step + next->plan_free * (r.v - fv);
+    }
+    next->plan_omega = std::clamp(
+        next->heave_m2 > 1e-12 ? std::sqrt(next->rate_m2 / next->heave_m2)
+                               : 2 * std::numbers::pi / 8,
+        kMinOmega, kMaxOmega);
+    next->plan_w = g * in.heave;
+    next->plan_wd = g * in.heave_rate;
+    constexpr int kMax = 100;  // plan_steps' upper limit
+    double target[kMax];
+    const int k = p_.planner.steps;
+    double unused;
+    for (int i = 0; i < k; ++i) target[i] = forecast((i + 1) * step, &unused);
+    const PlanResult plan =
+        planner->Plan(next->plan_x, next->plan_v, next->plan_a, {target, size_t(k)});
+    next->plan_a = plan.a;
+    // The forecast error is added back only where neither this plan nor the sea needs the
+    // bounds: a sea whose reference stays, at kPeakFactor standard deviations, inside them.
+    const double sx = kPeakFactor * 0.5 * g * std::sqrt(next->heave_m2);
+    const double sv = kPeakFactor * 0.5 * g * std::sqrt(next->rate_m2);
+    const double keep = 1 - p_.planner.margin;
+    // (The running means need frequency_time of valid heave first.)
+    const bool calm = next->engaged >= p_.frequency_time &&
+                      sx <= keep * std::min(-p_.position_min, p_.position_max) &&
+                      sv <= keep * std::min(-p_.velocity_min, p_.velocity_max) &&
+                      sv * next->plan_omega <= p_.planner.acceleration_share * p_.acceleration_max;
+    next->plan_free = plan.free && calm ? 1 : 0;
+    next->plan_ticks = 0;
+    *failed = !plan.ok;
+  }
+  const double tau = next->plan_ticks * tc;
+  double fv;
+  const double fx = forecast(tau, &fv);
+  const double fa = -next->plan_omega * next->plan_omega * fx;
+  const double c = next->plan_free;
+  r = {next->plan_x + next->plan_v * tau + 0.5 * next->plan_a * tau * tau + c * (r.x - fx),
+       next->plan_v + next->plan_a * tau + c * (r.v - fv), next->plan_a + c * (r.a - fa)};
+  next->plan_ticks += 1;
+  return r;
+}
+
 ControlOutput VsController::Update(const ControllerState& s, const ControlInput& in,
-                                   ControllerState* next) const {
+                                   ControllerState* next, ReferencePlanner* planner) const {
   *next = s;
   ControlOutput out;
-  out.x_ref = -0.5 * in.heave;
   const double m = p_.mass, tc = p_.control_period;
   const double x3 = a_cap_ * in.p_cap - a_rod_ * in.p_rod;
   // Measured tension, optionally low-passed (state), and the rod's own weight and deck accel.
@@ -181,22 +351,39 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
     next->z_f = s.z_f + tc * rate;
   }
   out.friction_est = friction;
+  // Running mean squares of the heave estimate (its mean frequency, for the forecast).
+  const double blend = tc / (p_.frequency_time + tc);
+  if (in.heave_valid) {
+    next->heave_m2 = s.heave_m2 + (in.heave * in.heave - s.heave_m2) * blend;
+    next->rate_m2 = s.rate_m2 + (in.heave_rate * in.heave_rate - s.rate_m2) * blend;
+  }
 
   if (p_.kind == ControllerKind::kOff || !in.enabled) {
     out.mode = kOffMode;
     next->mode = kOffMode;
     next->primed = 0;
+    next->engaged = 0;      // switched on again, it fades in again
+    next->plan_ticks = -1;  // and plans from where the rod is then
     return out;
   }
 
+  // Start-up: hold mid-stroke (x_d = 0) until the heave estimate is valid, then fade in.
+  next->engaged = in.heave_valid ? s.engaged + tc : 0.0;
+  const double fade = p_.engage_time > 0 ? next->engaged / p_.engage_time : 1.0;
+  const double g = Smooth(fade);
+  const double g_dot = p_.engage_time > 0 ? SmoothRate(fade) / p_.engage_time : 0.0;
+  out.engagement = g;
+  const Reference ref = MakeReference(s, in, g, g_dot, next, planner, &out.plan_failed);
+  out.x_ref = ref.x;
+
   // Virtual control of x2: tracking, eq. (32), then the VS law.
-  const double xd = out.x_ref, xd_dot = -0.5 * in.heave_rate, xd_ddot = -0.5 * in.heave_accel;
+  const double xd = ref.x, xd_dot = ref.v, xd_ddot = ref.a;
   const double e1 = in.x - xd;
   double phi2 = xd_dot - p_.k1 * e1;
   double phi2_dot = xd_ddot - p_.k1 * (in.v - xd_dot);
   double e1_term = e1;
   int mode = kTracking;
-  if (p_.kind == ControllerKind::kVs) {
+  if (p_.kind == ControllerKind::kVs || p_.kind == ControllerKind::kVsPublished) {
     double up_slope, lo_slope;
     const double up = UpperApproach(in.x, &up_slope), lo = LowerApproach(in.x, &lo_slope);
     const double hi = std::min(p_.velocity_max, up), low = std::max(p_.velocity_min, -lo);

@@ -38,10 +38,13 @@
 #include <span>
 
 #include "core/params.h"
+#include "core/planner.h"
 
 namespace ahc {
 
-enum class ControllerKind { kVs, kBackstepping, kOff };
+// vs: the VS law tracking the planned reference (planner.h), the default; vs_published: the
+// paper's law as published, tracking x_d = -w/2; backstepping: tracking only, no bounds.
+enum class ControllerKind { kVs, kVsPublished, kBackstepping, kOff };
 
 // Modes reported as ctrl_mode: 0 tracking, +-1 position bound, +-2 velocity bound, 3 off.
 enum ControllerMode { kTracking = 0, kPositionUpper = 1, kPositionLower = -1,
@@ -67,7 +70,14 @@ struct ControllerParams {
   // Friction observer.
   bool observer = true;
   double observer_gain = 0, observer_exponent = 0, observer_eps = 0;
+  // Start-up: compensation fades in over engage_time once the heave estimate is valid.
+  double engage_time = 10;  // [s]
+  // Reference planner (kind vs) and its forecast.
+  PlannerParams planner;
+  double frequency_time = 60;  // [s] averaging time of the heave's mean frequency
 
+  bool plans() const { return kind == ControllerKind::kVs; }
+  PlannerParams PlannerConfig() const;  // the planner with this controller's bounds
   static std::span<const ParamSpec> Specs();
   static ControllerParams From(const ParamSet& set);  // cross checks (min < max, ...)
 };
@@ -78,10 +88,12 @@ struct ControlInput {
   double p_cap = 0, p_rod = 0;     // [Pa]
   double tension = 0;              // rope tension [N]
   double heave = 0, heave_rate = 0, heave_accel = 0;  // crane-tip w, w', w'' [m, m/s, m/s^2]
+  bool heave_valid = true;         // the heave estimate can be trusted (MRU filled, SMOPA locked)
   bool enabled = true;             // compensation switch
 };
 
-// Discrete state, changed only at control ticks.
+// Discrete state, changed only at control ticks. Its layout in a flat array (a host's
+// plugin_state) is declared once, in Fields(): name, and the value reset gives.
 struct ControllerState {
   double z_f = 0;        // observer internal state [m/s^2]
   double phi3 = 0;       // last phi3 [N]
@@ -91,6 +103,23 @@ struct ControllerState {
   double tension = 0;    // filtered tension [N]
   double primed_tension = 0;
   double phi2 = 0;       // last phi2 [m/s] (rate-limited by the acceleration bound)
+  double engaged = 0;    // time compensation has been fading in [s]
+  double plan_x = 0, plan_v = 0, plan_a = 0;  // planned reference at the plan step's start
+  double plan_ticks = 0;  // control ticks since that start (-1: no plan yet)
+  double heave_m2 = 0, rate_m2 = 0;  // running mean squares of w and w' (mean frequency)
+  double plan_free = 0;  // 1: the plan is free of the bounds, the forecast error is added back
+  double plan_w = 0, plan_wd = 0, plan_omega = 1;  // g w, g w', omega the step's forecast used
+
+  struct Field {
+    const char* name;
+    double ControllerState::*member;
+    double reset;
+  };
+  static std::span<const Field> Fields();
+  static constexpr int kSize = 19;
+  void Save(double* out) const;
+  static ControllerState Load(const double* in);
+  static ControllerState Initial();
 };
 
 struct ControlOutput {
@@ -99,6 +128,8 @@ struct ControlOutput {
   double friction_est = 0;  // F_f_hat [N]
   double x_ref = 0;         // x_d [m]
   double phi2 = 0;          // velocity the law asks for [m/s]
+  double engagement = 0;    // fade-in factor g in [0, 1]
+  bool plan_failed = false; // the planner found no feasible plan this tick (it braked)
 };
 
 class VsController {
@@ -107,9 +138,10 @@ class VsController {
   // bounds (position bounds outside the stroke, ...).
   VsController(const ControllerParams& params, double x_min, double x_max);
 
-  // One control tick: allocation-free, const. Writes the next state.
+  // One control tick: allocation-free. Writes the next state. planner: scratch owned by the
+  // caller (kind vs needs one; its result depends only on its inputs).
   ControlOutput Update(const ControllerState& state, const ControlInput& in,
-                       ControllerState* next) const;
+                       ControllerState* next, ReferencePlanner* planner = nullptr) const;
 
   // The allowed velocity toward the upper (lower) position bound at x, eq. (22)-(26) [m/s].
   double UpperApproach(double x, double* slope = nullptr) const;
@@ -118,8 +150,15 @@ class VsController {
   const ControllerParams& params() const { return p_; }
 
  private:
+  struct Reference {
+    double x = 0, v = 0, a = 0;
+  };
+  // The reference x_d, x_d', x_d'' of this tick (plans at plan steps); updates next.
+  Reference MakeReference(const ControllerState& s, const ControlInput& in, double g, double g_dot,
+                          ControllerState* next, ReferencePlanner* planner, bool* failed) const;
   ControllerParams p_;
   double x_min_, x_max_;
+  long plan_period_ = 1;  // control ticks per plan step
   double a_cap_, a_rod_, k_valve_;
 };
 
