@@ -153,6 +153,9 @@ int main(int argc, char** argv) {
   } catch (const ahc::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
+  } catch (const ahc::app::SimulationError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 3;
   }
   return 0;
 }

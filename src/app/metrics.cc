@@ -6,6 +6,7 @@
 #include <string>
 
 #include "src/core/controller.h"
+#include "src/core/hydraulics.h"
 #include "src/core/params.h"
 
 namespace ahc::app {
@@ -39,7 +40,13 @@ nlohmann::json OrNull(bool ok, double v) { return ok ? nlohmann::json(v) : nlohm
 
 }  // namespace
 
-Metrics::Metrics(const mjModel* m, double settle) : settle_(settle) {
+void Metrics::Channel::Extremes(double v) {
+  min = seen ? std::min(min, v) : v;
+  max = seen ? std::max(max, v) : v;
+  seen = true;
+}
+
+Metrics::Metrics(const mjModel* m, double settle) : settle_(settle), dt_(m->opt.timestep) {
   crane_.adr = SensorAdr(m, "crane_tip_z");
   payload_.adr = SensorAdr(m, "payload_z");
   int piston_id = -1;
@@ -55,8 +62,11 @@ Metrics::Metrics(const mjModel* m, double settle) : settle_(settle) {
       stroke_min_ = m->jnt_range[2 * j];
       stroke_max_ = m->jnt_range[2 * j + 1];
     }
+    rod_weight_ = m->body_mass[m->jnt_bodyid[j]] * mju_norm3(m->opt.gravity);
   }
   ReadBounds(m);
+  ReadCapacity(m);
+  velocity_ring_.assign(std::max(1L, std::lround(kAccelerationWindow / dt_)), 0.0);
   // Static tension: weight of the body that the rope's last site hangs, from the model's masses.
   if (tension_id >= 0 && m->sensor_type[tension_id] == mjSENS_PLUGIN) {
     const char* tendon_name = mj_getPluginConfig(m, m->sensor_plugin[tension_id], "tendon");
@@ -71,43 +81,117 @@ Metrics::Metrics(const mjModel* m, double settle) : settle_(settle) {
   }
 }
 
-void Metrics::ReadBounds(const mjModel* m) {
-  for (int i = 0; i < m->nplugin; ++i) {
-    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
-    if (!p || std::string(p->name) != "ahc.controller") continue;
-    ParamSet set(ControllerParams::Specs(), "ahc.controller attribute ");
-    for (const ParamSpec& spec : ControllerParams::Specs()) {
-      const char* v = mj_getPluginConfig(m, i, std::string(spec.name).c_str());
-      if (v && *v) set.Set(spec.name, v);
-    }
-    if (set.Text("kind") == "off") return;
-    position_bound_ = std::max(std::abs(set.Real("position_min")), set.Real("position_max"));
-    velocity_bound_ = std::max(std::abs(set.Real("velocity_min")), set.Real("velocity_max"));
-    return;
+namespace {
+
+// The instance's config as a ParamSet of `specs` (the model's values over the defaults).
+ParamSet PluginConfig(const mjModel* m, int instance, std::span<const ParamSpec> specs,
+                      const char* plugin) {
+  ParamSet set(specs, std::string(plugin) + " attribute ");
+  for (const ParamSpec& spec : specs) {
+    const char* v = mj_getPluginConfig(m, instance, std::string(spec.name).c_str());
+    if (v && *v) set.Set(spec.name, v);
   }
+  return set;
 }
 
-void Metrics::Sample(Channel& c, const mjtNum* sensordata) {
-  if (c.adr >= 0) c.values.push_back(sensordata[c.adr]);
+int FirstInstance(const mjModel* m, const char* plugin) {
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    if (p && std::string(p->name) == plugin) return i;
+  }
+  return -1;
+}
+
+}  // namespace
+
+void Metrics::ReadBounds(const mjModel* m) {
+  const int i = FirstInstance(m, "ahc.controller");
+  if (i < 0) return;
+  const ParamSet set = PluginConfig(m, i, ControllerParams::Specs(), "ahc.controller");
+  if (set.Text("kind") == "off") return;
+  position_min_ = set.Real("position_min");
+  position_max_ = set.Real("position_max");
+  velocity_min_ = set.Real("velocity_min");
+  velocity_max_ = set.Real("velocity_max");
+  position_bound_ = std::max(std::abs(position_min_), position_max_);
+  velocity_bound_ = std::max(std::abs(velocity_min_), velocity_max_);
+  acceleration_bound_ = set.Real("acceleration_max");
+}
+
+void Metrics::ReadCapacity(const mjModel* m) {
+  const int i = FirstInstance(m, "ahc.cylinder");
+  if (i < 0) return;
+  const ParamSet cyl = PluginConfig(m, i, CylinderParams::Specs(), "ahc.cylinder");
+  const ParamSet fric = PluginConfig(m, i, LuGreParams::Specs(), "ahc.cylinder");
+  const CylinderParams p = CylinderParams::From(cyl, fric);
+  // What the cylinder can hold: cap chamber at its relief, rod chamber at tank.
+  capacity_ = p.cap_area() * p.relief_pressure - p.rod_area() * p.tank_pressure;
 }
 
 void Metrics::Add(double t, const mjtNum* sensordata) {
-  if (t < settle_) return;
-  Sample(crane_, sensordata);
-  Sample(payload_, sensordata);
-  Sample(piston_pos_, sensordata);
-  Sample(piston_vel_, sensordata);
-  Sample(tension_, sensordata);
-  if (has_stroke_ && piston_pos_.adr >= 0) {
+  const bool residual = t >= settle_;
+  auto sample = [&](Channel& c) {
+    if (c.adr < 0) return;
+    const double v = sensordata[c.adr];
+    c.Extremes(v);
+    if (residual) c.values.push_back(v);
+  };
+  sample(crane_);
+  sample(payload_);
+  sample(piston_pos_);
+  sample(piston_vel_);
+  sample(tension_);
+  if (piston_pos_.adr >= 0) {
     const double x = sensordata[piston_pos_.adr];
-    const bool on = x <= stroke_min_ + kStopTolerance || x >= stroke_max_ - kStopTolerance;
-    if (on && !on_stop_) ++endstop_hits_;
-    on_stop_ = on;
+    if (has_stroke_) {
+      const bool on = x <= stroke_min_ + kStopTolerance || x >= stroke_max_ - kStopTolerance;
+      if (on && !on_stop_) {
+        ++endstop_hits_;
+        hit_times_.push_back(t);
+        // A hit the sea forced: during an overload, or within 2 s after one ended.
+        if (overload_ || (last_overload_end_ >= 0 && t - last_overload_end_ <= 2.0)) {
+          ++hits_after_overload_;
+        }
+      }
+      on_stop_ = on;
+    }
+    if (position_bound_ > 0 && (x < position_min_ || x > position_max_)) {
+      time_beyond_position_ += dt_;
+    }
   }
+  if (piston_vel_.adr >= 0) {
+    const double v = sensordata[piston_vel_.adr];
+    if (velocity_bound_ > 0 && (v < velocity_min_ || v > velocity_max_)) {
+      time_beyond_velocity_ += dt_;
+    }
+    // Mean acceleration over the last window: (v(t) - v(t - window)) / window.
+    const long n = static_cast<long>(velocity_ring_.size());
+    double& slot = velocity_ring_[samples_ % n];
+    if (samples_ >= n) {
+      const double a = (v - slot) / (n * dt_);
+      acceleration_max_ = std::max(acceleration_max_, std::abs(a));
+      if (acceleration_bound_ > 0 && std::abs(a) > acceleration_bound_) {
+        time_beyond_acceleration_ += dt_;
+      }
+    }
+    slot = v;
+  }
+  ++samples_;
   if (tension_.adr >= 0 && static_tension_ > 0) {
-    const bool slack = sensordata[tension_.adr] < kSlackFraction * static_tension_;
+    const double tension = sensordata[tension_.adr];
+    const bool slack = tension < kSlackFraction * static_tension_;
     if (slack && !slack_) ++slack_events_;
     slack_ = slack;
+    if (capacity_ > 0) {
+      // The rope pulls the rod down with 2T (two falls) plus its weight.
+      const bool over = 2 * tension + rod_weight_ > capacity_;
+      if (over && !overload_) {
+        ++overload_events_;
+        overload_times_.push_back(t);
+      }
+      if (!over && overload_) last_overload_end_ = t;
+      overload_ = over;
+    }
   }
 }
 
@@ -128,31 +212,38 @@ nlohmann::json Metrics::Finish() const {
   }
   j["payload_heave_peak"] = OrNull(payload, peak);
 
-  auto minmax = [&](const Channel& c, const char* lo, const char* hi) {
-    const bool ok = c.adr >= 0 && !c.values.empty();
-    auto [mn, mx] = ok ? std::minmax_element(c.values.begin(), c.values.end())
-                       : std::make_pair(c.values.end(), c.values.end());
-    j[lo] = ok ? nlohmann::json(*mn) : nlohmann::json();
-    j[hi] = ok ? nlohmann::json(*mx) : nlohmann::json();
+  auto extremes = [&](const Channel& c, const char* lo, const char* hi) {
+    j[lo] = OrNull(c.seen, c.min);
+    j[hi] = OrNull(c.seen, c.max);
   };
-  minmax(piston_pos_, "piston_position_min", "piston_position_max");
-  minmax(piston_vel_, "piston_velocity_min", "piston_velocity_max");
+  extremes(piston_pos_, "piston_position_min", "piston_position_max");
+  extremes(piston_vel_, "piston_velocity_min", "piston_velocity_max");
+  const bool accel = piston_vel_.adr >= 0 && samples_ > static_cast<long>(velocity_ring_.size());
+  j["piston_acceleration_max"] = OrNull(accel, acceleration_max_);
   // Bounds belong to the controller (ahc.controller); without one there are none.
   j["position_bound"] = OrNull(position_bound_ > 0, position_bound_);
   j["velocity_bound"] = OrNull(velocity_bound_ > 0, velocity_bound_);
+  j["acceleration_bound"] = OrNull(acceleration_bound_ > 0, acceleration_bound_);
+  j["time_beyond_position_bound"] = OrNull(position_bound_ > 0, time_beyond_position_);
+  j["time_beyond_velocity_bound"] = OrNull(velocity_bound_ > 0, time_beyond_velocity_);
+  j["time_beyond_acceleration_bound"] = OrNull(acceleration_bound_ > 0, time_beyond_acceleration_);
   j["endstop_hits"] = has_stroke_ && piston_pos_.adr >= 0 ? nlohmann::json(endstop_hits_)
                                                           : nlohmann::json();
-  minmax(tension_, "cable_tension_min", "cable_tension_max");
+  j["endstop_hit_times"] = hit_times_;
+  extremes(tension_, "cable_tension_min", "cable_tension_max");
   const bool tension = tension_.adr >= 0 && !tension_.values.empty();
   j["cable_tension_mean"] = OrNull(tension, Mean(tension_.values));
   j["cable_tension_static"] = OrNull(static_tension_ > 0, static_tension_);
   j["dynamic_amplification"] =
-      OrNull(tension && static_tension_ > 0,
-             tension ? *std::max_element(tension_.values.begin(), tension_.values.end()) /
-                           static_tension_
-                     : 0.0);
-  j["slack_events"] = tension && static_tension_ > 0 ? nlohmann::json(slack_events_)
-                                                  : nlohmann::json();
+      OrNull(tension_.seen && static_tension_ > 0, tension_.max / static_tension_);
+  j["slack_events"] = tension_.seen && static_tension_ > 0 ? nlohmann::json(slack_events_)
+                                                          : nlohmann::json();
+  j["cylinder_capacity"] = OrNull(capacity_ > 0, capacity_);
+  const bool overload = tension_.seen && static_tension_ > 0 && capacity_ > 0;
+  j["overload_events"] = overload ? nlohmann::json(overload_events_) : nlohmann::json();
+  j["overload_times"] = overload_times_;
+  j["endstop_hits_after_overload"] = overload ? nlohmann::json(hits_after_overload_)
+                                              : nlohmann::json();
   j["samples"] = crane_.values.size();
   return j;
 }

@@ -1,4 +1,7 @@
-// Run metrics (design note section 6), accumulated at every model step for t >= settle.
+// Run metrics (design note section 6). Safety figures (end-stop hits, the rod's extremes, time
+// beyond each bound, the 100 ms acceleration, tension extremes, slack and overload events) count
+// over the whole run from t = 0; the residual statistics (*_rms, heave_reduction,
+// payload_heave_peak) over t >= settle.
 #ifndef AHC_APP_METRICS_H_
 #define AHC_APP_METRICS_H_
 
@@ -10,32 +13,48 @@
 
 namespace ahc::app {
 
+
 class Metrics {
  public:
-  // Resolves the named sensors and the payload weight from m. Missing sensors give null metrics.
+  // Resolves the named sensors, the payload weight, the controller's bounds and the cylinder's
+  // capacity from m. Missing sensors give null metrics.
   Metrics(const mjModel* m, double settle);
 
-  // sensordata of the state at time t.
+  // sensordata of the state at time t (called once per model step, t = k dt).
   void Add(double t, const mjtNum* sensordata);
   // All metric keys; time keys are filled by the caller.
   nlohmann::json Finish() const;
 
+  // Averaging window of piston_acceleration_max [s].
+  static constexpr double kAccelerationWindow = 0.1;
+
  private:
   struct Channel {
     int adr = -1;
-    std::vector<double> values;
+    std::vector<double> values;  // t >= settle
+    double min = 0, max = 0;     // whole run
+    bool seen = false;
+    void Extremes(double v);
   };
-  void Sample(Channel& c, const mjtNum* sensordata);
-  void ReadBounds(const mjModel* m);  // from the ahc.controller block, if any
+  void ReadBounds(const mjModel* m);    // from the ahc.controller block, if any
+  void ReadCapacity(const mjModel* m);  // from the ahc.cylinder the rod joint carries, if any
 
-  double settle_;
+  double settle_, dt_;
   Channel crane_, payload_, piston_pos_, piston_vel_, tension_;
   double stroke_min_ = 0, stroke_max_ = 0;
   bool has_stroke_ = false;
   double static_tension_ = -1;
-  double position_bound_ = -1, velocity_bound_ = -1;
-  int endstop_hits_ = 0, slack_events_ = 0;
-  bool on_stop_ = false, slack_ = false;
+  double position_bound_ = -1, velocity_bound_ = -1, acceleration_bound_ = -1;
+  double position_min_ = 0, position_max_ = 0, velocity_min_ = 0, velocity_max_ = 0;
+  double capacity_ = -1, rod_weight_ = 0;  // A_cap p_relief - A_rod p_t [N]; m_rod g [N]
+  int endstop_hits_ = 0, slack_events_ = 0, overload_events_ = 0, hits_after_overload_ = 0;
+  bool on_stop_ = false, slack_ = false, overload_ = false;
+  double last_overload_end_ = -1;  // time the last overload ended (-1: none yet)
+  double time_beyond_position_ = 0, time_beyond_velocity_ = 0, time_beyond_acceleration_ = 0;
+  std::vector<double> velocity_ring_;  // the last window of piston velocities
+  long samples_ = 0;
+  double acceleration_max_ = 0;
+  std::vector<double> hit_times_, overload_times_;
 };
 
 }  // namespace ahc::app

@@ -146,6 +146,33 @@ class Progress {
 
 }  // namespace
 
+void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t) {
+  struct Kind {
+    int warning;
+    const char* what;
+    mjtObj obj;
+  };
+  static constexpr Kind kKinds[] = {{mjWARN_BADQPOS, "position (qpos)", mjOBJ_JOINT},
+                                    {mjWARN_BADQVEL, "velocity (qvel)", mjOBJ_DOF},
+                                    {mjWARN_BADQACC, "acceleration (qacc)", mjOBJ_DOF},
+                                    {mjWARN_BADCTRL, "control (ctrl)", mjOBJ_ACTUATOR}};
+  for (const Kind& k : kKinds) {
+    if (d->warning[k.warning].number == 0) continue;
+    const int index = d->warning[k.warning].lastinfo;
+    std::string name = "index " + std::to_string(index);
+    if (k.obj == mjOBJ_DOF && index >= 0 && index < m->nv) {
+      const char* j = mj_id2name(m, mjOBJ_JOINT, m->dof_jntid[index]);
+      name = std::string("joint \"") + (j ? j : "?") + "\" (dof " + std::to_string(index) + ")";
+    } else if (k.obj == mjOBJ_ACTUATOR && index >= 0 && index < m->nu) {
+      const char* a = mj_id2name(m, mjOBJ_ACTUATOR, index);
+      name = std::string("actuator \"") + (a ? a : "?") + "\"";
+    }
+    throw SimulationError("simulation diverged at t = " + FormatNumber(t) + " s: MuJoCo found a " +
+                          "NaN, Inf or huge " + k.what + " at " + name +
+                          " and reset the state (the model's timestep or an input is out of hand)");
+  }
+}
+
 std::vector<PluginOverride> ScenarioOverrides(const Scenario& s) {
   return {{"ahc.vessel", s.sea}, {"ahc.controller", s.controller}};
 }
@@ -211,6 +238,7 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
     if (s.valve.kind != ValveCommand::Kind::kNone) d->ctrl[valve_ctrl] = s.valve.At(t);
     if (step < steps) {
       mj_step(m, d);
+      CheckSimulationWarnings(m, d, t);
     } else {
       mj_forward(m, d);
     }

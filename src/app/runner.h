@@ -2,6 +2,7 @@
 #ifndef AHC_APP_RUNNER_H_
 #define AHC_APP_RUNNER_H_
 
+#include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +11,16 @@
 #include "src/app/scenario.h"
 
 namespace ahc::app {
+
+// The simulation itself failed (MuJoCo reset the state after a NaN, Inf or huge value): the
+// message names the time and the quantity. Metrics written up to then would hide it, so none are.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws SimulationError if MuJoCo raised a bad-state warning during the step that ended at t.
+void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t);
 
 struct RunOptions {
   bool render = true;     // AND-ed with the scenario's render.enabled

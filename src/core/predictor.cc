@@ -5,6 +5,8 @@
 #include <complex>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include <Eigen/Dense>
 #include <unsupported/Eigen/FFT>
@@ -446,6 +448,23 @@ bool SmopaPredictor::Identify() {
 
 void SmopaPredictor::Rebuild() { model_ = BuildModel(freq_, poles_); }
 
+Prediction SmopaPredictor::Plausible(Prediction p) const {
+  // What the measurements make plausible: within kPlausibleFactor of the largest excursion from
+  // their mean over the kept history, and rates that a motion in the band can have.
+  const long kept = std::min<long>(count_, static_cast<long>(history_.size()));
+  double mean = 0;
+  for (long i = 0; i < kept; ++i) mean += history_[i];
+  mean /= std::max(1L, kept);
+  double span = 0;
+  for (long i = 0; i < kept; ++i) span = std::max(span, std::abs(history_[i] - mean));
+  const double bound = kPlausibleFactor * span;
+  const double omega = 2 * kPi * p_.band_high;
+  p.w = std::clamp(p.w, mean - bound, mean + bound);
+  p.w_rate = std::clamp(p.w_rate, -omega * bound, omega * bound);
+  p.w_accel = std::clamp(p.w_accel, -omega * omega * bound, omega * omega * bound);
+  return p;
+}
+
 Prediction SmopaPredictor::Sample(double y) {
   history_[count_ % history_.size()] = y;
   ++count_;
@@ -463,7 +482,7 @@ Prediction SmopaPredictor::Sample(double y) {
   out.w_rate = n_ > 1 ? zp(1) : 0.0;
   out.w_accel = n_ > 2 ? zp(2) : -std::pow(2 * kPi * freq_[0], 2) * zp(0);
   out.locked = locked_;
-  return out;
+  return Plausible(out);
 }
 
 ArPredictor::ArPredictor(int order, double rate, double sample_rate, double window, double refit,
@@ -525,8 +544,12 @@ void SmopaPredictor::Save(double* out) const {
 void SmopaPredictor::Load(const double* in) {
   std::copy(in, in + history_.size(), history_.begin());
   const double* p = in + history_.size();
-  count_ = static_cast<long>(p[0]);
   const int n = static_cast<int>(p[1]);
+  if (!(p[0] >= 0) || n < 2 || n > kMaxOrder || n % 2 != 0 || n > 2 * p_.modes + 2) {
+    throw std::invalid_argument("SmopaPredictor::Load: not a saved state (order " +
+                                std::to_string(n) + ", count " + std::to_string(p[0]) + ")");
+  }
+  count_ = static_cast<long>(p[0]);
   locked_ = p[2] > 0;
   std::vector<double> freq(n / 2);
   for (int i = 0; i < n / 2; ++i) freq[i] = p[3 + i];

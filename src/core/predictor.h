@@ -78,6 +78,8 @@ double GaussianNoise(uint64_t seed, uint64_t index);
 // --- SMOPA ---------------------------------------------------------------------------------------
 
 constexpr int kMaxModes = 5;
+// Predictions are held within this factor of the largest excursion the measurements show.
+constexpr double kPlausibleFactor = 1.5;
 constexpr int kMaxOrder = 2 * kMaxModes;
 using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxOrder + 1, 1>;
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxOrder + 1, kMaxOrder + 1>;
@@ -139,10 +141,12 @@ class SmopaPredictor {
   // only when the frequencies differ from this object's.
   int StateSize() const;
   void Save(double* out) const;
-  void Load(const double* in);
+  void Load(const double* in);  // throws std::invalid_argument for a state Save() cannot write
 
  private:
   bool Identify();  // false when no mode was found (the model is kept)
+  // p clamped to what the kept measurements make plausible.
+  Prediction Plausible(Prediction p) const;
   void Rebuild();
   static void Step(const SmoModel& m, Vec& x, double y);  // one observer step, eq. (7)
   double History(long i) const;                            // sample i (of those kept)
