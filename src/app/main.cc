@@ -100,14 +100,26 @@ int main(int argc, char** argv) {
   auto* view = app.add_subcommand("view", "open MuJoCo's interactive viewer with the plugin");
   view->add_option("model", view_model, "MJCF model")->required()->check(CLI::ExistingFile);
 
-  std::string study_out, study_name;
+  std::string study_out, study_name, study_input;
   bool no_plots = false;
+  ahc::app::IdealOptions ideal;
   auto* study = app.add_subcommand(
-      "study", "studies: double-integrator (paper section III), prediction (section II-B)");
+      "study", "studies: double-integrator (paper section III), prediction (section II-B), "
+               "ideal (the offline constrained optimum of a heave record)");
   study->add_option("name", study_name, "study name")
-      ->required()->check(CLI::IsMember({"double-integrator", "prediction"}));
+      ->required()->check(CLI::IsMember({"double-integrator", "prediction", "ideal"}));
   study->add_option("--out", study_out, "output folder")->required();
   study->add_flag("--no-plots", no_plots, "skip the PNG plots");
+  study->add_option("--input", study_input, "ideal: t,z CSV or a run's timeseries.csv");
+  study->add_option("--settle", ideal.settle, "ideal: reduction over t >= settle [s]")
+      ->capture_default_str();
+  study->add_option("--dt", ideal.dt, "ideal: sample interval [s]")->capture_default_str();
+  study->add_option("--position-bound", ideal.position_bound, "ideal: |x| bound [m]")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  study->add_option("--velocity-bound", ideal.velocity_bound, "ideal: |v| bound [m/s]")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  study->add_option("--acceleration-bound", ideal.acceleration_bound,
+                    "ideal: |a| bound [m/s^2]")->capture_default_str()->check(CLI::PositiveNumber);
 
   std::string pred_in, pred_out;
   double horizon = 0.5;
@@ -143,6 +155,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*study) {
+      if (study_name == "ideal") {
+        if (study_input.empty()) throw ahc::ConfigError("ahc study ideal: --input is required");
+        std::cout << ahc::app::IdealStudy(study_input, study_out, ideal).dump(2) << "\n";
+        return 0;
+      }
       if (study_name == "prediction") {
         std::cout << ahc::app::PredictionStudy(study_out, !no_plots).dump(2) << "\n";
       } else {

@@ -1,4 +1,6 @@
 #include "src/app/study.h"
+#include "src/core/ideal.h"
+#include <sstream>
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -90,6 +92,108 @@ nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots) {
   s["tracking_error_B_after_0.75s"] = late;
   std::ofstream(fs::path(out_dir) / "double_integrator.json") << s.dump(2) << "\n";
   if (plots) s["plots"] = RunPlotScript("plot_double_integrator.py", {csv_path.string(), out_dir});
+  return s;
+}
+
+namespace {
+
+// t and crane-tip heave from a t,z record or a run's timeseries.csv.
+void ReadHeave(const std::string& path, std::vector<double>* t, std::vector<double>* z) {
+  std::ifstream in(path);
+  if (!in) FailConfig("--input \"" + path + "\": cannot be opened");
+  std::string header;
+  std::getline(in, header);
+  if (!header.empty() && header.back() == '\r') header.pop_back();
+  std::vector<std::string> cols;
+  std::stringstream hs(header);
+  for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  int it = -1, iz = -1;
+  for (int i = 0; i < static_cast<int>(cols.size()); ++i) {
+    if (cols[i] == "t" || cols[i] == "time") it = i;
+    if (cols[i] == "z" || cols[i] == "crane_tip_z") iz = i;
+  }
+  if (it < 0 || iz < 0) {
+    FailConfig("--input \"" + path + "\" line 1: header \"" + header +
+               "\"; expected t,z or a timeseries.csv with time and crane_tip_z");
+  }
+  std::string line;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
+    double tv, zv;
+    if (static_cast<int>(f.size()) != static_cast<int>(cols.size()) || !ParseReal(f[it], &tv) ||
+        !ParseReal(f[iz], &zv)) {
+      FailConfig("--input \"" + path + "\" line " + std::to_string(number) + ": \"" + line +
+                 "\" does not match the header's " + std::to_string(cols.size()) + " numbers");
+    }
+    if (!t->empty() && !(tv > t->back())) {
+      FailConfig("--input \"" + path + "\" line " + std::to_string(number) + ": t = " +
+                 FormatNumber(tv) + " does not increase");
+    }
+    t->push_back(tv);
+    z->push_back(zv);
+  }
+  if (t->size() < 4) FailConfig("--input \"" + path + "\": fewer than 4 samples");
+}
+
+}  // namespace
+
+nlohmann::json IdealStudy(const std::string& input, const std::string& out_dir,
+                          const IdealOptions& o) {
+  std::vector<double> t, z;
+  ReadHeave(input, &t, &z);
+  const double span = t.back() - t.front();
+  if (!(o.dt > 0) || o.dt > span / 4) {
+    FailConfig("--dt = " + FormatNumber(o.dt) + " s: must be in (0, " + FormatNumber(span / 4) +
+               "] s for this record");
+  }
+  if (!(o.settle >= 0) || o.settle >= span) {
+    FailConfig("--settle = " + FormatNumber(o.settle) + " s: must be in [0, " +
+               FormatNumber(span) + ") s for this record");
+  }
+  // Resample (linear) every dt from the record's start.
+  std::vector<double> w, ts;
+  size_t j = 0;
+  for (long i = 0;; ++i) {
+    const double ti = t.front() + i * o.dt;
+    if (ti > t.back() + 1e-12) break;
+    while (j + 2 < t.size() && t[j + 1] < ti) ++j;
+    const double f = std::clamp((ti - t[j]) / (t[j + 1] - t[j]), 0.0, 1.0);
+    ts.push_back(ti);
+    w.push_back(z[j] + f * (z[j + 1] - z[j]));
+  }
+  IdealBounds b;
+  b.position_min = -o.position_bound, b.position_max = o.position_bound;
+  b.velocity_min = -o.velocity_bound, b.velocity_max = o.velocity_bound;
+  b.acceleration_max = o.acceleration_bound;
+  const IdealResult r = IdealTracking(w, o.dt, b);
+  size_t first = 0;
+  while (first < ts.size() && ts[first] - ts.front() < o.settle) ++first;
+  namespace fs = std::filesystem;
+  fs::create_directories(out_dir);
+  const fs::path csv_path = fs::path(out_dir) / "ideal.csv";
+  std::FILE* csv = std::fopen(csv_path.c_str(), "w");
+  if (!csv) FailConfig("cannot write " + csv_path.string());
+  std::fprintf(csv, "t,w,x,v,a\n");
+  for (size_t i = 0; i < ts.size(); ++i) {
+    std::fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g\n", ts[i], w[i], r.x[i], r.v[i],
+                 i < r.a.size() ? r.a[i] : 0.0);
+  }
+  std::fclose(csv);
+  nlohmann::json s;
+  s["heave_reduction"] = HeaveReduction(w, r.x, first);
+  s["settle"] = o.settle;
+  s["dt"] = o.dt;
+  s["samples"] = ts.size();
+  s["position_bound"] = o.position_bound;
+  s["velocity_bound"] = o.velocity_bound;
+  s["acceleration_bound"] = o.acceleration_bound;
+  s["objective"] = r.objective;
+  s["input"] = input;
+  std::ofstream(fs::path(out_dir) / "ideal.json") << s.dump(2) << "\n";
   return s;
 }
 

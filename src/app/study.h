@@ -19,6 +19,18 @@ nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots);
 // matplotlib, the two plots. Returns the errors at H = 0.5 s.
 nlohmann::json PredictionStudy(const std::string& out_dir, bool plots);
 
+// `ahc study ideal`: the offline constrained optimum (src/core/ideal.h) of a crane-tip heave
+// record: a t,z CSV, or a run's timeseries.csv (columns time and crane_tip_z), resampled every dt.
+// Writes DIR/ideal.csv (t, w, x, v, a) and DIR/ideal.json (heave_reduction over t >= settle, the
+// bounds, dt). Returns the summary. Throws ConfigError on a bad record.
+struct IdealOptions {
+  double settle = 60;        // [s]
+  double dt = 0.05;          // [s]
+  double position_bound = 0.12, velocity_bound = 0.09, acceleration_bound = 0.1;
+};
+nlohmann::json IdealStudy(const std::string& input, const std::string& out_dir,
+                          const IdealOptions& options);
+
 // Runs scripts/<script> with .venv's python (or $AHC_PYTHON) and the given arguments; true when
 // it exits 0.
 bool RunPlotScript(const std::string& script, std::vector<std::string> args);

@@ -38,7 +38,7 @@ struct PlannerParams {
   double effort = 0.01;        // r [s^4] (a_k in m/s^2 against a residual in m)
   double smoothness = 1.0;     // r_j [s^4]
   double margin = 0.02;        // fraction the position and velocity bounds are tightened by [1]
-  double acceleration_share = 0.8;  // fraction of a_max the plan may use (the rest: feedback)
+  double acceleration_share = 0.75;  // fraction of a_max the plan may use (the rest: feedback)
   double position_min = -0.12, position_max = 0.12;  // [m]
   double velocity_min = -0.09, velocity_max = 0.09;  // [m/s]
   double acceleration_max = 0.1;                     // [m/s^2]

@@ -30,6 +30,10 @@ constexpr ParamSpec kSeaSpecs[] = {
     Real("band_high", "1", 5.0, 1.0, 20.0, "irregular: highest component frequency / peak"),
     Real("rao_peak_period", "s", 7.0, 2.0, 30.0, "irregular: period of the heave RAO peak"),
     Real("rao_peak", "1", 1.2, 1.01, 5.0, "irregular: heave RAO peak value"),
+    Real("swell_hs", "m", 0.0, 0.0, 20.0,
+         "irregular: significant height of a second (swell) JONSWAP system; 0: none"),
+    Real("swell_tp", "s", 11.0, 2.0, 30.0, "irregular: peak period of the swell system"),
+    Real("swell_gamma", "1", 3.3, 1.0, 10.0, "irregular: peak enhancement of the swell system"),
     Real("ramp", "s", 10.0, 0.0, 600.0, "start-up ramp time (C2 smootherstep)"),
     Text("file", "", "file: path of a t,z CSV of crane-tip heave [s, m]"),
 };
@@ -72,6 +76,9 @@ SeaStateParams SeaStateParams::From(const ParamSet& set) {
   p.band_high = set.Real("band_high");
   p.rao_peak_period = set.Real("rao_peak_period");
   p.rao_peak = set.Real("rao_peak");
+  p.swell_hs = set.Real("swell_hs");
+  p.swell_tp = set.Real("swell_tp");
+  p.swell_gamma = set.Real("swell_gamma");
   p.ramp = set.Real("ramp");
   p.file = set.Text("file");
   if (p.kind == Kind::kFile && p.file.empty()) {
@@ -134,22 +141,26 @@ SeaState::SeaState(const SeaStateParams& params) : params_(params) {
     case SeaStateParams::Kind::kIrregular: {
       // Equal bins over [band_low, band_high] * omega_p, one component per bin at a random
       // frequency inside it: this keeps the record from repeating with period 2 pi / d_omega.
-      const JonswapParams jp{params_.hs, params_.tp, params_.gamma, params_.sigma_a,
-                             params_.sigma_b};
-      const HeaveRao rao(params_.rao_peak_period, params_.rao_peak);
-      const double wp = 2.0 * kPi / params_.tp;
-      const double lo = params_.band_low * wp, hi = params_.band_high * wp;
-      const int n = params_.components;
-      const double dw = (hi - lo) / n;
+      // A bimodal sea adds a second (swell) system the same way, with the same generator.
       std::mt19937_64 rng(params_.seed);
-      components_.reserve(n);
-      for (int i = 0; i < n; ++i) {
-        const double omega = lo + (i + UnitUniform(rng())) * dw;
-        const double phase = 2.0 * kPi * UnitUniform(rng());
-        const double a = std::sqrt(2.0 * JonswapDensity(jp, omega) * dw);
-        const std::complex<double> h = rao(omega);
-        components_.push_back({omega, a, phase, std::abs(h) * a, phase + std::arg(h)});
-      }
+      const HeaveRao rao(params_.rao_peak_period, params_.rao_peak);
+      auto add_system = [&](double hs, double tp, double gamma) {
+        const JonswapParams jp{hs, tp, gamma, params_.sigma_a, params_.sigma_b};
+        const double wp = 2.0 * kPi / tp;
+        const double lo = params_.band_low * wp, hi = params_.band_high * wp;
+        const int n = params_.components;
+        const double dw = (hi - lo) / n;
+        for (int i = 0; i < n; ++i) {
+          const double omega = lo + (i + UnitUniform(rng())) * dw;
+          const double phase = 2.0 * kPi * UnitUniform(rng());
+          const double a = std::sqrt(2.0 * JonswapDensity(jp, omega) * dw);
+          const std::complex<double> h = rao(omega);
+          components_.push_back({omega, a, phase, std::abs(h) * a, phase + std::arg(h)});
+        }
+      };
+      components_.reserve(params_.components * (params_.swell_hs > 0 ? 2 : 1));
+      add_system(params_.hs, params_.tp, params_.gamma);
+      if (params_.swell_hs > 0) add_system(params_.swell_hs, params_.swell_tp, params_.swell_gamma);
       break;
     }
     case SeaStateParams::Kind::kFile: {

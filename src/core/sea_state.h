@@ -1,6 +1,7 @@
 // Sea state and the crane-tip heave it imposes (design note section 5).
 //   regular:   z = amplitude sin(2 pi t / period)                  (crane-tip heave directly)
-//   irregular: eta = sum_i a_i cos(omega_i t + phi_i), JONSWAP a_i = sqrt(2 S(omega_i) d_omega),
+//   irregular: eta = sum_i a_i cos(omega_i t + phi_i), JONSWAP a_i = sqrt(2 S(omega_i) d_omega)
+//              (plus a second, swell, JONSWAP system for a bimodal sea),
 //              z   = sum_i |H(omega_i)| a_i cos(omega_i t + phi_i + arg H(omega_i))   (RAO)
 //   file:      z from a t,z record, natural cubic spline             (crane-tip heave directly)
 // Every kind is multiplied by a C2 start-up ramp so the vessel starts at rest.
@@ -32,6 +33,9 @@ struct SeaStateParams {
   double band_high = 0;  // highest component frequency / peak frequency [1]
   double rao_peak_period = 0;  // [s]
   double rao_peak = 0;         // [1]
+  double swell_hs = 0;         // [m] second JONSWAP system (0: none)
+  double swell_tp = 0;         // [s]
+  double swell_gamma = 0;      // [1]
   double ramp = 0;             // [s]
   std::string file;
 
