@@ -65,20 +65,25 @@ TEST(Mru, PredictionCompensatesTheDelay) {
   EXPECT_EQ(on.metrics["endstop_hits"], 0);
 }
 
-// JONSWAP in range (Hs 0.2 m, Tp 8 s) through the delayed, noisy MRU: heave_reduction >= 0.85,
-// no end-stop hit, and the residual at most half of what it is without prediction.
+// JONSWAP in range (Hs 0.2 m, Tp 8 s) through the delayed, noisy MRU: no end-stop hit, and the
+// residual at most half of what it is without prediction. The paper's law (which does not hold
+// the acceleration bound: this sea's w''/2 peaks at 0.11 m/s^2) keeps its heave_reduction >= 0.85;
+// the default, planning within that bound, >= 0.84 (it was 0.85 before the planner, see README).
 TEST(Mru, JonswapInRangeWithPrediction) {
   const Attrs sea = {{"kind", "irregular"}, {"hs", "0.2"}, {"tp", "8"}, {"seed", "1"}};
-  const Outcome on = Simulate(sea, kMru, 600);
-  const Outcome off = Simulate(sea, With(kMru, {{"prediction", "off"}}), 600);
-  const double r_on = on.metrics["heave_reduction"], r_off = off.metrics["heave_reduction"];
-  std::printf("JONSWAP Hs 0.2 m Tp 8 s, 0.5 s MRU delay, 2 mm noise: heave_reduction %.4f with "
-              "prediction, %.4f without; payload RMS %.2f vs %.2f mm\n", r_on, r_off,
-              1e3 * on.metrics["payload_heave_rms"].get<double>(),
-              1e3 * off.metrics["payload_heave_rms"].get<double>());
-  EXPECT_EQ(on.metrics["endstop_hits"], 0);
-  EXPECT_GE(r_on, 0.85);
-  EXPECT_LT(1 - r_on, 0.5 * (1 - r_off));  // the residual at most half of the delayed one's
+  for (const char* kind : {"vs_published", "vs"}) {
+    const Attrs mru = With(kMru, {{"kind", kind}});
+    const Outcome on = Simulate(sea, mru, 600);
+    const Outcome off = Simulate(sea, With(mru, {{"prediction", "off"}}), 600);
+    const double r_on = on.metrics["heave_reduction"], r_off = off.metrics["heave_reduction"];
+    std::printf("%s: JONSWAP Hs 0.2 m Tp 8 s, 0.5 s MRU delay, 2 mm noise: heave_reduction %.4f "
+                "with prediction, %.4f without; payload RMS %.2f vs %.2f mm\n", kind, r_on, r_off,
+                1e3 * on.metrics["payload_heave_rms"].get<double>(),
+                1e3 * off.metrics["payload_heave_rms"].get<double>());
+    EXPECT_EQ(on.metrics["endstop_hits"], 0);
+    EXPECT_GE(r_on, std::string(kind) == "vs" ? 0.84 : 0.85);
+    EXPECT_LT(1 - r_on, 0.5 * (1 - r_off));  // the residual at most half of the delayed one's
+  }
 }
 
 // The controller issue's over-range cases, now through the delayed MRU and SMOPA.

@@ -76,7 +76,7 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
                  "timestep " + FormatNumber(m->opt.timestep) + " s");
     }
     Loop l{VsController(cparams, x_min, x_max), ci, std::lround(n), -1, -1, -1, {}, 0, nullptr,
-           nullptr};
+           nullptr, nullptr};
     if (cparams.plans()) l.planner = std::make_shared<ReferencePlanner>(cparams.PlannerConfig());
     const ParamSet cmap = ReadConfig(m, ci, kControllerMapping, "ahc.controller");
     if (!cmap.Text("heave_joint").empty()) {
@@ -102,6 +102,11 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
         FailConfig("ahc.controller attribute mru_sample_rate = " +
                    FormatNumber(l.mru.mru.sample_rate) + " Hz: its period must be a multiple of "
                    "the control period " + FormatNumber(cparams.control_period) + " s");
+      }
+      if (cparams.plans() && l.mru.predictor.horizon > 0) {
+        // SMOPA forecasts the heave over the planner's horizon (its modes run on).
+        l.mru.predictor.forecast_step = cparams.planner.step;
+        l.forecast = std::make_shared<std::vector<double>>(cparams.planner.steps);
       }
       l.predictor = std::make_shared<SmopaPredictor>(l.mru.predictor);
     }
@@ -174,7 +179,13 @@ void CylinderActuator::Tick(const mjModel* m, mjData* d, const CylinderState& s,
       ms[ControllerBlock::kMruPredRate] = pr.w_rate;
       ms[ControllerBlock::kMruPredAccel] = pr.w_accel;
       ms[ControllerBlock::kMruLocked] = pr.locked ? 1 : 0;
+      if (loop_->forecast) {
+        loop_->predictor->Forecast(loop_->forecast->data(),
+                                   static_cast<int>(loop_->forecast->size()));
+        in.forecast = *loop_->forecast;
+      }
     }
+    in.forecast_expected = loop_->forecast != nullptr;
     const Prediction held{ms[ControllerBlock::kMruPred], ms[ControllerBlock::kMruPredRate],
                           ms[ControllerBlock::kMruPredAccel], ms[ControllerBlock::kMruLocked] > 0};
     const Prediction now = held.Advanced(d->time - ms[ControllerBlock::kMruTime]);

@@ -25,6 +25,7 @@
 
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -68,6 +69,8 @@ class CylinderActuator {
     std::shared_ptr<SmopaPredictor> predictor;
     // Scratch of the reference planner (kind vs): its solve depends only on its inputs.
     std::shared_ptr<ReferencePlanner> planner;
+    // Scratch: SMOPA's forecast over the planner's horizon (MRU with prediction, kind vs).
+    std::shared_ptr<std::vector<double>> forecast;
   };
   CylinderActuator(Cylinder cylinder, int qpos_adr, int dof_adr, int ctrl_adr, int out_adr,
                    std::optional<Loop> loop)

@@ -55,13 +55,16 @@ constexpr ParamSpec kControllerSpecs[] = {
     Integer("plan_steps", 20, 2, 100, "planner horizon K, in steps"),
     Real("plan_forecast_time", "s", 4.0, 0.01, 100.0,
          "weight of the k-th residual: exp(-k D / this) (trust in the forecast)"),
-    Real("plan_effort", "s^4", 0.01, 0.0, 100.0, "weight of the planned acceleration squared"),
+    Real("plan_effort", "s^4", 0.0, 0.0, 100.0, "weight of the planned acceleration squared"),
     Real("plan_smoothness", "s^4", 1.0, 0.0, 1.0e4,
          "weight of the planned acceleration's step-to-step change squared"),
     Real("plan_margin", "1", 0.02, 0.0, 0.5,
          "fraction the planner tightens the position and velocity bounds by"),
     Real("plan_acceleration_share", "1", 0.75, 0.1, 1.0,
          "fraction of acceleration_max the plan may use (the rest is the tracking loop's)"),
+    Real("plan_blend_time", "s", 5.0, 0.0, 600.0,
+         "where neither the plan nor the sea needs the bounds, the reference blends into the "
+         "direct one over this time"),
     Real("frequency_time", "s", 60.0, 1.0, 3600.0,
          "averaging time of the heave's mean frequency (the planner's forecast)"),
 };
@@ -82,10 +85,11 @@ constexpr ControllerState::Field kStateFields[] = {
     {"plan_ticks", &ControllerState::plan_ticks, -1.0},
     {"heave_m2", &ControllerState::heave_m2, 0.0},
     {"rate_m2", &ControllerState::rate_m2, 0.0},
-    {"plan_free", &ControllerState::plan_free, 0.0},
-    {"plan_w", &ControllerState::plan_w, 0.0},
-    {"plan_wd", &ControllerState::plan_wd, 0.0},
-    {"plan_omega", &ControllerState::plan_omega, 1.0},
+    {"heave_peak", &ControllerState::heave_peak, 0.0},
+    {"rate_peak", &ControllerState::rate_peak, 0.0},
+    {"accel_peak", &ControllerState::accel_peak, 0.0},
+    {"plan_target", &ControllerState::plan_target, 0.0},
+    {"plan_blend", &ControllerState::plan_blend, 0.0},
 };
 static_assert(std::size(kStateFields) == ControllerState::kSize);
 
@@ -95,7 +99,8 @@ double SmoothRate(double s) { return s <= 0 || s >= 1 ? 0 : 6 * s * (1 - s); }
 
 // Forecast over the planner's horizon: one harmonic at the heave's mean frequency through the
 // present w, w' (the frequency from the running mean squares: omega^2 = E[w'^2] / E[w^2]).
-constexpr double kPeakFactor = 3.0;  // a Gaussian sea's 99.7 % level
+constexpr double kHeadroom = 1.1;  // on the recent peaks, for a sea that grows
+constexpr double kAccelerationHeadroom = 1.25;  // more for w'': the predicted one is the noisiest
 constexpr double kMinOmega = 2 * std::numbers::pi / 30, kMaxOmega = 2 * std::numbers::pi / 2;
 
 double Sign(double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; }
@@ -180,6 +185,7 @@ ControllerParams ControllerParams::From(const ParamSet& s) {
   p.planner.margin = s.Real("plan_margin");
   p.planner.acceleration_share = s.Real("plan_acceleration_share");
   p.frequency_time = s.Real("frequency_time");
+  p.plan_blend_time = s.Real("plan_blend_time");
   auto order = [&](const char* lo, const char* hi, const char* unit) {
     if (!(s.Real(lo) < s.Real(hi))) {
       FailConfig(s.prefix() + lo + " = " + FormatNumber(s.Real(lo)) + " " + unit +
@@ -256,66 +262,76 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
   r.v = -0.5 * (g * in.heave_rate + g_dot * in.heave);
   r.a = -0.5 * (g * in.heave_accel + 2 * g_dot * in.heave_rate);
   if (!p_.plans() || !planner) return r;
-  // The planned reference (planner.h): x_p over the plan step, plus, where the plan is free of
-  // the bounds (c = 1), the error of the forecast it was made from, e = r - r_f. e is zero with
-  // its rate at the step's start (the forecast starts from the measured w, w'), so switching c
-  // there keeps x_d smooth; in range x_d is then the direct reference, with no forecast error.
+  // The planned reference (planner.h), held as x_p, x_p' at the plan step's start and x_p''.
   const double tc = p_.control_period, step = p_.planner.step;
-  auto forecast = [&](double tau, double* v) {  // r_f(tau) and r_f'(tau) of this plan step
-    const double om = next->plan_omega, c = std::cos(om * tau), sn = std::sin(om * tau);
-    *v = -0.5 * (next->plan_wd * c - next->plan_w * om * sn);
-    return -0.5 * (next->plan_w * c + next->plan_wd / om * sn);
-  };
   if (s.plan_ticks < 0) {  // first plan: from where the rod is
     next->plan_x = in.x;
     next->plan_v = in.v;
     next->plan_a = 0;
-    next->plan_free = 0;
+    next->plan_target = 0;
+    next->plan_blend = 0;
     next->plan_ticks = plan_period_;
   }
-  if (next->plan_ticks >= plan_period_) {
+  const int k = p_.planner.steps;
+  const bool fresh = static_cast<int>(in.forecast.size()) >= k;
+  if (next->plan_ticks >= plan_period_ && (fresh || !in.forecast_expected)) {
     if (s.plan_ticks >= 0) {  // the step is over: where the reference is now starts the next
-      double fv;
-      const double fx = forecast(step, &fv);
-      next->plan_x += next->plan_v * step + 0.5 * next->plan_a * step * step +
-                      next->plan_free * (r.x - fx);
-      next->plan_v += next->plan_a * step + next->plan_free * (r.v - fv);
+      const double elapsed = next->plan_ticks * tc;  // D, or a little more waiting for a forecast
+      next->plan_x += next->plan_v * elapsed + 0.5 * next->plan_a * elapsed * elapsed;
+      next->plan_v += next->plan_a * elapsed;
+      if (next->plan_blend > 0) {  // the reference was (partly) the direct one: start there
+        const double b = Smooth(next->plan_blend);
+        next->plan_x += b * (r.x - next->plan_x);
+        next->plan_v += b * (r.v - next->plan_v);
+      }
     }
-    next->plan_omega = std::clamp(
+    // The forecast: the predictor's, or one harmonic at the heave's mean frequency through
+    // the present w, w' (omega^2 = E[w'^2] / E[w^2] from the running mean squares).
+    const double omega = std::clamp(
         next->heave_m2 > 1e-12 ? std::sqrt(next->rate_m2 / next->heave_m2)
                                : 2 * std::numbers::pi / 8,
         kMinOmega, kMaxOmega);
-    next->plan_w = g * in.heave;
-    next->plan_wd = g * in.heave_rate;
     constexpr int kMax = 100;  // plan_steps' upper limit
     double target[kMax];
-    const int k = p_.planner.steps;
-    double unused;
-    for (int i = 0; i < k; ++i) target[i] = forecast((i + 1) * step, &unused);
+    for (int i = 0; i < k; ++i) {
+      const double tau = (i + 1) * step;
+      const double w = fresh ? in.forecast[i]
+                             : in.heave * std::cos(omega * tau) +
+                                   in.heave_rate / omega * std::sin(omega * tau);
+      target[i] = -0.5 * g * w;
+    }
     const PlanResult plan =
         planner->Plan(next->plan_x, next->plan_v, next->plan_a, {target, size_t(k)});
     next->plan_a = plan.a;
-    // The forecast error is added back only where neither this plan nor the sea needs the
-    // bounds: a sea whose reference stays, at kPeakFactor standard deviations, inside them.
-    const double sx = kPeakFactor * 0.5 * g * std::sqrt(next->heave_m2);
-    const double sv = kPeakFactor * 0.5 * g * std::sqrt(next->rate_m2);
+    // Calm: a sea whose reference, with kHeadroom on the largest w, w', w'' showed over about
+    // frequency_time (decaying peak holds), stays inside the bounds.
     const double keep = 1 - p_.planner.margin;
-    // (The running means need frequency_time of valid heave first.)
-    const bool calm = next->engaged >= p_.frequency_time &&
-                      sx <= keep * std::min(-p_.position_min, p_.position_max) &&
-                      sv <= keep * std::min(-p_.velocity_min, p_.velocity_max) &&
-                      sv * next->plan_omega <= p_.planner.acceleration_share * p_.acceleration_max;
-    next->plan_free = plan.free && calm ? 1 : 0;
+    const double px = kHeadroom * 0.5 * g * next->heave_peak;
+    const double pv = kHeadroom * 0.5 * g * next->rate_peak;
+    const bool calm = next->engaged >= 0.25 * p_.frequency_time &&
+                      px <= keep * std::min(-p_.position_min, p_.position_max) &&
+                      pv <= keep * std::min(-p_.velocity_min, p_.velocity_max) &&
+                      kAccelerationHeadroom * 0.5 * g * next->accel_peak <=
+                          p_.planner.acceleration_share * p_.acceleration_max;
+    next->plan_target = plan.free && calm ? 1 : 0;
     next->plan_ticks = 0;
     *failed = !plan.ok;
   }
+  // Where neither the plan nor the sea needs the bounds, the reference blends (C1, over
+  // plan_blend_time) into the direct one: there the rod tracks the measured heave itself, with
+  // no forecast error; the VS law's bound controllers stay the safety net.
+  // (Out ten times faster than in: a growing sea needs the plan back at once.)
+  const double rate = p_.plan_blend_time > 0 ? tc / p_.plan_blend_time : 1.0;
+  next->plan_blend = std::clamp(next->plan_target, next->plan_blend - 10 * rate,
+                                next->plan_blend + rate);
+  const double moving = next->plan_blend != s.plan_blend ? (next->plan_blend - s.plan_blend) / tc
+                                                          : 0.0;
+  const double b = Smooth(next->plan_blend), b_dot = SmoothRate(next->plan_blend) * moving;
   const double tau = next->plan_ticks * tc;
-  double fv;
-  const double fx = forecast(tau, &fv);
-  const double fa = -next->plan_omega * next->plan_omega * fx;
-  const double c = next->plan_free;
-  r = {next->plan_x + next->plan_v * tau + 0.5 * next->plan_a * tau * tau + c * (r.x - fx),
-       next->plan_v + next->plan_a * tau + c * (r.v - fv), next->plan_a + c * (r.a - fa)};
+  const double px = next->plan_x + next->plan_v * tau + 0.5 * next->plan_a * tau * tau;
+  const double pv = next->plan_v + next->plan_a * tau, pa = next->plan_a;
+  r = {px + b * (r.x - px), pv + b * (r.v - pv) + b_dot * (r.x - px),
+       pa + b * (r.a - pa) + 2 * b_dot * (r.v - pv)};
   next->plan_ticks += 1;
   return r;
 }
@@ -356,6 +372,10 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   if (in.heave_valid) {
     next->heave_m2 = s.heave_m2 + (in.heave * in.heave - s.heave_m2) * blend;
     next->rate_m2 = s.rate_m2 + (in.heave_rate * in.heave_rate - s.rate_m2) * blend;
+    const double decay = 1 - blend;
+    next->heave_peak = std::max(std::abs(in.heave), s.heave_peak * decay);
+    next->rate_peak = std::max(std::abs(in.heave_rate), s.rate_peak * decay);
+    next->accel_peak = std::max(std::abs(in.heave_accel), s.accel_peak * decay);
   }
 
   if (p_.kind == ControllerKind::kOff || !in.enabled) {

@@ -75,6 +75,7 @@ struct ControllerParams {
   // Reference planner (kind vs) and its forecast.
   PlannerParams planner;
   double frequency_time = 60;  // [s] averaging time of the heave's mean frequency
+  double plan_blend_time = 5;  // [s]
 
   bool plans() const { return kind == ControllerKind::kVs; }
   PlannerParams PlannerConfig() const;  // the planner with this controller's bounds
@@ -89,6 +90,11 @@ struct ControlInput {
   double tension = 0;              // rope tension [N]
   double heave = 0, heave_rate = 0, heave_accel = 0;  // crane-tip w, w', w'' [m, m/s, m/s^2]
   bool heave_valid = true;         // the heave estimate can be trusted (MRU filled, SMOPA locked)
+  // The heave predictor's forecast w at t + k plan_step, k = 1..plan_steps, when it has a fresh
+  // one this tick (empty otherwise); forecast_expected: the source gives one at each sample, so
+  // a plan step waits for it (the planner otherwise forecasts one harmonic itself).
+  std::span<const double> forecast;
+  bool forecast_expected = false;
   bool enabled = true;             // compensation switch
 };
 
@@ -107,8 +113,9 @@ struct ControllerState {
   double plan_x = 0, plan_v = 0, plan_a = 0;  // planned reference at the plan step's start
   double plan_ticks = 0;  // control ticks since that start (-1: no plan yet)
   double heave_m2 = 0, rate_m2 = 0;  // running mean squares of w and w' (mean frequency)
-  double plan_free = 0;  // 1: the plan is free of the bounds, the forecast error is added back
-  double plan_w = 0, plan_wd = 0, plan_omega = 1;  // g w, g w', omega the step's forecast used
+  double heave_peak = 0, rate_peak = 0, accel_peak = 0;  // decaying peak holds of |w|, |w'|, |w''|
+  double plan_target = 0;  // 1: neither the plan nor the sea needs the bounds
+  double plan_blend = 0;   // 0: the planned reference .. 1: the direct one
 
   struct Field {
     const char* name;
@@ -116,7 +123,7 @@ struct ControllerState {
     double reset;
   };
   static std::span<const Field> Fields();
-  static constexpr int kSize = 19;
+  static constexpr int kSize = 20;
   void Save(double* out) const;
   static ControllerState Load(const double* in);
   static ControllerState Initial();

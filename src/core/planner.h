@@ -35,7 +35,7 @@ struct PlannerParams {
   double step = 0.2;           // D [s]
   int steps = 20;              // K
   double forecast_time = 4.0;  // T_f [s]
-  double effort = 0.01;        // r [s^4] (a_k in m/s^2 against a residual in m)
+  double effort = 0.0;         // r [s^4] (a_k in m/s^2 against a residual in m)
   double smoothness = 1.0;     // r_j [s^4]
   double margin = 0.02;        // fraction the position and velocity bounds are tightened by [1]
   double acceleration_share = 0.75;  // fraction of a_max the plan may use (the rest: feedback)

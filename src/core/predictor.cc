@@ -222,6 +222,7 @@ SmoModel SmopaPredictor::BuildModel(const std::vector<double>& freq,
   // average the zero-order hold lags by ts / 2, so xhat stands for t + ts / 2. Only the first
   // row of exp(A_z H) is needed for w, the next ones for w' and w''.
   m.predict = (az * (p_.horizon - 0.5 * ts_)).exp();
+  if (p_.forecast_step > 0) m.step = (az * p_.forecast_step).exp();
   return m;
 }
 
@@ -448,16 +449,36 @@ bool SmopaPredictor::Identify() {
 
 void SmopaPredictor::Rebuild() { model_ = BuildModel(freq_, poles_); }
 
-Prediction SmopaPredictor::Plausible(Prediction p) const {
+void SmopaPredictor::Forecast(double* out, int count) const {
+  Vec z(n_), next(n_);
+  for (int k = 0; k < n_; ++k) z(k) = xhat_(n_ - 1 - k);
+  z = model_.predict * z;
+  double mean, bound;
+  PlausibleRange(&mean, &bound);
+  for (int i = 0; i < count; ++i) {
+    next.noalias() = model_.step * z;
+    z = next;
+    out[i] = std::clamp(z(0), mean - bound, mean + bound);
+  }
+}
+
+void SmopaPredictor::PlausibleRange(double* mean, double* bound) const {
   // What the measurements make plausible: within kPlausibleFactor of the largest excursion from
-  // their mean over the kept history, and rates that a motion in the band can have.
+  // their mean over the kept history.
   const long kept = std::min<long>(count_, static_cast<long>(history_.size()));
-  double mean = 0;
-  for (long i = 0; i < kept; ++i) mean += history_[i];
-  mean /= std::max(1L, kept);
+  double m = 0;
+  for (long i = 0; i < kept; ++i) m += history_[i];
+  m /= std::max(1L, kept);
   double span = 0;
-  for (long i = 0; i < kept; ++i) span = std::max(span, std::abs(history_[i] - mean));
-  const double bound = kPlausibleFactor * span;
+  for (long i = 0; i < kept; ++i) span = std::max(span, std::abs(history_[i] - m));
+  *mean = m;
+  *bound = kPlausibleFactor * span;
+}
+
+Prediction SmopaPredictor::Plausible(Prediction p) const {
+  // Within the plausible range, and rates that a motion in the band can have.
+  double mean, bound;
+  PlausibleRange(&mean, &bound);
   const double omega = 2 * kPi * p_.band_high;
   p.w = std::clamp(p.w, mean - bound, mean + bound);
   p.w_rate = std::clamp(p.w_rate, -omega * bound, omega * bound);

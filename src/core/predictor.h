@@ -21,7 +21,8 @@
 // refined candidates is kept. A slowly changing spectrum is followed because the window slides;
 // after each identification the new observer re-runs over the recent history, so its state is
 // settled for the new model at once.
-// Prediction at horizon H: z(t + H) = exp(A_z H) z(t), so w, w', w'' come out together.
+// Prediction at horizon H: z(t + H) = exp(A_z H) z(t), so w, w', w'' come out together; the
+// forecast further on (Forecast(), for the controller's planner) runs the same modes on.
 #ifndef AHC_CORE_PREDICTOR_H_
 #define AHC_CORE_PREDICTOR_H_
 
@@ -88,6 +89,7 @@ struct PredictorParams {
   enum Identification { kPeaks, kPem };
   int modes = 4;                // N (at most)
   double horizon = 0.5;         // H [s]
+  double forecast_step = 0;     // Forecast(): spacing of the forecast beyond H [s] (0: none)
   double sample_rate = 20.0;    // of the measurement [Hz]
   double window = 180.0;        // identification window [s]
   double update_interval = 10;  // [s]
@@ -121,6 +123,7 @@ struct SmoModel {
   Mat phi, phi_cl;  // exp(Abar ts) with nu held; closed loop inside the boundary layer
   Vec gamma, gamma_cl;
   Mat predict;     // exp(A_z (H - ts / 2)) in z coordinates
+  Mat step;        // exp(A_z forecast_step) (when forecast_step > 0)
   double boundary = 1.0;  // phi = M / k [m]
 };
 
@@ -133,6 +136,10 @@ class SmopaPredictor {
   void Reset();
   // Feeds one measurement (taken every 1 / sample_rate) and returns the prediction.
   Prediction Sample(double y);
+  // The model's forecast beyond the prediction: w at t + H + k forecast_step, k = 1..count, from
+  // the state after the last Sample() (the modes run on; plausibility-clamped like Sample()).
+  // Allocation-free; needs forecast_step > 0.
+  void Forecast(double* out, int count) const;
   const std::vector<double>& frequencies() const { return freq_; }  // [Hz]
   const ObserverPoles& observer_poles() const { return poles_; }  // in use
   const PredictorParams& params() const { return p_; }
@@ -147,6 +154,7 @@ class SmopaPredictor {
   bool Identify();  // false when no mode was found (the model is kept)
   // p clamped to what the kept measurements make plausible.
   Prediction Plausible(Prediction p) const;
+  void PlausibleRange(double* mean, double* bound) const;
   void Rebuild();
   static void Step(const SmoModel& m, Vec& x, double y);  // one observer step, eq. (7)
   double History(long i) const;                            // sample i (of those kept)
