@@ -10,6 +10,7 @@
 
 #include "src/app/metrics.h"
 #include "src/app/model.h"
+#include "src/core/ideal.h"
 
 namespace ahc::app {
 namespace {
@@ -139,6 +140,79 @@ TEST(Mru, DropoutAndSpikeDoNotHitTheStopsAndThePredictorRecovers) {
     EXPECT_EQ(r.metrics["endstop_hits"], 0);
     EXPECT_LE(r.late_peak, 10e-3);  // recovered within 30 s
   }
+}
+
+
+// Over range through the MRU (0.5 s delay, 2 mm noise, prediction on), 600 s, reduction over
+// t >= 60 s: the default reaches >= 0.6 x the offline optimum (src/core/ideal.h, Ipopt) on the
+// same crane-tip heave, with no end-stop hit and |x|, |v|, |a| (100 ms) within 1.04, 1.05 and 1.1
+// x their bounds, from t = 0. The table: the paper's law, the default, backstepping, the ideal.
+struct Row {
+  nlohmann::json metrics;
+  std::vector<double> heave;  // crane-tip heave every 50 ms (for the ideal)
+};
+
+Row RunOverRange(const Attrs& sea, const char* kind) {
+  ModelPtr model = LoadModel(kScene, {{"ahc.vessel", sea}, {"ahc.controller", With(kMru, {{"kind", kind}})}});
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  Metrics metrics(m, 60.0);
+  const int tip = m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "crane_tip_z")];
+  Row r;
+  for (long i = 0; i <= 600000; ++i) {
+    const double t = i * m->opt.timestep;
+    d->time = t;
+    mj_step(m, d);
+    metrics.Add(t, d->sensordata);
+    if (i % 50 == 0) r.heave.push_back(d->sensordata[tip]);
+  }
+  r.metrics = metrics.Finish();
+  return r;
+}
+
+void OverRangeTable(const char* name, const Attrs& sea) {
+  const Row published = RunOverRange(sea, "vs_published");
+  const Row planned = RunOverRange(sea, "vs");
+  const Row backstepping = RunOverRange(sea, "backstepping");
+  const IdealResult ideal = IdealTracking(planned.heave, 0.05, IdealBounds{});
+  const double ideal_reduction = HeaveReduction(planned.heave, ideal.x, 1200);
+  std::printf("%s, through the MRU (600 s, reduction over t >= 60 s):\n", name);
+  std::printf("  %-14s %9s %6s %8s %8s %8s\n", "controller", "reduction", "hits", "max|x|",
+              "max|v|", "max|a|");
+  for (const auto& [label, row] : std::vector<std::pair<const char*, const Row*>>{
+           {"vs_published", &published}, {"vs (default)", &planned},
+           {"backstepping", &backstepping}}) {
+    const auto& j = row->metrics;
+    std::printf("  %-14s %9.4f %6d %8.4f %8.4f %8.4f\n", label, j["heave_reduction"].get<double>(),
+                j["endstop_hits"].get<int>(),
+                std::max(-j["piston_position_min"].get<double>(), j["piston_position_max"].get<double>()),
+                std::max(-j["piston_velocity_min"].get<double>(), j["piston_velocity_max"].get<double>()),
+                j["piston_acceleration_max"].get<double>());
+  }
+  std::printf("  %-14s %9.4f (x %.3f by the default)\n", "ideal", ideal_reduction,
+              planned.metrics["heave_reduction"].get<double>() / ideal_reduction);
+  const auto& j = planned.metrics;
+  EXPECT_GE(j["heave_reduction"].get<double>(), 0.6 * ideal_reduction) << name;
+  EXPECT_EQ(j["endstop_hits"], 0) << name;
+  EXPECT_LE(std::max(-j["piston_position_min"].get<double>(), j["piston_position_max"].get<double>()),
+            1.04 * 0.12) << name;
+  EXPECT_LE(std::max(-j["piston_velocity_min"].get<double>(), j["piston_velocity_max"].get<double>()),
+            1.05 * 0.09) << name;
+  EXPECT_LE(j["piston_acceleration_max"].get<double>(), 1.1 * 0.1) << name;
+  EXPECT_GT(j["heave_reduction"].get<double>(), published.metrics["heave_reduction"].get<double>());
+}
+
+TEST(Mru, OverRangeJonswapReachesSixTenthsOfTheIdeal) {
+  OverRangeTable("JONSWAP Hs 1 m, Tp 7 s",
+                 {{"kind", "irregular"}, {"hs", "1.0"}, {"tp", "7"}, {"gamma", "3.3"}, {"seed", "1"}});
+}
+
+TEST(Mru, OverRangeBimodalSeaReachesSixTenthsOfTheIdeal) {
+  // Wind sea Hs 0.3 m at 5 s plus swell Hs 0.27 m at 11 s: total Hs 0.40 m.
+  OverRangeTable("bimodal: wind sea Hs 0.3 m Tp 5 s + swell Hs 0.27 m Tp 11 s",
+                 {{"kind", "irregular"}, {"hs", "0.3"}, {"tp", "5"}, {"swell_hs", "0.27"},
+                  {"swell_tp", "11"}, {"seed", "1"}});
 }
 
 }  // namespace
