@@ -233,5 +233,33 @@ TEST(Controller, BadConfigIsRefusedWithANamedError) {
   EXPECT_NE(stroke.find("must lie within the mechanical stroke"), std::string::npos) << stroke;
 }
 
+
+// Heavy seas (JONSWAP Hs 2, 4, 8 m at Tp 7, 9, 11 s; 10 minutes, true heave), the default against
+// the uncompensated rod: Hs 2 and 4 give no end-stop hit; at every Hs the slack events are no
+// more than uncompensated; every hit (if any) follows an overload (2T + m_rod g above what the
+// cylinder holds at supply pressure). The peak tensions are printed side by side.
+void HeavySea(const char* hs, const char* tp, bool hits_allowed) {
+  const Attrs sea = {{"kind", "irregular"}, {"hs", hs}, {"tp", tp}, {"seed", "1"}};
+  const Result vs = Simulate(sea, {{"kind", "vs"}}, 600);
+  const Result off = Simulate(sea, {{"kind", "off"}}, 600);
+  const auto& a = vs.metrics;
+  const auto& b = off.metrics;
+  std::printf("JONSWAP Hs %s m Tp %s s: vs hits %d, overloads %d, hits after overload %d, "
+              "peak tension %.0f N (uncompensated %.0f N, %+.2f %%), slack %d (%d), "
+              "reduction %.4f\n", hs, tp, a["endstop_hits"].get<int>(),
+              a["overload_events"].get<int>(), a["endstop_hits_after_overload"].get<int>(),
+              a["cable_tension_max"].get<double>(), b["cable_tension_max"].get<double>(),
+              100 * (a["cable_tension_max"].get<double>() / b["cable_tension_max"].get<double>() - 1),
+              a["slack_events"].get<int>(), b["slack_events"].get<int>(),
+              a["heave_reduction"].get<double>());
+  if (!hits_allowed) EXPECT_EQ(a["endstop_hits"], 0);
+  EXPECT_EQ(a["endstop_hits_after_overload"], a["endstop_hits"]);
+  EXPECT_LE(a["slack_events"].get<int>(), b["slack_events"].get<int>());
+}
+
+TEST(Controller, HeavySeaHs2) { HeavySea("2", "7", false); }
+TEST(Controller, HeavySeaHs4) { HeavySea("4", "9", false); }
+TEST(Controller, HeavySeaHs8) { HeavySea("8", "11", true); }
+
 }  // namespace
 }  // namespace ahc::app

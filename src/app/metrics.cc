@@ -124,8 +124,11 @@ void Metrics::ReadCapacity(const mjModel* m) {
   const ParamSet cyl = PluginConfig(m, i, CylinderParams::Specs(), "ahc.cylinder");
   const ParamSet fric = PluginConfig(m, i, LuGreParams::Specs(), "ahc.cylinder");
   const CylinderParams p = CylinderParams::From(cyl, fric);
-  // What the cylinder can hold: cap chamber at its relief, rod chamber at tank.
-  capacity_ = p.cap_area() * p.relief_pressure - p.rod_area() * p.tank_pressure;
+  // What the cylinder can hold with the valve in control: cap chamber at supply, rod chamber at
+  // tank. Above it the valve has lost the rod (the load pushes oil back toward the supply until
+  // the cap relief opens, at relief_capacity_).
+  capacity_ = p.cap_area() * p.supply_pressure - p.rod_area() * p.tank_pressure;
+  relief_capacity_ = p.cap_area() * p.relief_pressure - p.rod_area() * p.tank_pressure;
 }
 
 void Metrics::Add(double t, const mjtNum* sensordata) {
@@ -239,6 +242,7 @@ nlohmann::json Metrics::Finish() const {
   j["slack_events"] = tension_.seen && static_tension_ > 0 ? nlohmann::json(slack_events_)
                                                           : nlohmann::json();
   j["cylinder_capacity"] = OrNull(capacity_ > 0, capacity_);
+  j["cylinder_relief_capacity"] = OrNull(relief_capacity_ > 0, relief_capacity_);
   const bool overload = tension_.seen && static_tension_ > 0 && capacity_ > 0;
   j["overload_events"] = overload ? nlohmann::json(overload_events_) : nlohmann::json();
   j["overload_times"] = overload_times_;

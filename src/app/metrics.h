@@ -46,7 +46,8 @@ class Metrics {
   double static_tension_ = -1;
   double position_bound_ = -1, velocity_bound_ = -1, acceleration_bound_ = -1;
   double position_min_ = 0, position_max_ = 0, velocity_min_ = 0, velocity_max_ = 0;
-  double capacity_ = -1, rod_weight_ = 0;  // A_cap p_relief - A_rod p_t [N]; m_rod g [N]
+  double capacity_ = -1, relief_capacity_ = -1;  // A_cap p_s (p_relief) - A_rod p_t [N]
+  double rod_weight_ = 0;                          // m_rod g [N]
   int endstop_hits_ = 0, slack_events_ = 0, overload_events_ = 0, hits_after_overload_ = 0;
   bool on_stop_ = false, slack_ = false, overload_ = false;
   double last_overload_end_ = -1;  // time the last overload ended (-1: none yet)

@@ -58,6 +58,8 @@ constexpr ParamSpec kControllerSpecs[] = {
     Real("plan_effort", "s^4", 0.0, 0.0, 100.0, "weight of the planned acceleration squared"),
     Real("plan_smoothness", "s^4", 1.0, 0.0, 1.0e4,
          "weight of the planned acceleration's step-to-step change squared"),
+    Real("plan_payload_acceleration", "s^4", 0.0, 0.0, 1.0e4,
+         "weight of the payload's acceleration squared (the rope tension's dynamic part)"),
     Real("plan_margin", "1", 0.02, 0.0, 0.5,
          "fraction the planner tightens the position and velocity bounds by"),
     Real("plan_acceleration_share", "1", 0.75, 0.1, 1.0,
@@ -182,6 +184,7 @@ ControllerParams ControllerParams::From(const ParamSet& s) {
   p.planner.forecast_time = s.Real("plan_forecast_time");
   p.planner.effort = s.Real("plan_effort");
   p.planner.smoothness = s.Real("plan_smoothness");
+  p.planner.payload_acceleration = s.Real("plan_payload_acceleration");
   p.planner.margin = s.Real("plan_margin");
   p.planner.acceleration_share = s.Real("plan_acceleration_share");
   p.frequency_time = s.Real("frequency_time");
@@ -300,8 +303,14 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
                                    in.heave_rate / omega * std::sin(omega * tau);
       target[i] = -0.5 * g * w;
     }
-    const PlanResult plan =
-        planner->Plan(next->plan_x, next->plan_v, next->plan_a, {target, size_t(k)});
+    // r'' over each step, by second differences of the forecast (the measured one now).
+    double target_accel[kMax];
+    for (int i = 0; i < k; ++i) {
+      const double prev = i == 0 ? r.x : target[i - 1], next_r = i + 1 < k ? target[i + 1] : target[i];
+      target_accel[i] = i == 0 ? r.a : (next_r - 2 * target[i] + prev) / (step * step);
+    }
+    const PlanResult plan = planner->Plan(next->plan_x, next->plan_v, next->plan_a,
+                                          {target, size_t(k)}, {target_accel, size_t(k)});
     next->plan_a = plan.a;
     // Calm: a sea whose reference, with kHeadroom on the largest w, w', w'' showed over about
     // frequency_time (decaying peak holds), stays inside the bounds.

@@ -44,7 +44,7 @@ ReferencePlanner::ReferencePlanner(const PlannerParams& p) : p_(p), k_(p.steps) 
     for (int c = 0; c < k; ++c) {
       double sum = 0;
       for (int i = 0; i < k; ++i) sum += sx_[i * k + r] * q_[i] * sx_[i * k + c];
-      s.h[r * k + c] = 8 * sum + (r == c ? 2 * p_.effort : 0.0);
+      s.h[r * k + c] = 8 * sum + (r == c ? 2 * p_.effort + 8 * p_.payload_acceleration * q_[r] : 0.0);
     }
   }
   // r_j sum (a_k - a_{k-1})^2: 2 r_j D'D, D the first difference (a_{-1} given).
@@ -90,7 +90,8 @@ ReferencePlanner::ReferencePlanner(const PlannerParams& p) : p_(p), k_(p.steps) 
 ReferencePlanner::~ReferencePlanner() = default;
 
 PlanResult ReferencePlanner::Plan(double x0, double v0, double a_prev,
-                                  std::span<const double> target) {
+                                  std::span<const double> target,
+                                  std::span<const double> target_accel) {
   const int k = k_;
   const double d = p_.step, keep = 1.0 - p_.margin;
   const double a_max = p_.acceleration_share * p_.acceleration_max;
@@ -118,6 +119,7 @@ PlanResult ReferencePlanner::Plan(double x0, double v0, double a_prev,
     f_[c] = 4 * sum;
   }
   f_[0] -= 2 * p_.smoothness * a_prev;
+  for (int c = 0; c < k; ++c) f_[c] -= 8 * p_.payload_acceleration * q_[c] * target_accel[c];
   Solver& s = *solver_;
   PlanResult out;
   DAQPResult res{};

@@ -5,9 +5,11 @@
 // the planner solves, over K steps ahead, from the reference's own state (x0, v0), with the
 // direct reference r = -g w / 2 (the paper's x_d, g the controller's engagement 0..1) forecast
 // at t + k D:
-//   min  sum_k q_k (2 (x_k - r_k))^2 + r sum_k a_k^2 + r_j sum_k (a_k - a_{k-1})^2
+//   min  sum_k q_k [(2 (x_k - r_k))^2 + r_p (2 (a_k - r_k''))^2] + r sum_k a_k^2
+//        + r_j sum_k (a_k - a_{k-1})^2
 //   (2 (x - r) is the payload residual w + 2x of eq. (30); a_{-1} is the acceleration now in
-//   force, and r_j keeps a noisy forecast from flipping the plan)
+//   force, and r_j keeps a noisy forecast from flipping the plan; 2 (a - r'') is the payload's
+//   acceleration, the rope tension's dynamic part: r_p keeps the plan from exciting the rope)
 //   s.t. x_min' <= x_k <= x_max',  v_min' <= v_k <= v_max',  |a_k| <= a_max',  |v_K| <= eps,
 //        -k_OA (x_k - x_min') <= v_k <= k_OA (x_max' - x_k)   (the VS law's linear approach,
 //        eq. (23): a plan inside it never hands the rod to a bound controller)
@@ -37,6 +39,7 @@ struct PlannerParams {
   double forecast_time = 4.0;  // T_f [s]
   double effort = 0.0;         // r [s^4] (a_k in m/s^2 against a residual in m)
   double smoothness = 1.0;     // r_j [s^4]
+  double payload_acceleration = 0.0;  // r_p [s^4]
   double margin = 0.02;        // fraction the position and velocity bounds are tightened by [1]
   double acceleration_share = 0.75;  // fraction of a_max the plan may use (the rest: feedback)
   double position_min = -0.12, position_max = 0.12;  // [m]
@@ -59,9 +62,10 @@ class ReferencePlanner {
   ReferencePlanner(const ReferencePlanner&) = delete;
   ReferencePlanner& operator=(const ReferencePlanner&) = delete;
 
-  // target: r_k, k = 1..K; a_prev: the acceleration of the step that ends now.
-  // Allocation-free.
-  PlanResult Plan(double x0, double v0, double a_prev, std::span<const double> target);
+  // target: r_k, k = 1..K; target_accel: r'' over step k = 0..K-1; a_prev: the acceleration of
+  // the step that ends now. Allocation-free.
+  PlanResult Plan(double x0, double v0, double a_prev, std::span<const double> target,
+                  std::span<const double> target_accel);
   // The planned position x_k of the last successful solve, k = 1..K.
   std::span<const double> positions() const { return positions_; }
   const PlannerParams& params() const { return p_; }
