@@ -183,7 +183,7 @@
       <geom name="gauge_bound_lo" type="box" pos="0.32 2.2 6.73" size="0.03 0.03 0.005" material="frame"/>
       <geom name="gauge_stop_hi" type="box" pos="0.32 2.2 7.0" size="0.035 0.035 0.005" rgba="0.8 0.1 0.1 1"/>
       <geom name="gauge_stop_lo" type="box" pos="0.32 2.2 6.7" size="0.035 0.035 0.005" rgba="0.8 0.1 0.1 1"/>
-      <camera name="stroke" pos="1.3 1.1 6.95" xyaxes="0.7241 0.6897 -0.0000 -0.0474 0.0498 0.9976"/>
+      <camera name="stroke" pos="0.9 1.6 6.88" xyaxes="0.719 0.695 0 0 0 1" fovy="40"/>
 
       <!-- deck deflector sheave: takes the rope from the pulley's right run up to the A-frame -->
       <geom name="deflector" class="sheave" pos="0 2.8 4.2" zaxis="1 0 0" size="0.4 0.1"/>

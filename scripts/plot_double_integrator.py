@@ -29,11 +29,13 @@ def main(csv_path, out_dir):
     for k in ("A", "B", "ideal"):
         ax[1].plot(t, col["x1_" + k], styles[k][1], label=styles[k][0])
     ax[1].axhline(-0.95, color="r", lw=0.8)
-    ax[1].set(xlabel="t [s]", ylabel="$x_1$", title="position")
+    ax[1].set(xlabel="t [s]", ylabel="$x_1$", title="position (iii: tracking again from 0.84 s)")
     ax[2].plot(t, col["u_A"], styles["A"][1], label="A")
     ax[2].plot(t, col["u_B"], styles["B"][1], label="B")
     ax[2].axhline(38, color="r", lw=0.8)
     ax[2].set(xlabel="t [s]", ylabel="u", title="control", ylim=(-200, 60))
+    for a in ax[1:]:
+        a.axvline(0.5, color="0.6", lw=0.6, ls="--")  # end of the paper's window (A ends)
     ax[2].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out_dir + "/fig5_states.png", dpi=110)

@@ -52,6 +52,11 @@ nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots) {
   const Trajectory a = SimulateRefined(p, RefineTrajectory(p, 16, 401), g, 1e-5);
   const Trajectory b = SimulateVs(p, g, 1e-5);
   const Trajectory ideal = IdealTrajectory(p, 1e-6);
+  // The CSV and the plots run on to 1 s: the next half-period, where x_d rises back above x1_lb,
+  // shows property iii. Controller A and the ideal are the paper's, over its window [0, 0.5] s.
+  Problem longer = p;
+  longer.t_end = 1.0;
+  const Trajectory b1 = SimulateVs(longer, g, 1e-5);
   fs::create_directories(out_dir);
   const fs::path csv_path = fs::path(out_dir) / "double_integrator.csv";
   std::FILE* csv = std::fopen(csv_path.c_str(), "w");
@@ -59,20 +64,27 @@ nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots) {
   std::fprintf(csv, "t,x_d,x1_A,x2_A,u_A,x1_B,x2_B,u_B,x1_ideal,x2_ideal\n");
   double err_a = 0, err_b = 0;
   int n = 0;
-  for (int i = 0; i <= 1000; ++i) {
-    const double t = p.t_end * i / 1000;
-    const double xi = Sample(ideal, ideal.x1, t);
-    const double xa = Sample(a, a.x1, t), xb = Sample(b, b.x1, t);
-    std::fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t, TargetAt(t).x, xa,
-                 Sample(a, a.x2, t), Sample(a, a.u, t), xb, Sample(b, b.x2, t), Sample(b, b.u, t),
-                 xi, Sample(ideal, ideal.x2, t));
-    err_a += (xa - xi) * (xa - xi);
-    err_b += (xb - xi) * (xb - xi);
-    ++n;
+  for (int i = 0; i <= 2000; ++i) {
+    const double t = longer.t_end * i / 2000;
+    const double xb = Sample(b1, b1.x1, t);
+    if (t <= p.t_end + 1e-12) {
+      const double xi = Sample(ideal, ideal.x1, t);
+      const double xa = Sample(a, a.x1, t);
+      std::fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,", t, TargetAt(t).x, xa, Sample(a, a.x2, t),
+                   Sample(a, a.u, t));
+      err_a += (xa - xi) * (xa - xi);
+      err_b += (xb - xi) * (xb - xi);
+      ++n;
+      std::fprintf(csv, "%.9g,%.9g,%.9g,%.9g,%.9g\n", xb, Sample(b1, b1.x2, t),
+                   Sample(b1, b1.u, t), xi, Sample(ideal, ideal.x2, t));
+    } else {  // A and the ideal are the paper's, over its window
+      std::fprintf(csv, "%.6f,%.9g,nan,nan,nan,%.9g,%.9g,%.9g,nan,nan\n", t, TargetAt(t).x, xb,
+                   Sample(b1, b1.x2, t), Sample(b1, b1.u, t));
+    }
   }
   std::fclose(csv);
   nlohmann::json s;
-  s["rms_error_to_ideal_A"] = std::sqrt(err_a / n);
+  s["rms_error_to_ideal_A"] = std::sqrt(err_a / n);  // over the paper's window
   s["rms_error_to_ideal_B"] = std::sqrt(err_b / n);
   s["x1_min_B"] = *std::min_element(b.x1.begin(), b.x1.end());
   s["x2_min_B"] = *std::min_element(b.x2.begin(), b.x2.end());
@@ -81,15 +93,17 @@ nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots) {
   s["x2_min_A"] = *std::min_element(a.x2.begin(), a.x2.end());
   s["u_max_A"] = *std::max_element(a.u.begin(), a.u.end());
   s["constraints"] = {{"x1_min", p.x1_lb}, {"x2_min", p.x2_lb}, {"u_max", p.u_ub}};
-  // Property iii needs the next half-period, where x_d rises back above x1_lb.
-  Problem longer = p;
-  longer.t_end = 1.0;
-  const Trajectory b1 = SimulateVs(longer, g, 1e-5);
-  double late = 0;
+  // Property iii: tracking again once x_d is back above x1_lb (from 0.55 s).
+  double late = 0, resumed = -1;
   for (size_t i = 0; i < b1.t.size(); ++i) {
-    if (b1.t[i] >= 0.75) late = std::max(late, std::abs(b1.x1[i] - TargetAt(b1.t[i]).x));
+    const double e = std::abs(b1.x1[i] - TargetAt(b1.t[i]).x);
+    if (b1.t[i] >= 0.85) late = std::max(late, e);
+    if (b1.t[i] >= 0.55 && e > 2e-3) resumed = -1;
+    if (b1.t[i] >= 0.55 && e <= 2e-3 && resumed < 0) resumed = b1.t[i];
   }
-  s["tracking_error_B_after_0.75s"] = late;
+  s["tracking_error_B_after_0.85s"] = late;
+  s["tracking_within_2mm_B_from"] = resumed;  // and stays within 2 mm to 1 s
+  s["t_end"] = longer.t_end;
   std::ofstream(fs::path(out_dir) / "double_integrator.json") << s.dump(2) << "\n";
   if (plots) s["plots"] = RunPlotScript("plot_double_integrator.py", {csv_path.string(), out_dir});
   return s;
