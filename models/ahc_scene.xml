@@ -36,8 +36,7 @@
       <instance name="cable">
         <config key="tendon" value="cable"/>
         <config key="ea" value="4e7"/>
-        <!-- tendon length at the reference pose minus the static stretch W L0 / EA -->
-        <config key="unstretched_length" value="38.9108"/>
+        <!-- unstretched_length is derived: the payload hangs in equilibrium at the reference pose -->
         <config key="damping" value="6000"/>
       </instance>
     </plugin>
@@ -51,8 +50,7 @@
         <config key="tank_pressure" value="0.3e6"/>
         <config key="bulk_modulus" value="1.2e9"/>
         <config key="valve_rated_flow" value="6.6667e-4"/>
-        <!-- static hold: A_cap p_cap - A_rod p_rod = 2 T + m_rod g = 82.40 kN -->
-        <config key="initial_cap_pressure" value="13.4632e6"/>
+        <!-- initial_cap_pressure is derived: A_cap p_cap - A_rod p_rod = 2 T + m_rod g (82.40 kN) -->
         <config key="initial_rod_pressure" value="1e6"/>
         <config key="controller" value="controller"/>
       </instance>
@@ -63,8 +61,7 @@
       <instance name="controller">
         <config key="kind" value="vs"/>
         <config key="control_period" value="0.001"/>
-        <config key="nominal_mass" value="16400"/>
-        <config key="nominal_rod_mass" value="400"/>
+        <!-- nominal_mass (m_rod + 4 m_payload) and nominal_rod_mass are derived from the model -->
         <config key="position_min" value="-0.12"/>
         <config key="position_max" value="0.12"/>
         <config key="velocity_min" value="-0.09"/>

@@ -61,10 +61,13 @@ TEST(Params, ErrorsNameFieldValueAndRange) {
   EXPECT_NE(file.find("sea.file"), std::string::npos) << file;
 }
 
-TEST(Params, RequiredParameterMustBeGiven) {
-  ParamSet set(RopeParams::Specs(), "ahc.cable attribute ");
-  const std::string e = ErrorOf([&] { RopeParams::From(set); });
-  EXPECT_NE(e.find("unstretched_length: required"), std::string::npos) << e;
+TEST(Rope, DerivedUnstretchedLengthCarriesTheWeight) {
+  // L0 = L EA / (EA + W): the rope stretched to L then pulls exactly W.
+  for (const double w : {1.0e3, 39240.0, 2.0e6}) {
+    const double l0 = StaticUnstretchedLength(4e7, 39.0, w);
+    const RopeParams rope{4e7, l0, 0.0};
+    EXPECT_NEAR(RopeTension(rope, 39.0, 0.0), w, 1e-9 * w) << w;
+  }
 }
 
 TEST(SeaState, RegularRmsAndDerivativesAreAnalytic) {

@@ -232,5 +232,53 @@ TEST(Scene, CopiedDataStepsIdenticallyThroughTheMru) {
   EXPECT_EQ(Trajectory(m, a.get(), 10000), Trajectory(m, b.get(), 10000));
 }
 
+
+// payload.mass alone: the rope length, holding pressure and nominal mass follow; a payload the
+// cylinder cannot hold is refused with its capacity; a hand-typed rope length that does not hold
+// the payload is refused with the derived one.
+TEST(Scene, PayloadTheCylinderCannotHoldIsRefusedWithItsCapacity) {
+  std::string e;
+  try {
+    LoadModel(kScene, {{kPayloadOverride, {{"mass", "10000"}}}});
+  } catch (const ConfigError& err) {
+    e = err.what();
+  }
+  EXPECT_NE(e.find("it can hold a payload of at most 5607 kg (this one is 10000 kg)"),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("supply_pressure >="), std::string::npos) << e;
+}
+
+TEST(Scene, DerivedRopeAndPressureHoldAnyPayloadAtRest) {
+  for (const char* mass : {"1000", "4000", "5000"}) {
+    ModelPtr model = LoadModel(kScene, {{kPayloadOverride, {{"mass", mass}}},
+                                        {"ahc.vessel", {{"amplitude", "0"}}}});
+    const mjModel* m = model.get();
+    DataPtr d(mj_makeData(m));
+    const int t = m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "cable_tension")];
+    const int x = m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "piston_pos")];
+    double xmax = 0;
+    for (int i = 0; i < 5000; ++i) {
+      mj_step(m, d.get());
+      xmax = std::max(xmax, std::abs(d->sensordata[x]));
+    }
+    const double weight = std::stod(mass) * 9.81;
+    std::printf("payload %s kg at rest: tension %.2f N (weight %.2f N), max |x| %.2e m\n", mass,
+                d->sensordata[t], weight, xmax);
+    EXPECT_NEAR(d->sensordata[t], weight, 1e-3 * weight);
+    EXPECT_LT(xmax, 1e-3);
+  }
+}
+
+TEST(Scene, RopeLengthThatDoesNotHoldThePayloadIsRefused) {
+  std::string e;
+  try {
+    LoadModel(kScene, {{"ahc.cable", {{"unstretched_length", "30"}}}});
+  } catch (const ConfigError& err) {
+    e = err.what();
+  }
+  EXPECT_NE(e.find("unstretched_length' = 30 m"), std::string::npos) << e;
+  EXPECT_NE(e.find("leave the attribute out to derive it"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace ahc::app

@@ -1,5 +1,7 @@
 #include "plugin/cable/cable.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -13,20 +15,73 @@ namespace {
 
 constexpr char kName[] = "ahc.cable";
 
+thread_local int reference_depth = 0;
+
 }  // namespace
 
-std::unique_ptr<Cable> Cable::Create(const mjModel* m, int instance) {
+bool InReferenceScratch() { return reference_depth > 0; }
+
+ReferencePose::ReferencePose(const mjModel* m) {
+  ++reference_depth;
+  d_ = mj_makeData(m);  // reset to qpos0
+  --reference_depth;
+  if (!d_) FailConfig("reference pose: mj_makeData failed");
+  mj_kinematics(m, d_);
+  mj_comPos(m, d_);
+  mj_tendon(m, d_);
+}
+
+ReferencePose::~ReferencePose() { mj_deleteData(d_); }
+
+RopeStatics Cable::Statics(const mjModel* m, const mjData* d, int instance) {
   const ParamSet rope_set = ReadConfig(m, instance, RopeParams::Specs(), kName);
   const ParamSet map_set = ReadConfig(m, instance, kCableMapping, kName);
-  const RopeParams rope = RopeParams::From(rope_set);
+  RopeStatics st;
+  st.rope = RopeParams::From(rope_set);
   const std::string attr = std::string(kName) + " attribute 'tendon'";
-  const int tendon = RequireId(m, mjOBJ_TENDON, map_set.Text("tendon"), attr);
-  if (m->tendon_stiffness[tendon] != 0 || m->tendon_damping[tendon] != 0) {
+  st.tendon = RequireId(m, mjOBJ_TENDON, map_set.Text("tendon"), attr);
+  if (m->tendon_stiffness[st.tendon] != 0 || m->tendon_damping[st.tendon] != 0) {
     FailConfig(attr + " = \"" + map_set.Text("tendon") +
                "\": the tendon has stiffness or damping of its own; set both to 0, the rope "
                "force comes from this plugin");
   }
-  return std::unique_ptr<Cable>(new Cable(rope, tendon));
+  const int last = m->tendon_adr[st.tendon] + m->tendon_num[st.tendon] - 1;
+  if (m->wrap_type[last] != mjWRAP_SITE) {
+    FailConfig(attr + " = \"" + map_set.Text("tendon") + "\": must end at a site (the hook)");
+  }
+  st.hung_body = m->site_bodyid[m->wrap_objid[last]];
+  st.weight = m->body_subtreemass[st.hung_body] * mju_norm3(m->opt.gravity);
+  st.length = d->ten_length[st.tendon];
+  const double ea = st.rope.ea;
+  if (st.rope.derived_length()) {
+    st.rope.unstretched_length = StaticUnstretchedLength(ea, st.length, st.weight);
+  } else if (st.rope.unstretched_length < 0.1) {
+    FailConfig(std::string(kName) + " attribute 'unstretched_length' = " +
+               FormatNumber(st.rope.unstretched_length) + ": must be 0 (derived) or in [0.1, 1e4] m");
+  }
+  const double l0 = st.rope.unstretched_length;
+  st.tension = std::max(0.0, ea * (st.length - l0) / l0);
+  if (std::abs(st.tension - st.weight) > 0.5 * st.weight) {
+    FailConfig(std::string(kName) + " attribute 'unstretched_length' = " + FormatNumber(l0) +
+               " m: at the reference pose the rope (" + FormatNumber(st.length) +
+               " m long) would pull " + FormatNumber(st.tension) + " N on a body weighing " +
+               FormatNumber(st.weight) + " N; leave the attribute out to derive it (" +
+               FormatNumber(StaticUnstretchedLength(ea, st.length, st.weight)) + " m)");
+  }
+  return st;
+}
+
+std::unique_ptr<Cable> Cable::Create(const mjModel* m, int instance) {
+  if (InReferenceScratch()) {  // the scratch only needs kinematics: no length to derive
+    RopeParams rope = RopeParams::From(ReadConfig(m, instance, RopeParams::Specs(), kName));
+    if (rope.derived_length()) rope.unstretched_length = 1.0;
+    const ParamSet map_set = ReadConfig(m, instance, kCableMapping, kName);
+    return std::unique_ptr<Cable>(new Cable(
+        rope, RequireId(m, mjOBJ_TENDON, map_set.Text("tendon"), "ahc.cable attribute 'tendon'")));
+  }
+  const ReferencePose ref(m);
+  const RopeStatics st = Statics(m, ref.data(), instance);
+  return std::unique_ptr<Cable>(new Cable(st.rope, st.tendon));
 }
 
 void Cable::Compute(const mjModel* m, mjData* d, int instance, int capability) const {

@@ -7,6 +7,9 @@
 //   Force law: src/core/cable.h, T = max(0, EA/L0 (L - L0) + c dL/dt) while L > L0, else 0.
 //     The tendon itself must have no stiffness or damping of its own (init refuses it), so that
 //     the rope force is counted once and is zero when slack.
+//   unstretched_length left out (0): derived at load, L0 = L EA / (EA + W), L the tendon's length
+//     at the reference pose (qpos0) and W the weight of the body its last site hangs, so the
+//     payload hangs in equilibrium; given, it must give a static tension within 50 % of W.
 //   State: none. plugin_data holds the parsed parameters only.
 #ifndef AHC_PLUGIN_CABLE_CABLE_H_
 #define AHC_PLUGIN_CABLE_CABLE_H_
@@ -19,10 +22,38 @@
 
 namespace ahc::plugin {
 
+// The rope at the model's reference pose (qpos0).
+struct RopeStatics {
+  RopeParams rope;        // with L0 resolved
+  int tendon = -1;
+  int hung_body = -1;     // the body the tendon's last site belongs to
+  double length = 0;      // tendon length [m]
+  double weight = 0;      // weight of the hung body's subtree [N]
+  double tension = 0;     // static tension EA (L - L0) / L0 [N]
+};
+
+// A scratch mjData at the reference pose (qpos0, position stage done), for what plugins derive
+// at load. Making it initializes every plugin again; those inits see InReferenceScratch() and
+// skip their own derivations (a thread-local depth, set only while the scratch is made).
+class ReferencePose {
+ public:
+  explicit ReferencePose(const mjModel* m);
+  ~ReferencePose();
+  ReferencePose(const ReferencePose&) = delete;
+  ReferencePose& operator=(const ReferencePose&) = delete;
+  const mjData* data() const { return d_; }
+
+ private:
+  mjData* d_;
+};
+bool InReferenceScratch();
+
 class Cable {
  public:
   static void RegisterPlugin();
   static std::unique_ptr<Cable> Create(const mjModel* m, int instance);  // throws ConfigError
+  // The statics of ahc.cable instance `instance` at the reference pose `ref`.
+  static RopeStatics Statics(const mjModel* m, const mjData* ref, int instance);
 
   void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "plugin/attributes.h"
+#include "plugin/cable/cable.h"
 #include "plugin/control/controller.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
@@ -25,10 +26,84 @@ void StoreState(const CylinderState& s, mjtNum* out) {
 
 }  // namespace
 
+namespace {
+
+// The static load on the rod at the reference pose and what it carries.
+struct RodStatics {
+  double force = 0;         // hydraulic force that holds the rod still [N]
+  double rod_mass = 0;      // the rod body's subtree mass [kg]
+  double reflected = 0;     // sum (dL/dx)^2 m_payload [kg]
+  double payload_mass = 0;  // hung mass [kg] (the first rope over the rod)
+  double ratio = 0;         // dL/dx of that rope [1]
+};
+
+RodStatics ReferenceStatics(const mjModel* m, int joint) {
+  const ReferencePose ref(m);
+  const mjData* d = ref.data();
+  RodStatics st;
+  const int body = m->jnt_bodyid[joint], dof = m->jnt_dofadr[joint];
+  st.rod_mass = m->body_subtreemass[body];
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    if (!p || std::string(p->name) != "ahc.cable") continue;
+    const RopeStatics rope = Cable::Statics(m, d, i);
+    double j = 0;
+    const int adr = m->ten_J_rowadr[rope.tendon];
+    for (int k = 0; k < m->ten_J_rownnz[rope.tendon]; ++k) {
+      if (m->ten_J_colind[adr + k] == dof) j = d->ten_J[adr + k];
+    }
+    if (j == 0) continue;
+    st.force += rope.tension * j;
+    const double hung = m->body_subtreemass[rope.hung_body];
+    st.reflected += j * j * hung;
+    if (st.ratio == 0) st.ratio = j, st.payload_mass = hung;
+  }
+  // The rod's own weight along the joint axis (kinematics at qpos0 are in d).
+  st.force -= st.rod_mass * mju_dot3(m->opt.gravity, d->xaxis + 3 * joint);
+  return st;
+}
+
+// Refuses a load the cylinder cannot hold while raising the rod at v_up with the valve open.
+void CheckCapacity(const CylinderParams& p, const RodStatics& st, double v_up,
+                   const std::string& what) {
+  const double max_force = p.MaxHoldForce(v_up);
+  if (st.force <= max_force) return;
+  const double g = 9.81;
+  std::string msg = what + ": the static load " + FormatNumber(std::round(st.force)) +
+                    " N is more than the " + FormatNumber(std::round(max_force)) +
+                    " N this cylinder holds while still raising the rod at " +
+                    FormatNumber(v_up) + " m/s (bore " + FormatNumber(p.bore_diameter) +
+                    " m, supply " + FormatNumber(p.supply_pressure) + " Pa)";
+  if (st.ratio > 0) {
+    const double max_payload = (max_force - (st.force - st.ratio * st.payload_mass * g)) /
+                               (st.ratio * g);
+    msg += "; it can hold a payload of at most " + FormatNumber(std::round(max_payload)) +
+           " kg (this one is " + FormatNumber(st.payload_mass) + " kg)";
+  }
+  // What would do: the supply that holds it at this bore, or the bore at this supply.
+  CylinderParams q = p;
+  const double drop = std::pow(p.cap_area() * v_up / p.valve_coefficient(), 2);
+  const double supply = (st.force + p.rod_area() * p.initial_rod_pressure) / p.cap_area() + drop;
+  // A larger bore holds more until the valve's flow to fill it at v_up runs out: scan for the
+  // smallest that holds the load (rod diameter kept).
+  double bore = -1;
+  for (double b = p.bore_diameter; b <= 4 * p.bore_diameter && bore < 0; b += 0.001) {
+    q.bore_diameter = b;
+    if (q.MaxHoldForce(v_up) >= st.force) bore = b;
+  }
+  msg += "; it needs supply_pressure >= " + FormatNumber(std::ceil(supply / 1e5) * 1e5) + " Pa";
+  msg += bore > 0 ? ", or bore_diameter >= " + FormatNumber(bore) + " m"
+                  : " (no larger bore helps with this valve: its flow at v_up limits it; a "
+                    "larger valve_rated_flow is needed too)";
+  FailConfig(msg);
+}
+
+}  // namespace
+
 std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int instance) {
   const ParamSet cyl = ReadConfig(m, instance, CylinderParams::Specs(), kName);
   const ParamSet fric = ReadConfig(m, instance, LuGreParams::Specs(), kName);
-  const CylinderParams params = CylinderParams::From(cyl, fric);
+  CylinderParams params = CylinderParams::From(cyl, fric);
   int actuator = -1;
   for (int i = 0; i < m->nactuator; ++i) {
     if (m->actuator_plugin[i] != instance) continue;
@@ -57,7 +132,19 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
     FailConfig(what + ": ctrlrange must lie within [-1, 1] (the valve command)");
   }
   const double x_min = m->jnt_range[2 * joint], x_max = m->jnt_range[2 * joint + 1];
-  Cylinder cylinder(params, x_min, x_max, m->opt.timestep);
+  // In the reference-pose scratch only the kinematics matter: placeholders for what is derived.
+  const bool scratch = InReferenceScratch();
+  RodStatics statics;
+  if (scratch) {
+    statics.rod_mass = statics.reflected = 1.0;
+    statics.force = params.cap_area() * 0.5 * params.supply_pressure;
+  } else {
+    statics = ReferenceStatics(m, joint);
+  }
+  if (params.initial_cap_pressure == 0) {
+    params.initial_cap_pressure =
+        std::max(params.cavitation_pressure, params.StaticCapPressure(statics.force));
+  }
 
   std::optional<Loop> loop;
   const ParamSet map = ReadConfig(m, instance, kCylinderMapping, kName);
@@ -68,7 +155,9 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
     if (!cp || std::string(cp->name) != "ahc.controller") {
       FailConfig(attr + " = \"" + name + "\": not an ahc.controller instance");
     }
-    const ControllerParams cparams = ControllerBlock::Parse(m, ci);
+    ControllerParams cparams = ControllerBlock::Parse(m, ci);
+    if (cparams.rod_mass == 0) cparams.rod_mass = statics.rod_mass;
+    if (cparams.mass == 0) cparams.mass = statics.rod_mass + statics.reflected;
     const double n = cparams.control_period / m->opt.timestep;
     if (std::abs(n - std::round(n)) > 1e-6 * n || std::round(n) < 1) {
       FailConfig("ahc.controller attribute control_period = " +
@@ -112,6 +201,13 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
     }
     loop = std::move(l);
   }
+  if (!scratch) CheckCapacity(params, statics, loop ? loop->law.params().velocity_max : 0.0, what);
+  if (params.initial_cap_pressure > params.supply_pressure) {
+    FailConfig(what + ": holding the static load needs initial_cap_pressure = " +
+               FormatNumber(params.initial_cap_pressure) + " Pa, above supply_pressure = " +
+               FormatNumber(params.supply_pressure) + " Pa");
+  }
+  Cylinder cylinder(params, x_min, x_max, m->opt.timestep);
   return std::unique_ptr<CylinderActuator>(
       new CylinderActuator(std::move(cylinder), m->jnt_qposadr[joint], m->jnt_dofadr[joint], ctrl,
                            m->actuator_outadr[actuator], std::move(loop)));

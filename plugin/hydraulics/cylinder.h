@@ -13,6 +13,12 @@
 //     bristle state (exact) and the pressures (backward Euler) to the new rod position and velocity.
 //   plugin_state (5): p_cap [Pa], p_rod [Pa], spool [1], spool rate [1/s], LuGre z [m]; reset to
 //     the initial pressures with the spool centred. plugin_data holds config only.
+//   Derived at load (reference pose qpos0): the static load on the rod, F = sum over the
+//     ahc.cable ropes of T dL/dx + the rod's own weight; initial_cap_pressure = 0 holds it; a
+//     load the cylinder cannot hold while still reaching the controller's velocity bound with
+//     the valve full open is refused, with the payload it can hold and the bore or supply it
+//     would need. The controller's nominal_mass = 0 becomes m_rod + sum (dL/dx)^2 m_payload and
+//     nominal_rod_mass = 0 the rod body's mass.
 //   Closed loop: with `controller` naming an ahc.controller instance, the valve command is the
 //     controller's (held between ticks, computed in advance from the measured rod position and
 //     velocity, both pressures, the rope tension sensor and the heave joint, never from the

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <sstream>
+#include <vector>
 
 #include <tinyxml2.h>
 
@@ -59,6 +61,67 @@ void AbsolutizePaths(XMLElement* root, const fs::path& dir) {
   }
 }
 
+// payload.mass: the body the rope (the first ahc.cable instance's tendon) ends at gets this mass,
+// its inertia scaled with it. Everything that follows from it (the rope's unstretched length,
+// the cylinder's holding pressure, the controller's nominal mass) the plugins derive at load.
+void SetPayloadMass(XMLElement* root, const std::string& value, const std::string& path) {
+  double mass = 0;
+  if (!ParseReal(value, &mass) || !(mass > 0) || mass > 1e6) {
+    FailConfig("payload.mass = \"" + value + "\": out of range; allowed: (0, 1e6] kg");
+  }
+  std::vector<XMLElement*> all;
+  std::vector<XMLElement*> stack{root};
+  while (!stack.empty()) {
+    XMLElement* e = stack.back();
+    stack.pop_back();
+    all.push_back(e);
+    for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+  }
+  std::string tendon;
+  for (XMLElement* e : all) {
+    const char* plugin = e->Attribute("plugin");
+    if (std::string(e->Name()) != "plugin" || !plugin || std::string(plugin) != "ahc.cable") continue;
+    for (XMLElement* inst = e->FirstChildElement("instance"); inst && tendon.empty();
+         inst = inst->NextSiblingElement("instance")) {
+      for (XMLElement* c = inst->FirstChildElement("config"); c; c = c->NextSiblingElement("config")) {
+        if (c->Attribute("key") && std::string(c->Attribute("key")) == "tendon" && c->Attribute("value")) {
+          tendon = c->Attribute("value");
+        }
+      }
+    }
+  }
+  std::string site;
+  for (XMLElement* e : all) {
+    if (std::string(e->Name()) != "spatial" || !e->Attribute("name") || tendon != e->Attribute("name")) continue;
+    for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      if (std::string(c->Name()) == "site" && c->Attribute("site")) site = c->Attribute("site");
+      else site.clear();  // the path must end at a site (the hook)
+    }
+  }
+  if (site.empty()) {
+    FailConfig("payload.mass: model \"" + path + "\" has no ahc.cable rope ending at a site (the "
+               "hook), so there is no payload to weigh");
+  }
+  for (XMLElement* e : all) {
+    if (std::string(e->Name()) != "site" || !e->Attribute("name") || site != e->Attribute("name")) continue;
+    XMLElement* body = e->Parent() ? e->Parent()->ToElement() : nullptr;
+    XMLElement* inertial = body ? body->FirstChildElement("inertial") : nullptr;
+    if (!inertial || !inertial->Attribute("mass")) {
+      FailConfig("payload.mass: the body of site \"" + site + "\" has no <inertial mass=...> to set");
+    }
+    const double old = inertial->DoubleAttribute("mass");
+    inertial->SetAttribute("mass", FormatNumber(mass).c_str());
+    if (const char* diag = inertial->Attribute("diaginertia"); diag && old > 0) {
+      std::stringstream in(diag), out;
+      double v;
+      for (int i = 0; in >> v; ++i) out << (i ? " " : "") << FormatNumber(v * mass / old);
+      inertial->SetAttribute("diaginertia", out.str().c_str());
+    }
+    return;
+  }
+  FailConfig("payload.mass: site \"" + site + "\" not found in model \"" + path + "\"");
+}
+
 }  // namespace
 
 std::string PluginLibraryPath() {
@@ -96,6 +159,12 @@ ModelPtr LoadModel(const std::string& path, const std::vector<PluginOverride>& o
   }
   for (const PluginOverride& o : overrides) {
     if (o.attributes.empty()) continue;
+    if (o.plugin == kPayloadOverride) {
+      for (const auto& [k, v] : o.attributes) {
+        if (k == "mass") SetPayloadMass(root, v, path);
+      }
+      continue;
+    }
     int found = 0;
     for (XMLElement* ext = root->FirstChildElement("extension"); ext;
          ext = ext->NextSiblingElement("extension")) {

@@ -26,7 +26,10 @@ std::string PluginLibraryPath();
 // Loads libahc_plugin.so once per process. Throws ConfigError if it cannot be found.
 void LoadPlugins();
 
-// Config overrides for the instances of one plugin: (attribute, value).
+// Config overrides for the instances of one plugin: (attribute, value). The pseudo-plugin
+// kPayloadOverride edits the payload instead: ("mass", kg) sets the mass of the body the rope ends
+// at (scenario key payload.mass).
+inline constexpr char kPayloadOverride[] = "payload";
 struct PluginOverride {
   std::string plugin;  // e.g. "ahc.vessel"
   std::vector<std::pair<std::string, std::string>> attributes;

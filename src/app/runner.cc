@@ -174,7 +174,7 @@ void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t) {
 }
 
 std::vector<PluginOverride> ScenarioOverrides(const Scenario& s) {
-  return {{"ahc.vessel", s.sea}, {"ahc.controller", s.controller}};
+  return {{"ahc.vessel", s.sea}, {"ahc.controller", s.controller}, {kPayloadOverride, s.payload}};
 }
 
 RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOptions& options) {

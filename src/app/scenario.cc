@@ -37,6 +37,9 @@ constexpr ParamSpec kScenarioSpecs[] = {
            "MRU heave: as measured, or integrated from acceleration through a high-pass"),
     Real("mru.highpass_period", "s", 100.0, 1.0, 1000.0,
          "accelerometer MRU: corner period of its high-pass"),
+    Real("payload.mass", "kg", 4000.0, 1.0, 1.0e6,
+         "mass of the body the rope ends at (when given; otherwise the model's); the rope's "
+         "length, the cylinder's holding pressure and the controller's nominal mass follow"),
     Choice("valve.kind", "none", "none|constant|sine|square",
            "open-loop valve command of the ahc.cylinder actuator (none: centred)"),
     Real("valve.offset", "1", 0.0, -1.0, 1.0, "valve command: constant part"),
@@ -153,6 +156,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
     s.controller.emplace_back(std::string("mru_") + key, top.ValueText(name));
   }
   if (mru) s.controller.emplace_back("heave_source", "mru");
+  if (top.IsSet("payload.mass")) s.payload.emplace_back("mass", top.ValueText("payload.mass"));
   s.valve.kind = valve == "none"       ? ValveCommand::Kind::kNone
                  : valve == "constant" ? ValveCommand::Kind::kConstant
                  : valve == "sine"     ? ValveCommand::Kind::kSine

@@ -35,6 +35,8 @@ struct Scenario {
   ValveCommand valve;
   // sea.* keys the scenario gives explicitly, as (attribute, text); they override the model.
   std::vector<std::pair<std::string, std::string>> sea;
+  // payload.* keys given explicitly (payload.mass), as ("mass", value).
+  std::vector<std::pair<std::string, std::string>> payload;
   // controller.* keys given explicitly, as ahc.controller attributes.
   std::vector<std::pair<std::string, std::string>> controller;
 };

@@ -8,8 +8,9 @@ namespace {
 constexpr ParamSpec kRopeSpecs[] = {
     Real("ea", "N", 4.0e7, 1.0e5, 1.0e10,
          "axial stiffness EA (25 mm 6x36 IWRC steel wire rope: about 40 MN)"),
-    RequiredReal("unstretched_length", "m", 0.1, 1.0e4,
-                 "unstretched rope length from winch to hook"),
+    Real("unstretched_length", "m", 0.0, 0.0, 1.0e4,
+         "unstretched rope length from winch to hook; 0: derived, so that the rope holds the "
+         "hung body's weight at the model's reference pose"),
     Real("damping", "N s/m", 6.0e3, 0.0, 1.0e8,
          "axial damping (default: about 5% of critical for 4 t on 40 m of rope)"),
 };
@@ -19,8 +20,12 @@ constexpr ParamSpec kRopeSpecs[] = {
 std::span<const ParamSpec> RopeParams::Specs() { return kRopeSpecs; }
 
 RopeParams RopeParams::From(const ParamSet& set) {
-  set.CheckRequired();
   return {set.Real("ea"), set.Real("unstretched_length"), set.Real("damping")};
+}
+
+double StaticUnstretchedLength(double ea, double length, double weight) {
+  // EA (L - L0) / L0 = W  =>  L0 = L EA / (EA + W).
+  return length * ea / (ea + weight);
 }
 
 double RopeTension(const RopeParams& p, double length, double rate) {

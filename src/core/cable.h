@@ -16,6 +16,7 @@ struct RopeParams {
   static std::span<const ParamSpec> Specs();
   static RopeParams From(const ParamSet& set);
   double stiffness() const { return ea / unstretched_length; }  // EA / L0 [N/m]
+  bool derived_length() const { return unstretched_length == 0; }
 };
 
 // Rope tension [N] at length L [m] and rate dL/dt [m/s]:
@@ -23,6 +24,12 @@ struct RopeParams {
 // A rope pulls, never pushes, and a slack rope carries no damping force either.
 double RopeTension(const RopeParams& p, double length, double rate);
 
+}  // namespace ahc
+
+namespace ahc {
+// The unstretched length L0 at which a rope of axial stiffness ea [N], stretched to `length` [m],
+// carries `weight` [N].
+double StaticUnstretchedLength(double ea, double length, double weight);
 }  // namespace ahc
 
 #endif  // AHC_CORE_CABLE_H_

@@ -16,10 +16,11 @@ constexpr ParamSpec kControllerSpecs[] = {
            "backstepping: tracking only, no bounds; off: open loop"),
     Real("control_period", "s", 0.001, 1.0e-4, 0.1,
          "control tick (a multiple of the model timestep)"),
-    Real("nominal_rod_mass", "kg", 400.0, 1.0, 1.0e6,
-         "rod + pulley mass (its weight and the deck's acceleration act on it)"),
-    Real("nominal_mass", "kg", 16400.0, 1.0, 1.0e7,
-         "m_eq: inertia reflected to the piston, rod + 4 x payload (the payload moves 2x)"),
+    Real("nominal_rod_mass", "kg", 0.0, 0.0, 1.0e6,
+         "rod + pulley mass (its weight and the deck's acceleration act on it); 0: the model's"),
+    Real("nominal_mass", "kg", 0.0, 0.0, 1.0e7,
+         "m_eq: inertia reflected to the piston, rod + 4 x payload (the payload moves 2x); "
+         "0: derived from the model's masses and the rope's path"),
     Real("tension_filter_time", "s", 0.0, 0.0, 100.0,
          "low-pass time constant on the measured tension fed to f2 (0: raw)"),
     Real("nominal_bulk_modulus", "Pa", 1.2e9, 1.0e7, 3.0e9, "nominal effective bulk modulus"),
@@ -211,6 +212,10 @@ ControllerParams ControllerParams::From(const ParamSet& s) {
 
 VsController::VsController(const ControllerParams& params, double x_min, double x_max)
     : p_(params), x_min_(x_min), x_max_(x_max) {
+  if (!(p_.mass > 0) || !(p_.rod_mass > 0)) {
+    FailConfig("controller nominal_mass = " + FormatNumber(p_.mass) + " kg, nominal_rod_mass = " +
+               FormatNumber(p_.rod_mass) + " kg: both must be positive once derived");
+  }
   if (p_.position_min < x_min || p_.position_max > x_max) {
     FailConfig("controller position bounds [" + FormatNumber(p_.position_min) + ", " +
                FormatNumber(p_.position_max) + "] m must lie within the mechanical stroke [" +

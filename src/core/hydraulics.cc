@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <numbers>
 
 #include <unsupported/Eigen/MatrixFunctions>
@@ -35,7 +36,8 @@ constexpr ParamSpec kCylinderSpecs[] = {
          "cracking pressure of the port relief (shock) valves"),
     Real("relief_conductance", "m^3/(s Pa)", 5.0e-9, 0.0, 1.0e-6,
          "relief flow per Pa above cracking (default 300 L/min per MPa; 0: no reliefs)"),
-    Real("initial_cap_pressure", "Pa", 13.46e6, 0.0, 1.0e8, "cap pressure at reset"),
+    Real("initial_cap_pressure", "Pa", 0.0, 0.0, 1.0e8,
+         "cap pressure at reset; 0: derived, so the rod holds its static load"),
     Real("initial_rod_pressure", "Pa", 1.0e6, 0.0, 1.0e8, "rod pressure at reset"),
 };
 
@@ -87,6 +89,7 @@ CylinderParams CylinderParams::From(const ParamSet& c, const ParamSet& f) {
   }
   for (const char* name : {"initial_cap_pressure", "initial_rod_pressure"}) {
     const double v = c.Real(name);
+    if (std::string(name) == "initial_cap_pressure" && v == 0) continue;  // derived
     if (v < p.cavitation_pressure || v > p.supply_pressure) {
       FailConfig(Named(c, name) + " Pa: must lie in [cavitation_pressure, supply_pressure] = [" +
                  FormatNumber(p.cavitation_pressure) + ", " + FormatNumber(p.supply_pressure) +
@@ -94,6 +97,16 @@ CylinderParams CylinderParams::From(const ParamSet& c, const ParamSet& f) {
     }
   }
   return p;
+}
+
+double CylinderParams::StaticCapPressure(double hold_force) const {
+  return (hold_force + rod_area() * initial_rod_pressure) / cap_area();
+}
+
+double CylinderParams::MaxHoldForce(double velocity) const {
+  // Full-open supply edge: Q = k sqrt(p_s - p_cap) = A_cap v  =>  p_s - p_cap = (A_cap v / k)^2.
+  const double drop = std::pow(cap_area() * velocity / valve_coefficient(), 2);
+  return cap_area() * (supply_pressure - drop) - rod_area() * initial_rod_pressure;
 }
 
 double CylinderParams::cap_area() const { return kPi / 4 * bore_diameter * bore_diameter; }

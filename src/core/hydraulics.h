@@ -65,6 +65,11 @@ struct CylinderParams {
   double cap_area() const;   // A_cap [m^2]
   double rod_area() const;   // A_rod, annulus [m^2]
   double valve_coefficient() const;  // k [m^3/(s sqrt(Pa))]
+  // Cap pressure that holds hold_force [N] up with the rod chamber at initial_rod_pressure.
+  double StaticCapPressure(double hold_force) const;
+  // The largest static load the cylinder can hold while still raising the rod at `velocity`
+  // [m/s] with the valve full open (what the supply edge then drops) [N].
+  double MaxHoldForce(double velocity) const;
 };
 
 struct CylinderState {
