@@ -28,6 +28,12 @@
 // VS law (Fig. 4, Fig. 7): when phi2 of tracking leaves [max(v_lb, -v_allow_lb(x)),
 // min(v_ub, v_allow_ub(x))], the controller of the bound it crosses takes over; otherwise it
 // tracks. phi2' is limited to the acceleration bound.
+// Reference (kind vs, the default): x_d is not -w/2 but a planned reference (planner.h): every
+// plan step a receding-horizon QP fits the heave forecast into the bounds (the VS law's bound
+// controllers stay as the safety net); where neither the plan nor the recent sea needs the
+// bounds, x_d blends into the direct -w/2. kind vs_published is the paper's law on x_d = -w/2.
+// Start-up: until the heave estimate is valid (ControlInput::heave_valid) the reference is 0
+// (mid-stroke); then the heave fades in over engage_time (g = smoothstep, x_d = -g w / 2).
 // Friction observer, eq. (11)-(13), per unit of the rod's mass m_rod (its free body carries the
 // measured tension, so that is the mass that the forces accelerate):
 //   w_F = (x3 + f2) / m_rod,  a_hat = z_f - k |v|^mu,
