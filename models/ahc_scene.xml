@@ -50,6 +50,10 @@
         <config key="tank_pressure" value="0.3e6"/>
         <config key="bulk_modulus" value="1.2e9"/>
         <config key="valve_rated_flow" value="6.6667e-4"/>
+        <!-- port reliefs at 25 MPa (19 % over supply): lowering an overrunning load through the
+             4-way valve raises the cap pressure to p_t + (A_cap/A_rod)^2 (p_s - p_rod); at 21.5 MPa
+             the reliefs would open lowering anything above 4.2 t (README, "Hydraulic sizing") -->
+        <config key="relief_pressure" value="25e6"/>
         <!-- initial_cap_pressure is derived: A_cap p_cap - A_rod p_rod = 2 T + m_rod g (82.40 kN) -->
         <config key="initial_rod_pressure" value="1e6"/>
         <config key="controller" value="controller"/>

@@ -26,9 +26,9 @@ struct Result {
 };
 
 Result Simulate(Attrs sea, Attrs controller, double duration, Attrs plant = {},
-           std::function<void(mjData*)> each = nullptr) {
+           std::function<void(mjData*)> each = nullptr, Attrs payload = {}) {
   ModelPtr model = LoadModel(kScene, {{"ahc.vessel", sea}, {"ahc.controller", controller},
-                                      {"ahc.cylinder", plant}});
+                                      {"ahc.cylinder", plant}, {kPayloadOverride, payload}});
   const mjModel* m = model.get();
   DataPtr data(mj_makeData(m));
   mjData* d = data.get();
@@ -260,6 +260,27 @@ void HeavySea(const char* hs, const char* tp, bool hits_allowed) {
 TEST(Controller, HeavySeaHs2) { HeavySea("2", "7", false); }
 TEST(Controller, HeavySeaHs4) { HeavySea("4", "9", false); }
 TEST(Controller, HeavySeaHs8) { HeavySea("8", "11", true); }
+
+
+// Any payload the cylinder can hold, with payload.mass alone: 5 t in range (0.2 m / 8 s) and over
+// range (JONSWAP Hs 1 m), everything else derived at load.
+TEST(Controller, FiveTonnePayloadWithOnlyItsMassSet) {
+  const Result in = Simulate(kRegular, {}, 60, {}, nullptr, {{"mass", "5000"}});
+  std::printf("5 t, in range: reduction %.4f, peak %.2f mm, hits %d\n",
+              in.metrics["heave_reduction"].get<double>(),
+              1e3 * in.metrics["payload_heave_peak"].get<double>(),
+              in.metrics["endstop_hits"].get<int>());
+  EXPECT_EQ(in.metrics["endstop_hits"], 0);
+  EXPECT_GE(in.metrics["heave_reduction"].get<double>(), 0.95);
+  const Result over = Simulate(kJonswap, {}, 600, {}, nullptr, {{"mass", "5000"}});
+  const auto& j = over.metrics;
+  std::printf("5 t, JONSWAP Hs 1 m, Tp 7 s: x in [%.4f, %.4f] m, v in [%.4f, %.4f] m/s, hits %d, "
+              "reduction %.4f\n", j["piston_position_min"].get<double>(),
+              j["piston_position_max"].get<double>(), j["piston_velocity_min"].get<double>(),
+              j["piston_velocity_max"].get<double>(), j["endstop_hits"].get<int>(),
+              j["heave_reduction"].get<double>());
+  EXPECT_EQ(j["endstop_hits"], 0);
+}
 
 }  // namespace
 }  // namespace ahc::app

@@ -242,6 +242,15 @@ TEST(Numerics, ModelTimestepAgreesWithATenthOfIt) {
   }
 }
 
+// The relief pressure of the scene's ahc.cylinder (its attribute, else the default).
+double SceneRelief(const mjModel* m) {
+  for (int i = 0; i < m->nplugin; ++i) {
+    const char* v = mj_getPluginConfig(m, i, "relief_pressure");
+    if (v && *v) return std::stod(v);
+  }
+  return Params().relief_pressure;
+}
+
 TEST(Numerics, BangBangValveStaysBoundedAndFinite) {
   Sim s = Make(kScene, {}, {{"amplitude", "0"}});
   const CylinderParams p = Params();
@@ -257,11 +266,12 @@ TEST(Numerics, BangBangValveStaysBoundedAndFinite) {
     for (int i = 0; i < s.m()->nq; ++i) finite &= std::isfinite(s.d()->qpos[i]);
     for (int i = 0; i < s.m()->nsensordata; ++i) finite &= std::isfinite(s.d()->sensordata[i]);
   }
-  std::printf("bang-bang 50 Hz, 60 s: pressures in [%.3f, %.3f] MPa (supply %.1f MPa)\n",
-              p_min / 1e6, p_max / 1e6, p.supply_pressure / 1e6);
+  const double relief = SceneRelief(s.m());
+  std::printf("bang-bang 50 Hz, 60 s: pressures in [%.3f, %.3f] MPa (supply %.1f MPa, reliefs "
+              "%.1f MPa)\n", p_min / 1e6, p_max / 1e6, p.supply_pressure / 1e6, relief / 1e6);
   EXPECT_TRUE(finite);
   EXPECT_GE(p_min, 0.0);
-  EXPECT_LE(p_max, 1.05 * p.supply_pressure);
+  EXPECT_LE(p_max, 1.02 * relief);  // the port reliefs bound what a stalled rod sees
 }
 
 TEST(Cylinder, OpenValveRunsIntoTheEndStopsAndIsCounted) {
@@ -285,7 +295,7 @@ TEST(Cylinder, OpenValveRunsIntoTheEndStopsAndIsCounted) {
   EXPECT_LT(x_max, 0.155);
   EXPECT_LT(x_min, -0.1495);
   EXPECT_GT(x_min, -0.155);
-  EXPECT_LE(p_max, 1.05 * p.supply_pressure);
+  EXPECT_LE(p_max, 1.02 * SceneRelief(s.m()));
   EXPECT_EQ(j["endstop_hits"], 2);
 }
 

@@ -243,9 +243,10 @@ TEST(Scene, PayloadTheCylinderCannotHoldIsRefusedWithItsCapacity) {
   } catch (const ConfigError& err) {
     e = err.what();
   }
-  EXPECT_NE(e.find("it can hold a payload of at most 5607 kg (this one is 10000 kg)"),
+  std::printf("10 t: %s\n", e.c_str());
+  EXPECT_NE(e.find("it can hold a payload of at most 5496 kg (this one is 10000 kg)"),
             std::string::npos) << e;
-  EXPECT_NE(e.find("supply_pressure >="), std::string::npos) << e;
+  EXPECT_NE(e.find("relief_pressure >="), std::string::npos) << e;
 }
 
 TEST(Scene, DerivedRopeAndPressureHoldAnyPayloadAtRest) {

@@ -66,14 +66,21 @@ RodStatics ReferenceStatics(const mjModel* m, int joint) {
 // Refuses a load the cylinder cannot hold while raising the rod at v_up with the valve open.
 void CheckCapacity(const CylinderParams& p, const RodStatics& st, double v_up,
                    const std::string& what) {
-  const double max_force = p.MaxHoldForce(v_up);
+  const double hold = p.MaxHoldForce(v_up);
+  const double lower = p.relief_conductance > 0 ? p.MaxLoweringForce() : INFINITY;
+  const double max_force = std::min(hold, lower);
   if (st.force <= max_force) return;
   const double g = 9.81;
   std::string msg = what + ": the static load " + FormatNumber(std::round(st.force)) +
-                    " N is more than the " + FormatNumber(std::round(max_force)) +
-                    " N this cylinder holds while still raising the rod at " +
-                    FormatNumber(v_up) + " m/s (bore " + FormatNumber(p.bore_diameter) +
-                    " m, supply " + FormatNumber(p.supply_pressure) + " Pa)";
+                    " N is more than the " + FormatNumber(std::round(max_force)) + " N this " +
+                    "cylinder " +
+                    (hold <= lower ? "holds while still raising the rod at " + FormatNumber(v_up) +
+                                         " m/s"
+                                   : "can lower in control (beyond it the cap pressure reaches "
+                                     "its relief, " + FormatNumber(p.relief_pressure) + " Pa, "
+                                     "while the valve fills the annulus from the supply)") +
+                    " (bore " + FormatNumber(p.bore_diameter) + " m, supply " +
+                    FormatNumber(p.supply_pressure) + " Pa)";
   if (st.ratio > 0) {
     const double max_payload = (max_force - (st.force - st.ratio * st.payload_mass * g)) /
                                (st.ratio * g);
@@ -89,9 +96,19 @@ void CheckCapacity(const CylinderParams& p, const RodStatics& st, double v_up,
   double bore = -1;
   for (double b = p.bore_diameter; b <= 4 * p.bore_diameter && bore < 0; b += 0.001) {
     q.bore_diameter = b;
-    if (q.MaxHoldForce(v_up) >= st.force) bore = b;
+    const double q_lower = q.relief_conductance > 0 ? q.MaxLoweringForce() : INFINITY;
+    if (std::min(q.MaxHoldForce(v_up), q_lower) >= st.force) bore = b;
   }
-  msg += "; it needs supply_pressure >= " + FormatNumber(std::ceil(supply / 1e5) * 1e5) + " Pa";
+  if (hold <= lower) {
+    msg += "; it needs supply_pressure >= " + FormatNumber(std::ceil(supply / 1e5) * 1e5) + " Pa";
+  } else {
+    // The cap pressure that lowering this load reaches (relief_pressure must exceed it).
+    const double b = std::pow(p.cap_area() / p.rod_area(), 2);
+    const double p_rod = (p.cap_area() * (p.tank_pressure + b * p.supply_pressure) - st.force) /
+                         (p.cap_area() * b + p.rod_area());
+    const double p_cap = p.tank_pressure + b * (p.supply_pressure - p_rod);
+    msg += "; it needs relief_pressure >= " + FormatNumber(std::ceil(p_cap / 1e5) * 1e5) + " Pa";
+  }
   msg += bore > 0 ? ", or bore_diameter >= " + FormatNumber(bore) + " m"
                   : " (no larger bore helps with this valve: its flow at v_up limits it; a "
                     "larger valve_rated_flow is needed too)";

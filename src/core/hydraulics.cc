@@ -109,6 +109,16 @@ double CylinderParams::MaxHoldForce(double velocity) const {
   return cap_area() * (supply_pressure - drop) - rod_area() * initial_rod_pressure;
 }
 
+double CylinderParams::MaxLoweringForce() const {
+  // Lowering an overrunning load at steady speed with the 4-way valve open to u < 0: the same
+  // opening meters the cap out to tank and the supply into the annulus, so
+  // A_cap v = k x s(p_cap - p_t) and A_rod v = k x s(p_s - p_rod): p_cap - p_t = b (p_s - p_rod),
+  // b = (A_cap / A_rod)^2. With the cap at its relief, the load that is still lowered in control:
+  const double b = std::pow(cap_area() / rod_area(), 2);
+  const double p_rod = supply_pressure - (relief_pressure - tank_pressure) / b;
+  return cap_area() * relief_pressure - rod_area() * std::max(p_rod, 0.0);
+}
+
 double CylinderParams::cap_area() const { return kPi / 4 * bore_diameter * bore_diameter; }
 double CylinderParams::rod_area() const {
   return kPi / 4 * (bore_diameter * bore_diameter - rod_diameter * rod_diameter);

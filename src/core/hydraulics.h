@@ -70,6 +70,9 @@ struct CylinderParams {
   // The largest static load the cylinder can hold while still raising the rod at `velocity`
   // [m/s] with the valve full open (what the supply edge then drops) [N].
   double MaxHoldForce(double velocity) const;
+  // The largest static load that can still be lowered in control: above it, metering the cap out
+  // while the supply fills the annulus drives the cap pressure past its relief [N].
+  double MaxLoweringForce() const;
 };
 
 struct CylinderState {
