@@ -162,5 +162,27 @@ TEST(Cylinder, ImplicitStepConvergesAsTheStepShrinks) {
   EXPECT_NEAR(a, c, 0.01 * std::abs(c));
 }
 
+
+// The lowering limit of the sizing check (CylinderParams::LoweringCapPressure) against the plant
+// itself: the rod driven down at a steady 0.05 m/s with the valve held at -0.3, the integrated
+// pressures settle where the flows balance; the load that balances them is A_cap p_cap - A_rod
+// p_rod, and the formula must give the same cap pressure for that load.
+TEST(Cylinder, LoweringCapPressureMatchesTheIntegratedPlant) {
+  const CylinderParams p = Defaults({{"relief_pressure", "40e6"}});  // reliefs out of the way
+  const double dt = 1e-3, v = -0.05;
+  const Cylinder cyl(p, -0.15, 0.15, dt);
+  CylinderState s = cyl.InitialState();
+  double x = 0.1;
+  for (int i = 0; i < 3000; ++i) {
+    x += v * dt;
+    s = cyl.Step(s, {x, v, -0.3});
+  }
+  const double force = p.cap_area() * s.p_cap - p.rod_area() * s.p_rod;
+  const double predicted = p.LoweringCapPressure(force);
+  std::printf("lowering at %.2f m/s, u -0.3: p_cap %.4f MPa, p_rod %.4f MPa, load %.0f N; "
+              "formula p_cap %.4f MPa\n", v, s.p_cap / 1e6, s.p_rod / 1e6, force, predicted / 1e6);
+  EXPECT_NEAR(predicted, s.p_cap, 0.01 * s.p_cap);
+}
+
 }  // namespace
 }  // namespace ahc

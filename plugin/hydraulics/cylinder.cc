@@ -87,28 +87,15 @@ void CheckCapacity(const CylinderParams& p, const RodStatics& st, double v_up,
     msg += "; it can hold a payload of at most " + FormatNumber(std::round(max_payload)) +
            " kg (this one is " + FormatNumber(st.payload_mass) + " kg)";
   }
-  // What would do: the supply that holds it at this bore, or the bore at this supply.
-  CylinderParams q = p;
-  const double drop = std::pow(p.cap_area() * v_up / p.valve_coefficient(), 2);
-  const double supply = (st.force + p.rod_area() * p.initial_rod_pressure) / p.cap_area() + drop;
-  // A larger bore holds more until the valve's flow to fill it at v_up runs out: scan for the
-  // smallest that holds the load (rod diameter kept).
-  double bore = -1;
-  for (double b = p.bore_diameter; b <= 4 * p.bore_diameter && bore < 0; b += 0.001) {
-    q.bore_diameter = b;
-    const double q_lower = q.relief_conductance > 0 ? q.MaxLoweringForce() : INFINITY;
-    if (std::min(q.MaxHoldForce(v_up), q_lower) >= st.force) bore = b;
-  }
+  // What would do: the supply (holding) or relief (lowering) at this bore, or the bore.
   if (hold <= lower) {
+    const double supply = p.HoldingSupplyPressure(st.force, v_up);
     msg += "; it needs supply_pressure >= " + FormatNumber(std::ceil(supply / 1e5) * 1e5) + " Pa";
   } else {
-    // The cap pressure that lowering this load reaches (relief_pressure must exceed it).
-    const double b = std::pow(p.cap_area() / p.rod_area(), 2);
-    const double p_rod = (p.cap_area() * (p.tank_pressure + b * p.supply_pressure) - st.force) /
-                         (p.cap_area() * b + p.rod_area());
-    const double p_cap = p.tank_pressure + b * (p.supply_pressure - p_rod);
-    msg += "; it needs relief_pressure >= " + FormatNumber(std::ceil(p_cap / 1e5) * 1e5) + " Pa";
+    const double relief = p.LoweringCapPressure(st.force);
+    msg += "; it needs relief_pressure >= " + FormatNumber(std::ceil(relief / 1e5) * 1e5) + " Pa";
   }
+  const double bore = p.RequiredBore(st.force, v_up);
   msg += bore > 0 ? ", or bore_diameter >= " + FormatNumber(bore) + " m"
                   : " (no larger bore helps with this valve: its flow at v_up limits it; a "
                     "larger valve_rated_flow is needed too)";

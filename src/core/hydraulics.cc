@@ -119,6 +119,31 @@ double CylinderParams::MaxLoweringForce() const {
   return cap_area() * relief_pressure - rod_area() * std::max(p_rod, 0.0);
 }
 
+double CylinderParams::LoweringCapPressure(double force) const {
+  // The lowering balance above with the load `force`: A_cap p_cap - A_rod p_rod = force.
+  const double b = std::pow(cap_area() / rod_area(), 2);
+  const double p_rod = (cap_area() * (tank_pressure + b * supply_pressure) - force) /
+                       (cap_area() * b + rod_area());
+  return tank_pressure + b * (supply_pressure - p_rod);
+}
+
+double CylinderParams::HoldingSupplyPressure(double force, double velocity) const {
+  return (force + rod_area() * initial_rod_pressure) / cap_area() +
+         std::pow(cap_area() * velocity / valve_coefficient(), 2);
+}
+
+double CylinderParams::RequiredBore(double force, double velocity) const {
+  // A larger bore holds more until the valve's flow to fill it at `velocity` runs out: the
+  // smallest (to 1 mm, rod kept, up to 4x) that holds and lowers the load; -1 if none does.
+  CylinderParams q = *this;
+  for (double b = bore_diameter; b <= 4 * bore_diameter; b += 0.001) {
+    q.bore_diameter = b;
+    const double lower = q.relief_conductance > 0 ? q.MaxLoweringForce() : INFINITY;
+    if (std::min(q.MaxHoldForce(velocity), lower) >= force) return b;
+  }
+  return -1;
+}
+
 double CylinderParams::cap_area() const { return kPi / 4 * bore_diameter * bore_diameter; }
 double CylinderParams::rod_area() const {
   return kPi / 4 * (bore_diameter * bore_diameter - rod_diameter * rod_diameter);

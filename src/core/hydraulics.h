@@ -73,6 +73,12 @@ struct CylinderParams {
   // The largest static load that can still be lowered in control: above it, metering the cap out
   // while the supply fills the annulus drives the cap pressure past its relief [N].
   double MaxLoweringForce() const;
+  // The cap pressure that lowering `force` [N] at steady speed reaches [Pa].
+  double LoweringCapPressure(double force) const;
+  // The supply that holds `force` while raising at `velocity` with the valve open [Pa].
+  double HoldingSupplyPressure(double force, double velocity) const;
+  // The smallest bore (rod kept) that holds and lowers `force` [m]; -1 if no bore up to 4x does.
+  double RequiredBore(double force, double velocity) const;
 };
 
 struct CylinderState {
