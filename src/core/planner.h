@@ -19,7 +19,7 @@
 // v_k = v0 + D sum_j a_j, so the QP is dense in a (K variables, 3K rows + K simple bounds).
 // The terminal condition keeps the problem recursively feasible: the last plan, shifted by one
 // step and ended with a stop, satisfies the next one. Where no bound but the terminal stop binds
-// (PlanResult::free) the controller adds the forecast's error back (controller.h).
+// (PlanResult::free) and the recent sea is calm, the controller blends into the direct reference.
 // Solved by DAQP (Arnstrom, Bemporad, Axehill: "A dual active-set solver for embedded quadratic
 // programming using recursive LDL^T updates", IEEE TAC 2022), set up once; every solve starts
 // from an empty working set, so the result depends only on the inputs (bit-identical across
