@@ -11,6 +11,9 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include "tests/mujoco_test_util.h"
+#include "tests/test_util.h"
+
 #include "src/app/model.h"
 #include "src/core/params.h"
 #include "src/core/sea_state.h"
@@ -154,15 +157,7 @@ TEST(Scene, UnknownPluginAttributeIsRefused) {
   EXPECT_NE(msg.find("stiffnes"), std::string::npos) << msg;
 }
 
-std::vector<double> Trajectory(const mjModel* m, mjData* d, int steps) {
-  std::vector<double> out;
-  for (int i = 0; i < steps; ++i) {
-    mj_step(m, d);
-    out.insert(out.end(), d->qpos, d->qpos + m->nq);
-    out.insert(out.end(), d->sensordata, d->sensordata + m->nsensordata);
-  }
-  return out;
-}
+using ahc::testing::Trajectory;
 
 TEST(Scene, ParallelDataMatchSequential) {
   ModelPtr model = Scene({{"kind", "irregular"}, {"hs", "2"}});
@@ -237,12 +232,8 @@ TEST(Scene, CopiedDataStepsIdenticallyThroughTheMru) {
 // cylinder cannot hold is refused with its capacity; a hand-typed rope length that does not hold
 // the payload is refused with the derived one.
 TEST(Scene, PayloadTheCylinderCannotHoldIsRefusedWithItsCapacity) {
-  std::string e;
-  try {
-    LoadModel(kScene, {{kPayloadOverride, {{"mass", "10000"}}}});
-  } catch (const ConfigError& err) {
-    e = err.what();
-  }
+  const std::string e =
+      ahc::testing::ErrorOf([] { LoadModel(kScene, {{kPayloadOverride, {{"mass", "10000"}}}}); });
   std::printf("10 t: %s\n", e.c_str());
   EXPECT_NE(e.find("it can hold a payload of at most 5496 kg (this one is 10000 kg)"),
             std::string::npos) << e;
@@ -271,12 +262,8 @@ TEST(Scene, DerivedRopeAndPressureHoldAnyPayloadAtRest) {
 }
 
 TEST(Scene, RopeLengthThatDoesNotHoldThePayloadIsRefused) {
-  std::string e;
-  try {
-    LoadModel(kScene, {{"ahc.cable", {{"unstretched_length", "30"}}}});
-  } catch (const ConfigError& err) {
-    e = err.what();
-  }
+  const std::string e = ahc::testing::ErrorOf(
+      [] { LoadModel(kScene, {{"ahc.cable", {{"unstretched_length", "30"}}}}); });
   EXPECT_NE(e.find("unstretched_length' = 30 m"), std::string::npos) << e;
   EXPECT_NE(e.find("leave the attribute out to derive it"), std::string::npos) << e;
 }

@@ -14,6 +14,7 @@
 #include "src/app/model.h"
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
+#include "tests/mujoco_test_util.h"
 
 namespace ahc::app {
 namespace {
@@ -21,15 +22,9 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kScenarios = std::string(AHC_SOURCE_DIR) + "/models/scenarios/";
 
+// qpos, sensordata and plugin_state after each step.
 std::vector<double> Trajectory(const mjModel* m, mjData* d, int steps) {
-  std::vector<double> out;
-  for (int i = 0; i < steps; ++i) {
-    mj_step(m, d);
-    out.insert(out.end(), d->qpos, d->qpos + m->nq);
-    out.insert(out.end(), d->sensordata, d->sensordata + m->nsensordata);
-    out.insert(out.end(), d->plugin_state, d->plugin_state + m->npluginstate);
-  }
-  return out;
+  return ahc::testing::Trajectory(m, d, steps, /*plugin_state=*/true);
 }
 
 ModelPtr ScenarioModel(const std::string& file, const std::vector<std::string>& sets = {}) {
@@ -92,7 +87,7 @@ TEST(Startup, MruScenarioFirstFortySecondsSampleBySample) {
 
 // Every shipped scenario that runs the compensator (endstop.yaml's point is to hit the stops),
 // with settle 0: max |x| <= 1.04 x the bound and no end-stop hit, from t = 0.
-class EveryScenario : public testing::TestWithParam<std::string> {};
+class EveryScenario : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryScenario, HoldsTheBoundsFromTimeZero) {
   const std::string out = std::string(AHC_BINARY_DIR) + "/test_out/startup_" + GetParam();
@@ -125,7 +120,7 @@ std::vector<std::string> CompensatorScenarios() {
   return names;
 }
 
-INSTANTIATE_TEST_SUITE_P(Shipped, EveryScenario, testing::ValuesIn(CompensatorScenarios()),
+INSTANTIATE_TEST_SUITE_P(Shipped, EveryScenario, ::testing::ValuesIn(CompensatorScenarios()),
                          [](const auto& info) { return info.param; });
 
 }  // namespace
