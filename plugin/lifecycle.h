@@ -12,6 +12,8 @@
 
 namespace ahc::plugin {
 
+bool InReferenceScratch();  // plugin/cable/cable.h: inside the load-time scratch mjData
+
 template <typename T>
 const T& InstanceOf(const mjData* d, int instance) {
   return *reinterpret_cast<const T*>(d->plugin_data[instance]);
@@ -25,6 +27,10 @@ void BindLifecycle(mjpPlugin* plugin) {
       d->plugin_data[instance] = reinterpret_cast<uintptr_t>(T::Create(m, instance).release());
       return 0;
     } catch (const ConfigError& e) {
+      // In the reference-pose scratch (cable.h) the instance is left out instead: failing there
+      // would unwind the scratch by longjmp (MuJoCo's errors); the real init refuses it next.
+      d->plugin_data[instance] = 0;
+      if (InReferenceScratch()) return 0;
       mju_warning("%s", e.what());
       return -1;
     }
@@ -33,7 +39,7 @@ void BindLifecycle(mjpPlugin* plugin) {
     delete reinterpret_cast<T*>(d->plugin_data[instance]);
     d->plugin_data[instance] = 0;
   };
-  plugin->reset = +[](const mjModel*, mjtNum*, void*, int) {};
+  plugin->reset = +[](const mjModel*, mjtNum*, void*, int) {};  // (data is null if left out)
   plugin->compute = +[](const mjModel* m, mjData* d, int instance, int capability) {
     InstanceOf<T>(d, instance).Compute(m, d, instance, capability);
   };

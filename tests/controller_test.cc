@@ -12,6 +12,7 @@
 #include "src/app/metrics.h"
 #include "src/app/model.h"
 #include "src/core/controller.h"
+#include "tests/mujoco_test_util.h"
 
 namespace ahc::app {
 namespace {
@@ -233,6 +234,32 @@ TEST(Controller, BadConfigIsRefusedWithANamedError) {
   EXPECT_NE(stroke.find("must lie within the mechanical stroke"), std::string::npos) << stroke;
 }
 
+// A refused load leaves nothing behind: a load of the scene after four refusals steps
+// bit-identically to one before them, and its rope holds the payload's weight (a refusal inside the load-time scratch used to leave the
+// thread believing it was still in it: placeholder rope lengths, 1.5 GN of tension).
+TEST(Controller, ARefusedLoadLeavesLaterLoadsAsTheyWere) {
+  auto run = [] {
+    ModelPtr model = LoadModel(kScene, {});
+    DataPtr data(mj_makeData(model.get()));
+    return ahc::testing::Trajectory(model.get(), data.get(), 500);
+  };
+  const std::vector<double> before = run();
+  for (const Attrs& bad : std::vector<Attrs>{{{"position_min", "0.2"}},
+                                             {{"k1", "-1"}},
+                                             {{"control_period", "0.0015"}},
+                                             {{"position_max", "0.2"}}}) {
+    EXPECT_FALSE(LoadError(bad).empty());
+  }
+  EXPECT_EQ(run(), before);
+  // And, whatever ran before this test: the rope holds the payload's weight at the start.
+  ModelPtr model = LoadModel(kScene, {});
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mj_forward(m, data.get());
+  const double weight = m->body_subtreemass[mj_name2id(m, mjOBJ_BODY, "payload")] * 9.81;
+  const double tension = data->sensordata[m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "cable_tension")]];
+  EXPECT_NEAR(tension, weight, 0.01 * weight);
+}
 
 // Heavy seas (JONSWAP Hs 2, 4, 8 m at Tp 7, 9, 11 s; 10 minutes, true heave), the default against
 // the uncompensated rod: Hs 2 and 4 give no end-stop hit; at every Hs the slack events are no
@@ -252,7 +279,9 @@ void HeavySea(const char* hs, const char* tp, bool hits_allowed) {
               100 * (a["cable_tension_max"].get<double>() / b["cable_tension_max"].get<double>() - 1),
               a["slack_events"].get<int>(), b["slack_events"].get<int>(),
               a["heave_reduction"].get<double>());
-  if (!hits_allowed) EXPECT_EQ(a["endstop_hits"], 0);
+  if (!hits_allowed) {
+    EXPECT_EQ(a["endstop_hits"], 0);
+  }
   EXPECT_EQ(a["endstop_hits_after_overload"], a["endstop_hits"]);
   EXPECT_LE(a["slack_events"].get<int>(), b["slack_events"].get<int>());
 }
@@ -261,6 +290,66 @@ TEST(Controller, HeavySeaHs2) { HeavySea("2", "7", false); }
 TEST(Controller, HeavySeaHs4) { HeavySea("4", "9", false); }
 TEST(Controller, HeavySeaHs8) { HeavySea("8", "11", true); }
 
+
+// Amplitude of the tension's spectrum (per bin, one-sided) over [f_lo, f_hi], samples dt apart,
+// by a plain DFT: the rope's axial ringing.
+std::vector<std::pair<double, double>> Band(const std::vector<double>& x, double dt, double f_lo,
+                                            double f_hi) {
+  double mean = 0;
+  for (double v : x) mean += v / x.size();
+  const double df = 1.0 / (x.size() * dt);
+  std::vector<std::pair<double, double>> out;
+  for (double f = std::ceil(f_lo / df) * df; f <= f_hi; f += df) {
+    double re = 0, im = 0;
+    for (size_t i = 0; i < x.size(); ++i) {
+      re += (x[i] - mean) * std::cos(2 * M_PI * f * i * dt);
+      im += (x[i] - mean) * std::sin(2 * M_PI * f * i * dt);
+    }
+    out.push_back({f, 2 * std::hypot(re, im) / x.size()});
+  }
+  return out;
+}
+
+// The zero-vibration shaper (rope_period derived from the rope and the payload): over range
+// (JONSWAP Hs 4 m), the tension's content within 0.8..1.25 x the rope's axial mode is at most
+// 0.6 of the unshaped plan's (the rest is the tracking loop's), and that mode's frequency, read
+// off the unshaped run's spectrum, is the analytic one, 1 / (2 pi) sqrt(EA / (L0 m)) with L0 from the static stretch at the reference pose.
+TEST(Controller, ShaperDoesNotRingTheRopesAxialMode) {
+  ModelPtr scene = LoadModel(kScene, {});
+  const mjModel* m = scene.get();
+  DataPtr ref(mj_makeData(m));
+  mj_forward(m, ref.get());
+  const int tendon = mj_name2id(m, mjOBJ_TENDON, "cable");
+  const double length = ref->ten_length[tendon];
+  const double mass = m->body_subtreemass[mj_name2id(m, mjOBJ_BODY, "payload")];
+  const double ea = 4e7;  // the scene's rope
+  const double l0 = length * ea / (ea + mass * 9.81);
+  const double f_rope = std::sqrt(ea / (l0 * mass)) / (2 * M_PI);
+  const int adr = m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "cable_tension")];
+  const Attrs sea = {{"kind", "irregular"}, {"hs", "4"}, {"tp", "9"}, {"seed", "1"}};
+  constexpr double kDt = 0.005;  // decimated from the 1 ms step
+  auto ringing = [&](const char* shaper, double* f_peak) {
+    std::vector<double> tension;
+    int step = 0;
+    Simulate(sea, {{"kind", "vs"}, {"shaper", shaper}}, 300, {}, [&](mjData* d) {
+      if (d->time >= 60 && step++ % 5 == 0) tension.push_back(d->sensordata[adr]);
+    });
+    const auto band = Band(tension, kDt, 0.8 * f_rope, 1.25 * f_rope);
+    double energy = 0, top = 0;
+    for (const auto& [f, a] : band) {
+      energy += a * a;
+      if (a > top) top = a, *f_peak = f;
+    }
+    return std::sqrt(energy);
+  };
+  double f_on = 0, f_off = 0;
+  const double on = ringing("on", &f_on), off = ringing("off", &f_off);
+  std::printf("rope mode: analytic %.3f Hz, unshaped run's peak %.3f Hz; tension around it "
+              "(%.2f..%.2f Hz): %.0f N shaped, %.0f N unshaped (x %.2f)\n",
+              f_rope, f_off, 0.8 * f_rope, 1.25 * f_rope, on, off, on / off);
+  EXPECT_NEAR(f_off, f_rope, 0.05 * f_rope);
+  EXPECT_LE(on, 0.6 * off);
+}
 
 // Any payload the cylinder can hold, with payload.mass alone: 5 t in range (0.2 m / 8 s) and over
 // range (JONSWAP Hs 1 m), everything else derived at load.

@@ -22,6 +22,9 @@ thread_local int reference_depth = 0;
 bool InReferenceScratch() { return reference_depth > 0; }
 
 ReferencePose::ReferencePose(const mjModel* m) {
+  // No init may fail inside this mj_makeData (BindLifecycle): a failure there is a MuJoCo error,
+  // which unwinds by longjmp, past the decrement, and this thread's later loads would all
+  // believe they are in the scratch.
   ++reference_depth;
   d_ = mj_makeData(m);  // reset to qpos0
   --reference_depth;

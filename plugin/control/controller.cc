@@ -89,7 +89,7 @@ void ControllerBlock::RegisterPlugin() {
     }
   };
   plugin.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
-    reinterpret_cast<const ControllerBlock*>(data)->Reset(state);
+    if (data) reinterpret_cast<const ControllerBlock*>(data)->Reset(state);  // null: left out (scratch)
   };
   mjp_registerPlugin(&plugin);
 }

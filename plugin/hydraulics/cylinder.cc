@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,7 @@ struct RodStatics {
   double reflected = 0;     // sum (dL/dx)^2 m_payload [kg]
   double payload_mass = 0;  // hung mass [kg] (the first rope over the rod)
   double ratio = 0;         // dL/dx of that rope [1]
+  double rope_stiffness = 0, rope_damping = 0;  // EA / L0 [N/m], c [N s/m] of that rope
 };
 
 RodStatics ReferenceStatics(const mjModel* m, int joint) {
@@ -56,7 +58,12 @@ RodStatics ReferenceStatics(const mjModel* m, int joint) {
     st.force += rope.tension * j;
     const double hung = m->body_subtreemass[rope.hung_body];
     st.reflected += j * j * hung;
-    if (st.ratio == 0) st.ratio = j, st.payload_mass = hung;
+    if (st.ratio == 0) {
+      st.ratio = j;
+      st.payload_mass = hung;
+      st.rope_stiffness = rope.rope.stiffness();
+      st.rope_damping = rope.rope.damping;
+    }
   }
   // The rod's own weight along the joint axis (kinematics at qpos0 are in d).
   st.force -= st.rod_mass * mju_dot3(m->opt.gravity, d->xaxis + 3 * joint);
@@ -162,6 +169,12 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
     ControllerParams cparams = ControllerBlock::Parse(m, ci);
     if (cparams.rod_mass == 0) cparams.rod_mass = statics.rod_mass;
     if (cparams.mass == 0) cparams.mass = statics.rod_mass + statics.reflected;
+    if (cparams.rope_period == 0 && statics.rope_stiffness > 0) {
+      // The payload's axial mode on its rope (the rod, position-controlled, is its base).
+      const double k = statics.rope_stiffness, mp = statics.payload_mass;
+      cparams.rope_period = 2 * std::numbers::pi * std::sqrt(mp / k);
+      cparams.rope_damping_ratio = std::min(0.9, statics.rope_damping / (2 * std::sqrt(k * mp)));
+    }
     const double n = cparams.control_period / m->opt.timestep;
     if (std::abs(n - std::round(n)) > 1e-6 * n || std::round(n) < 1) {
       FailConfig("ahc.controller attribute control_period = " +
@@ -295,6 +308,7 @@ void CylinderActuator::Tick(const mjModel* m, mjData* d, const CylinderState& s,
     // Valid once the delay line holds a real sample and, with prediction, SMOPA has locked on.
     const bool filled = ms[ControllerBlock::kMruCount] > lay.delay;
     in.heave_valid = filled && (lay.predictor.horizon <= 0 || held.locked);
+    in.heave_measured = true;
   }
   in.enabled = d->ctrl[ctrl_adr_] > -0.5;
   const ControllerState state = ControllerState::Load(cs);
@@ -336,7 +350,7 @@ void CylinderActuator::RegisterPlugin() {
   BindLifecycle<CylinderActuator>(&plugin);
   plugin.nstate = +[](const mjModel*, int) { return kStateSize; };
   plugin.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
-    reinterpret_cast<const CylinderActuator*>(data)->Reset(state);
+    if (data) reinterpret_cast<const CylinderActuator*>(data)->Reset(state);  // null: left out (scratch)
   };
   plugin.advance = +[](const mjModel* m, mjData* d, int instance) {
     InstanceOf<CylinderActuator>(d, instance).Advance(m, d, instance);

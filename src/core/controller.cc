@@ -70,6 +70,15 @@ constexpr ParamSpec kControllerSpecs[] = {
          "direct one over this time"),
     Real("frequency_time", "s", 60.0, 1.0, 3600.0,
          "averaging time of the heave's mean frequency (the planner's forecast)"),
+    Real("rope_period", "s", 0.0, 0.0, 60.0,
+         "undamped period of the payload's axial mode on its rope; 0: derived, "
+         "2 pi sqrt(m L0 / EA) of the payload on the rope over the rod (none: no rope terms)"),
+    Real("rope_damping_ratio", "1", 0.0, 0.0, 0.9,
+         "the rope's own damping ratio of that mode, with an explicit rope_period (derived with "
+         "it otherwise, c / (2 sqrt(k m)))"),
+    Choice("shaper", "on", "on|off",
+           "zero-vibration input shaper on the planned reference at the rope's mode: the plan does "
+           "not ring the rope (kind vs)"),
 };
 
 constexpr ControllerState::Field kStateFields[] = {
@@ -93,6 +102,17 @@ constexpr ControllerState::Field kStateFields[] = {
     {"accel_peak", &ControllerState::accel_peak, 0.0},
     {"plan_target", &ControllerState::plan_target, 0.0},
     {"plan_blend", &ControllerState::plan_blend, 0.0},
+    {"shaper_x", &ControllerState::shaper_x, 0.0},
+    {"shaper_v", &ControllerState::shaper_v, 0.0},
+    {"shaper_a", &ControllerState::shaper_a, 0.0},
+    {"shaper_a0", &ControllerState::shaper_a0, 0.0},
+    {"shaper_a1", &ControllerState::shaper_a1, 0.0},
+    {"shaper_a2", &ControllerState::shaper_a2, 0.0},
+    {"shaper_a3", &ControllerState::shaper_a3, 0.0},
+    {"shaper_due0", &ControllerState::shaper_due0, 0.0},
+    {"shaper_due1", &ControllerState::shaper_due1, 0.0},
+    {"shaper_due2", &ControllerState::shaper_due2, 0.0},
+    {"shaper_due3", &ControllerState::shaper_due3, 0.0},
 };
 static_assert(std::size(kStateFields) == ControllerState::kSize);
 
@@ -103,7 +123,7 @@ double SmoothRate(double s) { return s <= 0 || s >= 1 ? 0 : 6 * s * (1 - s); }
 // Forecast over the planner's horizon: one harmonic at the heave's mean frequency through the
 // present w, w' (the frequency from the running mean squares: omega^2 = E[w'^2] / E[w^2]).
 constexpr double kHeadroom = 1.1;  // on the recent peaks, for a sea that grows
-constexpr double kAccelerationHeadroom = 1.25;  // more for w'': the predicted one is the noisiest
+constexpr double kAccelerationHeadroom = 1.25;  // more for a measured w'': the noisiest of the three
 constexpr double kMinOmega = 2 * std::numbers::pi / 30, kMaxOmega = 2 * std::numbers::pi / 2;
 
 double Sign(double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; }
@@ -190,6 +210,9 @@ ControllerParams ControllerParams::From(const ParamSet& s) {
   p.planner.acceleration_share = s.Real("plan_acceleration_share");
   p.frequency_time = s.Real("frequency_time");
   p.plan_blend_time = s.Real("plan_blend_time");
+  p.shaper = s.Text("shaper") == "on";
+  p.rope_period = s.Real("rope_period");
+  p.rope_damping_ratio = s.Real("rope_damping_ratio");
   auto order = [&](const char* lo, const char* hi, const char* unit) {
     if (!(s.Real(lo) < s.Real(hi))) {
       FailConfig(s.prefix() + lo + " = " + FormatNumber(s.Real(lo)) + " " + unit +
@@ -232,6 +255,23 @@ VsController::VsController(const ControllerParams& params, double x_min, double 
                " s");
   }
   plan_period_ = std::max(1L, std::lround(ticks));
+  if (p_.plans() && p_.shaper && p_.rope_period > 0) {
+    // Zero-vibration shaper: two impulses half a damped period apart, weighted 1 : K with
+    // K = exp(-zeta pi / sqrt(1 - zeta^2)); the second cancels the ringing the first starts.
+    const double z = p_.rope_damping_ratio, root = std::sqrt(1 - z * z);
+    const double delay = 0.5 * p_.rope_period / root;
+    const double k = std::exp(-z * pi / root);
+    shaper_now_ = 1 / (1 + k);
+    shaper_late_ = k / (1 + k);
+    shaper_delay_ = std::max(1L, std::lround(delay / p_.control_period));
+    // The plan changes its acceleration once a step: the delay may span kShaperSlots of them.
+    if (shaper_delay_ >= ControllerState::kShaperSlots * plan_period_) {
+      FailConfig("controller rope_period = " + FormatNumber(p_.rope_period) + " s: half of "
+                 "it (" + FormatNumber(delay) + " s) must be under " +
+                 std::to_string(ControllerState::kShaperSlots) + " plan steps (plan_step = " +
+                 FormatNumber(p_.planner.step) + " s); raise plan_step or set shaper = off");
+    }
+  }
 }
 
 double VsController::UpperApproach(double x, double* slope) const {
@@ -259,6 +299,29 @@ double VsController::LowerApproach(double x, double* slope) const {
   return r;
 }
 
+void VsController::AdvanceShaper(ControllerState* n, double a_new) const {
+  static constexpr double ControllerState::*kA[] = {
+      &ControllerState::shaper_a0, &ControllerState::shaper_a1, &ControllerState::shaper_a2,
+      &ControllerState::shaper_a3};
+  static constexpr double ControllerState::*kDue[] = {
+      &ControllerState::shaper_due0, &ControllerState::shaper_due1,
+      &ControllerState::shaper_due2, &ControllerState::shaper_due3};
+  if (!std::isnan(a_new)) {  // queue it: it applies shaper_delay_ ticks from now
+    for (int i = 0; i < ControllerState::kShaperSlots; ++i) {
+      if (n->*kDue[i] > 0) continue;
+      n->*kA[i] = a_new;
+      n->*kDue[i] = static_cast<double>(shaper_delay_ + 1);
+      break;
+    }
+  }
+  // Each queued acceleration counts down and takes over when it is due (in the order queued).
+  for (int i = 0; i < ControllerState::kShaperSlots; ++i) {
+    if (n->*kDue[i] <= 0) continue;
+    if (n->*kDue[i] == 1) n->shaper_a = n->*kA[i];
+    n->*kDue[i] -= 1;
+  }
+}
+
 VsController::Reference VsController::MakeReference(const ControllerState& s,
                                                    const ControlInput& in, double g, double g_dot,
                                                    ControllerState* next,
@@ -279,7 +342,18 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
     next->plan_target = 0;
     next->plan_blend = 0;
     next->plan_ticks = plan_period_;
+    next->shaper_x = in.x - in.v * shaper_delay_ * tc;  // the plan's start, d earlier
+    next->shaper_v = in.v;
+    next->shaper_a = 0;
+    next->shaper_due0 = next->shaper_due1 = next->shaper_due2 = next->shaper_due3 = 0;
+  } else if (shaper_delay_ > 0) {  // the delayed copy, on over the last tick
+    next->shaper_x += next->shaper_v * tc + 0.5 * next->shaper_a * tc * tc;
+    next->shaper_v += next->shaper_a * tc;
   }
+  double a_new = NAN;
+  // The shaped plan follows the raw one by the shaper's mean delay: the raw plan aims that far
+  // ahead (the predictor's forecast interpolated between its steps).
+  const double lead = shaper_late_ * shaper_delay_ * tc;
   const int k = p_.planner.steps;
   const bool fresh = static_cast<int>(in.forecast.size()) >= k;
   if (next->plan_ticks >= plan_period_ && (fresh || !in.forecast_expected)) {
@@ -288,9 +362,14 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
       next->plan_x += next->plan_v * elapsed + 0.5 * next->plan_a * elapsed * elapsed;
       next->plan_v += next->plan_a * elapsed;
       if (next->plan_blend > 0) {  // the reference was (partly) the direct one: start there
+        // (where the plan aims lead ahead of the reference: at the direct one there)
         const double b = Smooth(next->plan_blend);
-        next->plan_x += b * (r.x - next->plan_x);
-        next->plan_v += b * (r.v - next->plan_v);
+        const double dx = b * (r.x + (r.v + 0.5 * r.a * lead) * lead - next->plan_x);
+        const double dv = b * (r.v + r.a * lead - next->plan_v);
+        next->plan_x += dx;
+        next->plan_v += dv;
+        next->shaper_x += dx - dv * shaper_delay_ * tc;  // its copy: the same jump, d later
+        next->shaper_v += dv;
       }
     }
     // The forecast: the predictor's, or one harmonic at the heave's mean frequency through
@@ -301,12 +380,16 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
         kMinOmega, kMaxOmega);
     constexpr int kMax = 100;  // plan_steps' upper limit
     double target[kMax];
+    const double frac = lead / step;
     for (int i = 0; i < k; ++i) {
-      const double tau = (i + 1) * step;
-      const double w = fresh ? in.forecast[i]
-                             : in.heave * std::cos(omega * tau) +
-                                   in.heave_rate / omega * std::sin(omega * tau);
-      target[i] = -0.5 * g * w;
+      const double tau = (i + 1) * step + lead;
+      if (fresh) {
+        const int j = std::min(i, k - 2);
+        target[i] = in.forecast[i] + (in.forecast[j + 1] - in.forecast[j]) * frac;
+      } else {
+        target[i] = in.heave * std::cos(omega * tau) + in.heave_rate / omega * std::sin(omega * tau);
+      }
+      target[i] *= -0.5 * g;
     }
     // r'' over each step, by second differences of the forecast (the measured one now).
     double target_accel[kMax];
@@ -316,7 +399,7 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
     }
     const PlanResult plan = planner->Plan(next->plan_x, next->plan_v, next->plan_a,
                                           {target, size_t(k)}, {target_accel, size_t(k)});
-    next->plan_a = plan.a;
+    next->plan_a = a_new = plan.a;
     // Calm: a sea whose reference, with kHeadroom on the largest w, w', w'' showed over about
     // frequency_time (decaying peak holds), stays inside the bounds.
     const double keep = 1 - p_.planner.margin;
@@ -325,7 +408,8 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
     const bool calm = next->engaged >= 0.25 * p_.frequency_time &&
                       px <= keep * std::min(-p_.position_min, p_.position_max) &&
                       pv <= keep * std::min(-p_.velocity_min, p_.velocity_max) &&
-                      kAccelerationHeadroom * 0.5 * g * next->accel_peak <=
+                      (in.heave_measured ? kAccelerationHeadroom : kHeadroom) * 0.5 * g *
+                              next->accel_peak <=
                           p_.planner.acceleration_share * p_.acceleration_max;
     next->plan_target = plan.free && calm ? 1 : 0;
     next->plan_ticks = 0;
@@ -342,8 +426,14 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
                                                           : 0.0;
   const double b = Smooth(next->plan_blend), b_dot = SmoothRate(next->plan_blend) * moving;
   const double tau = next->plan_ticks * tc;
-  const double px = next->plan_x + next->plan_v * tau + 0.5 * next->plan_a * tau * tau;
-  const double pv = next->plan_v + next->plan_a * tau, pa = next->plan_a;
+  double px = next->plan_x + next->plan_v * tau + 0.5 * next->plan_a * tau * tau;
+  double pv = next->plan_v + next->plan_a * tau, pa = next->plan_a;
+  if (shaper_delay_ > 0) {  // the shaped plan: the ZV blend of the plan and its delayed copy
+    AdvanceShaper(next, a_new);
+    px = shaper_now_ * px + shaper_late_ * next->shaper_x;
+    pv = shaper_now_ * pv + shaper_late_ * next->shaper_v;
+    pa = shaper_now_ * pa + shaper_late_ * next->shaper_a;
+  }
   r = {px + b * (r.x - px), pv + b * (r.v - pv) + b_dot * (r.x - px),
        pa + b * (r.a - pa) + 2 * b_dot * (r.v - pv)};
   next->plan_ticks += 1;

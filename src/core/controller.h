@@ -82,6 +82,11 @@ struct ControllerParams {
   PlannerParams planner;
   double frequency_time = 60;  // [s] averaging time of the heave's mean frequency
   double plan_blend_time = 5;  // [s]
+  // The payload's axial mode on its rope, and the zero-vibration input shaper on the planned
+  // reference that does not ring it.
+  double rope_period = 0;         // undamped period [s]; 0: none known (no shaper)
+  double rope_damping_ratio = 0;  // [1]
+  bool shaper = true;
 
   bool plans() const { return kind == ControllerKind::kVs; }
   PlannerParams PlannerConfig() const;  // the planner with this controller's bounds
@@ -96,6 +101,7 @@ struct ControlInput {
   double tension = 0;              // rope tension [N]
   double heave = 0, heave_rate = 0, heave_accel = 0;  // crane-tip w, w', w'' [m, m/s, m/s^2]
   bool heave_valid = true;         // the heave estimate can be trusted (MRU filled, SMOPA locked)
+  bool heave_measured = false;     // it comes from an MRU (noisy w'', delayed), not the truth
   // The heave predictor's forecast w at t + k plan_step, k = 1..plan_steps, when it has a fresh
   // one this tick (empty otherwise); forecast_expected: the source gives one at each sample, so
   // a plan step waits for it (the planner otherwise forecasts one harmonic itself).
@@ -122,6 +128,12 @@ struct ControllerState {
   double heave_peak = 0, rate_peak = 0, accel_peak = 0;  // decaying peak holds of |w|, |w'|, |w''|
   double plan_target = 0;  // 1: neither the plan nor the sea needs the bounds
   double plan_blend = 0;   // 0: the planned reference .. 1: the direct one
+  // Input shaper: the planned reference run on with its accelerations delayed by half the rope
+  // mode's period (x, v now, the acceleration in effect), and the accelerations still to come
+  // with the ticks until each applies (0: empty slot).
+  double shaper_x = 0, shaper_v = 0, shaper_a = 0;
+  double shaper_a0 = 0, shaper_a1 = 0, shaper_a2 = 0, shaper_a3 = 0;
+  double shaper_due0 = 0, shaper_due1 = 0, shaper_due2 = 0, shaper_due3 = 0;
 
   struct Field {
     const char* name;
@@ -129,7 +141,8 @@ struct ControllerState {
     double reset;
   };
   static std::span<const Field> Fields();
-  static constexpr int kSize = 20;
+  static constexpr int kSize = 31;
+  static constexpr int kShaperSlots = 4;
   void Save(double* out) const;
   static ControllerState Load(const double* in);
   static ControllerState Initial();
@@ -169,9 +182,16 @@ class VsController {
   // The reference x_d, x_d', x_d'' of this tick (plans at plan steps); updates next.
   Reference MakeReference(const ControllerState& s, const ControlInput& in, double g, double g_dot,
                           ControllerState* next, ReferencePlanner* planner, bool* failed) const;
+  // Runs the shaper's delayed copy of the plan on by one tick; a_new: a new step's acceleration
+  // (NAN: none this tick).
+  void AdvanceShaper(ControllerState* next, double a_new) const;
   ControllerParams p_;
   double x_min_, x_max_;
   long plan_period_ = 1;  // control ticks per plan step
+  // ZV shaper: a_s(t) = shaper_now_ a(t) + shaper_late_ a(t - delay), delay in control ticks
+  // (0: off).
+  long shaper_delay_ = 0;
+  double shaper_now_ = 1, shaper_late_ = 0;
   double a_cap_, a_rod_, k_valve_;
 };
 

@@ -134,9 +134,11 @@ PlanResult ReferencePlanner::Plan(double x0, double v0, double a_prev,
   if (res.exitflag > 0 && std::isfinite(x_[0])) {
     out.a = x_[0];
     out.ok = true;
-    // Free: no bound binds over the horizon (the terminal stop always does).
+    // Free: no position or velocity bound binds over the horizon (the terminal stop always
+    // does; the acceleration share may: whether the direct reference's own acceleration fits
+    // the bound is the caller's test of the sea).
     out.free = true;
-    for (int i = 0; i < 4 * k; ++i) out.free = out.free && (lam_[i] == 0.0 || i == 3 * k - 1);
+    for (int i = k; i < 4 * k; ++i) out.free = out.free && (lam_[i] == 0.0 || i == 3 * k - 1);
     for (int i = 0; i < k; ++i) {
       double sum = 0;
       for (int j = 0; j <= i; ++j) sum += sx_[i * k + j] * x_[j];

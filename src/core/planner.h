@@ -18,8 +18,10 @@
 // tracking loop needs room). x_k = x0 + k D v0 + D^2 sum_j (k - j - 1/2) a_j and
 // v_k = v0 + D sum_j a_j, so the QP is dense in a (K variables, 3K rows + K simple bounds).
 // The terminal condition keeps the problem recursively feasible: the last plan, shifted by one
-// step and ended with a stop, satisfies the next one. Where no bound but the terminal stop binds
-// (PlanResult::free) and the recent sea is calm, the controller blends into the direct reference.
+// step and ended with a stop, satisfies the next one. Where no position or velocity bound binds
+// but the terminal stop (PlanResult::free) and the recent sea is calm, the controller blends into
+// the direct reference. The controller shapes the plan against the rope's axial mode
+// (controller.h) and has it aim the shaper's mean delay ahead.
 // Solved by DAQP (Arnstrom, Bemporad, Axehill: "A dual active-set solver for embedded quadratic
 // programming using recursive LDL^T updates", IEEE TAC 2022), set up once; every solve starts
 // from an empty working set, so the result depends only on the inputs (bit-identical across
@@ -52,7 +54,8 @@ struct PlanResult {
   double a = 0;     // acceleration over the next step [m/s^2]
   bool ok = false;  // false: no feasible plan (the state is outside the set it can keep); a is
                     // then the strongest brake toward rest inside the bounds
-  bool free = false;  // no bound binds over the horizon (but the terminal stop)
+  bool free = false;  // no position or velocity bound binds over the horizon (but the
+                      // terminal stop)
 };
 
 class ReferencePlanner {
