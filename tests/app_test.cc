@@ -94,6 +94,72 @@ nlohmann::json RunRegular(const std::string& name, const std::string& extra) {
   return RunScenario(s, TempDir(name).string(), {false, false, false}).metrics;
 }
 
+// The rig scene with every sensor the metrics read and every plugin instance renamed, its roles
+// declared in <custom> (src/app/roles.h): the same run gives the same metrics, value for value;
+// without the declarations it is refused, naming the missing roles.
+TEST(Runner, RenamedSceneGivesTheSameMetrics) {
+  const std::string original = Slurp(kSource + "/models/ahc_scene.xml");
+  std::string xml = original;
+  const std::vector<std::pair<std::string, std::string>> renames = {
+      {"name=\"crane_tip_z\"", "name=\"tip_heave\""},
+      {"name=\"payload_z\"", "name=\"hook_heave\""},
+      {"name=\"piston_pos\"", "name=\"ram_stroke\""},
+      {"name=\"piston_vel\"", "name=\"ram_speed\""},
+      {"name=\"cable_tension\"", "name=\"rope_load\""},
+      {"value=\"cable_tension\"", "value=\"rope_load\""},
+      {"<instance name=\"vessel\">", "<instance name=\"ship\">"},
+      {"instance=\"vessel\"", "instance=\"ship\""},
+      {"<instance name=\"cable\">", "<instance name=\"hoist\">"},
+      {"instance=\"cable\"", "instance=\"hoist\""},
+      {"<instance name=\"controller\">", "<instance name=\"law\">"},
+      {"key=\"controller\" value=\"controller\"", "key=\"controller\" value=\"law\""},
+      {"<instance name=\"cylinder\">", "<instance name=\"ram\">"},
+      {"instance=\"cylinder\"", "instance=\"ram\""},
+      {"<plugin name=\"cylinder\"", "<plugin name=\"ram_actuator\""},
+      {"key=\"actuator\" value=\"cylinder\"", "key=\"actuator\" value=\"ram_actuator\""},
+  };
+  for (const auto& [from, to] : renames) {
+    size_t n = 0;
+    for (size_t at = xml.find(from); at != std::string::npos; at = xml.find(from, at + to.size())) {
+      xml.replace(at, from.size(), to);
+      ++n;
+    }
+    ASSERT_GT(n, 0u) << from;
+  }
+  const fs::path dir = TempDir("renamed_scene");
+  fs::create_directories(dir);
+  std::ofstream(dir / "bare.xml") << xml;
+  const std::string roles =
+      "<custom><text name=\"ahc.role.crane_tip_z\" data=\"tip_heave\"/>"
+      "<text name=\"ahc.role.payload_z\" data=\"hook_heave\"/>"
+      "<text name=\"ahc.role.piston_pos\" data=\"ram_stroke\"/>"
+      "<text name=\"ahc.role.piston_vel\" data=\"ram_speed\"/>"
+      "<text name=\"ahc.role.cable_tension\" data=\"rope_load\"/></custom>\n</mujoco>";
+  xml.replace(xml.rfind("</mujoco>"), 9, roles);
+  std::ofstream(dir / "renamed.xml") << xml;
+
+  const std::string body = "duration: 30\nsettle: 10\nsea:\n  kind: irregular\n  hs: 0.5\n"
+                           "  tp: 7\n  seed: 3\n";
+  auto run = [&](const std::string& model, const char* out) {
+    const Scenario s = Parse("model: " + model + "\n" + body);
+    return RunScenario(s, TempDir(out).string(), {false, false, false}).metrics;
+  };
+  const nlohmann::json a = run("../ahc_scene.xml", "renamed_a");
+  const nlohmann::json b = run((dir / "renamed.xml").string(), "renamed_b");
+  int compared = 0;
+  for (const auto& [key, value] : a.items()) {
+    if (key == "wall_time" || key == "realtime_factor") continue;
+    EXPECT_FALSE(value.is_null()) << key;
+    EXPECT_EQ(b[key], value) << key;
+    ++compared;
+  }
+  std::printf("renamed scene: %d metrics equal to the rig scene's (heave_reduction %.4f)\n",
+              compared, b["heave_reduction"].get<double>());
+  const std::string e = ErrorOf([&] { run((dir / "bare.xml").string(), "renamed_c"); });
+  EXPECT_NE(e.find("no sensor for the role(s) crane_tip_z, payload_z, piston_pos, piston_vel, "
+                   "cable_tension"), std::string::npos) << e;
+}
+
 TEST(Runner, RegularHeaveUncompensatedBaseline) {
   const nlohmann::json j = RunRegular("regular", "controller:\n  kind: off\n");
   const double vessel = j["vessel_heave_rms"], reduction = j["heave_reduction"];

@@ -10,6 +10,7 @@ add_library(ahc_app STATIC
   scenario.cc
   model.cc
   metrics.cc
+  roles.cc
   renderer.cc
   runner.cc
   params_cmd.cc

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <string>
 
+#include "src/app/roles.h"
 #include "src/core/controller.h"
 #include "src/core/hydraulics.h"
 #include "src/core/params.h"
@@ -17,8 +18,8 @@ constexpr double kStopTolerance = 0.5e-3;  // [m]
 // DNV's slack criterion: tension below 10% of the static tension.
 constexpr double kSlackFraction = 0.1;
 
-int SensorAdr(const mjModel* m, const char* name, int* id = nullptr) {
-  const int s = mj_name2id(m, mjOBJ_SENSOR, name);
+int SensorAdr(const mjModel* m, Role role, int* id = nullptr) {
+  const int s = RoleSensor(m, role);
   if (id) *id = s;
   return s < 0 ? -1 : m->sensor_adr[s];
 }
@@ -47,13 +48,13 @@ void Metrics::Channel::Extremes(double v) {
 }
 
 Metrics::Metrics(const mjModel* m, double settle) : settle_(settle), dt_(m->opt.timestep) {
-  crane_.adr = SensorAdr(m, "crane_tip_z");
-  payload_.adr = SensorAdr(m, "payload_z");
+  crane_.adr = SensorAdr(m, Role::kCraneTip);
+  payload_.adr = SensorAdr(m, Role::kPayload);
   int piston_id = -1;
-  piston_pos_.adr = SensorAdr(m, "piston_pos", &piston_id);
-  piston_vel_.adr = SensorAdr(m, "piston_vel");
+  piston_pos_.adr = SensorAdr(m, Role::kPistonPos, &piston_id);
+  piston_vel_.adr = SensorAdr(m, Role::kPistonVel);
   int tension_id = -1;
-  tension_.adr = SensorAdr(m, "cable_tension", &tension_id);
+  tension_.adr = SensorAdr(m, Role::kTension, &tension_id);
 
   if (piston_id >= 0 && m->sensor_objtype[piston_id] == mjOBJ_JOINT) {
     const int j = m->sensor_objid[piston_id];

@@ -16,8 +16,8 @@ namespace ahc::app {
 
 class Metrics {
  public:
-  // Resolves the named sensors, the payload weight, the controller's bounds and the cylinder's
-  // capacity from m. Missing sensors give null metrics.
+  // Resolves the sensors by role (roles.h), the payload weight, the controller's bounds and the
+  // cylinder's capacity from m. Missing sensors give null metrics (ahc run refuses such a model).
   Metrics(const mjModel* m, double settle);
 
   // sensordata of the state at time t (called once per model step, t = k dt).

@@ -12,6 +12,7 @@
 
 #include "src/app/metrics.h"
 #include "src/app/renderer.h"
+#include "src/app/roles.h"
 #include "src/core/params.h"
 
 extern char** environ;
@@ -46,30 +47,30 @@ std::vector<std::string> SensorColumns(const mjModel* m, std::vector<int>* adrs)
   return cols;
 }
 
-double SensorValue(const mjModel* m, const mjData* d, const char* name) {
-  const int id = mj_name2id(m, mjOBJ_SENSOR, name);
-  return id < 0 ? NAN : d->sensordata[m->sensor_adr[id]];
+double SensorValue(const mjModel* m, const mjData* d, Role role) {
+  const int adr = RoleAddress(m, role);
+  return adr < 0 ? NAN : d->sensordata[adr];
 }
 
 // Overlay lines, drawn when the model has the sensor (the MRU ones only when the controller
 // reads the MRU: otherwise they repeat the true heave).
 struct OverlayLine {
   const char* label;
-  const char* sensor;
+  Role sensor;
   double scale;
   const char* format;
   bool mru = false;
 };
 constexpr OverlayLine kOverlay[] = {
-    {"crane-tip heave", "crane_tip_z", 1.0, "%+.3f m"},
-    {"MRU heave", "heave_measured", 1.0, "%+.3f m", true},
-    {"predicted heave", "heave_pred", 1.0, "%+.3f m", true},
-    {"payload heave", "payload_z", 1.0, "%+.3f m"},
-    {"rod stroke", "piston_pos", 1.0, "%+.3f m"},
-    {"valve command", "valve_cmd", 1.0, "%+.2f"},
-    {"cap pressure", "p_cap", 1e-6, "%.2f MPa"},
-    {"cable tension", "cable_tension", 1e-3, "%.1f kN"},
-    {"controller mode", "ctrl_mode", 1.0, "%.0f"},
+    {"crane-tip heave", Role::kCraneTip, 1.0, "%+.3f m"},
+    {"MRU heave", Role::kHeaveMeasured, 1.0, "%+.3f m", true},
+    {"predicted heave", Role::kHeavePred, 1.0, "%+.3f m", true},
+    {"payload heave", Role::kPayload, 1.0, "%+.3f m"},
+    {"rod stroke", Role::kPistonPos, 1.0, "%+.3f m"},
+    {"valve command", Role::kValveCmd, 1.0, "%+.2f"},
+    {"cap pressure", Role::kCapPressure, 1e-6, "%.2f MPa"},
+    {"cable tension", Role::kTension, 1e-3, "%.1f kN"},
+    {"controller mode", Role::kCtrlMode, 1.0, "%.0f"},
 };
 
 // Whether an ahc.controller in the model reads the MRU (heave_source = mru).
@@ -183,6 +184,7 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   std::string resolved_xml;
   ModelPtr model = LoadModel(s.model, ScenarioOverrides(s), &resolved_xml);
   mjModel* m = model.get();
+  RequireScoredRoles(m, s.model.c_str());
   const double dt = m->opt.timestep;
   const long log_every = StepsPer(s.log_interval, dt, "log.interval");
   const long steps = std::lround(s.duration / dt);
