@@ -322,6 +322,95 @@ void VsController::AdvanceShaper(ControllerState* n, double a_new) const {
   }
 }
 
+void VsController::StartPlan(const ControlInput& in, ControllerState* next) const {
+  next->plan_x = in.x;
+  next->plan_v = in.v;
+  next->plan_a = 0;
+  next->plan_target = 0;
+  next->plan_blend = 0;
+  next->plan_ticks = plan_period_;
+  next->shaper_x = in.x - in.v * shaper_delay_ * p_.control_period;  // the plan's start, d earlier
+  next->shaper_v = in.v;
+  next->shaper_a = 0;
+  next->shaper_due0 = next->shaper_due1 = next->shaper_due2 = next->shaper_due3 = 0;
+}
+
+void VsController::ForecastTarget(const ControlInput& in, const Reference& r, double g,
+                                  double lead, const ControllerState& next, double* target,
+                                  double* target_accel) const {
+  const int k = p_.planner.steps;
+  const double step = p_.planner.step;
+  const bool fresh = static_cast<int>(in.forecast.size()) >= k;
+  // The forecast: the predictor's, or one harmonic at the heave's mean frequency through the
+  // present w, w' (omega^2 = E[w'^2] / E[w^2] from the running mean squares).
+  const double omega = std::clamp(
+      next.heave_m2 > 1e-12 ? std::sqrt(next.rate_m2 / next.heave_m2) : 2 * std::numbers::pi / 8,
+      kMinOmega, kMaxOmega);
+  const double frac = lead / step;
+  for (int i = 0; i < k; ++i) {
+    const double tau = (i + 1) * step + lead;
+    if (fresh) {
+      const int j = std::min(i, k - 2);
+      target[i] = in.forecast[i] + (in.forecast[j + 1] - in.forecast[j]) * frac;
+    } else {
+      target[i] = in.heave * std::cos(omega * tau) + in.heave_rate / omega * std::sin(omega * tau);
+    }
+    target[i] *= -0.5 * g;
+  }
+  // r'' over each step, by second differences of the forecast (the measured one now).
+  for (int i = 0; i < k; ++i) {
+    const double prev = i == 0 ? r.x : target[i - 1];
+    const double next_r = i + 1 < k ? target[i + 1] : target[i];
+    target_accel[i] = i == 0 ? r.a : (next_r - 2 * target[i] + prev) / (step * step);
+  }
+}
+
+bool VsController::Calm(const ControlInput& in, double g, const ControllerState& next) const {
+  // A sea whose reference, with kHeadroom on the largest w, w', w'' showed over about
+  // frequency_time (decaying peak holds), stays inside the bounds.
+  const double keep = 1 - p_.planner.margin;
+  const double px = kHeadroom * 0.5 * g * next.heave_peak;
+  const double pv = kHeadroom * 0.5 * g * next.rate_peak;
+  const double pa = (in.heave_measured ? kAccelerationHeadroom : kHeadroom) * 0.5 * g *
+                    next.accel_peak;
+  return next.engaged >= 0.25 * p_.frequency_time &&
+         px <= keep * std::min(-p_.position_min, p_.position_max) &&
+         pv <= keep * std::min(-p_.velocity_min, p_.velocity_max) &&
+         pa <= p_.planner.acceleration_share * p_.acceleration_max;
+}
+
+double VsController::Replan(const ControllerState& s, const ControlInput& in, const Reference& r,
+                            double g, double lead, ControllerState* next,
+                            ReferencePlanner* planner, bool* failed) const {
+  const double tc = p_.control_period;
+  if (s.plan_ticks >= 0) {  // the step is over: where the reference is now starts the next
+    const double elapsed = next->plan_ticks * tc;  // D, or a little more waiting for a forecast
+    next->plan_x += next->plan_v * elapsed + 0.5 * next->plan_a * elapsed * elapsed;
+    next->plan_v += next->plan_a * elapsed;
+    if (next->plan_blend > 0) {  // the reference was (partly) the direct one: start there
+      // (where the plan aims lead ahead of the reference: at the direct one there)
+      const double b = Smooth(next->plan_blend);
+      const double dx = b * (r.x + (r.v + 0.5 * r.a * lead) * lead - next->plan_x);
+      const double dv = b * (r.v + r.a * lead - next->plan_v);
+      next->plan_x += dx;
+      next->plan_v += dv;
+      next->shaper_x += dx - dv * shaper_delay_ * tc;  // its copy: the same jump, d later
+      next->shaper_v += dv;
+    }
+  }
+  constexpr int kMax = 100;  // plan_steps' upper limit
+  double target[kMax], target_accel[kMax];
+  ForecastTarget(in, r, g, lead, *next, target, target_accel);
+  const size_t k = static_cast<size_t>(p_.planner.steps);
+  const PlanResult plan =
+      planner->Plan(next->plan_x, next->plan_v, next->plan_a, {target, k}, {target_accel, k});
+  next->plan_a = plan.a;
+  next->plan_target = plan.free && Calm(in, g, *next) ? 1 : 0;
+  next->plan_ticks = 0;
+  *failed = !plan.ok;
+  return plan.a;
+}
+
 VsController::Reference VsController::MakeReference(const ControllerState& s,
                                                    const ControlInput& in, double g, double g_dot,
                                                    ControllerState* next,
@@ -334,86 +423,20 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
   r.a = -0.5 * (g * in.heave_accel + 2 * g_dot * in.heave_rate);
   if (!p_.plans() || !planner) return r;
   // The planned reference (planner.h), held as x_p, x_p' at the plan step's start and x_p''.
-  const double tc = p_.control_period, step = p_.planner.step;
+  const double tc = p_.control_period;
   if (s.plan_ticks < 0) {  // first plan: from where the rod is
-    next->plan_x = in.x;
-    next->plan_v = in.v;
-    next->plan_a = 0;
-    next->plan_target = 0;
-    next->plan_blend = 0;
-    next->plan_ticks = plan_period_;
-    next->shaper_x = in.x - in.v * shaper_delay_ * tc;  // the plan's start, d earlier
-    next->shaper_v = in.v;
-    next->shaper_a = 0;
-    next->shaper_due0 = next->shaper_due1 = next->shaper_due2 = next->shaper_due3 = 0;
+    StartPlan(in, next);
   } else if (shaper_delay_ > 0) {  // the delayed copy, on over the last tick
     next->shaper_x += next->shaper_v * tc + 0.5 * next->shaper_a * tc * tc;
     next->shaper_v += next->shaper_a * tc;
   }
-  double a_new = NAN;
   // The shaped plan follows the raw one by the shaper's mean delay: the raw plan aims that far
   // ahead (the predictor's forecast interpolated between its steps).
   const double lead = shaper_late_ * shaper_delay_ * tc;
-  const int k = p_.planner.steps;
-  const bool fresh = static_cast<int>(in.forecast.size()) >= k;
+  const bool fresh = static_cast<int>(in.forecast.size()) >= p_.planner.steps;
+  double a_new = NAN;
   if (next->plan_ticks >= plan_period_ && (fresh || !in.forecast_expected)) {
-    if (s.plan_ticks >= 0) {  // the step is over: where the reference is now starts the next
-      const double elapsed = next->plan_ticks * tc;  // D, or a little more waiting for a forecast
-      next->plan_x += next->plan_v * elapsed + 0.5 * next->plan_a * elapsed * elapsed;
-      next->plan_v += next->plan_a * elapsed;
-      if (next->plan_blend > 0) {  // the reference was (partly) the direct one: start there
-        // (where the plan aims lead ahead of the reference: at the direct one there)
-        const double b = Smooth(next->plan_blend);
-        const double dx = b * (r.x + (r.v + 0.5 * r.a * lead) * lead - next->plan_x);
-        const double dv = b * (r.v + r.a * lead - next->plan_v);
-        next->plan_x += dx;
-        next->plan_v += dv;
-        next->shaper_x += dx - dv * shaper_delay_ * tc;  // its copy: the same jump, d later
-        next->shaper_v += dv;
-      }
-    }
-    // The forecast: the predictor's, or one harmonic at the heave's mean frequency through
-    // the present w, w' (omega^2 = E[w'^2] / E[w^2] from the running mean squares).
-    const double omega = std::clamp(
-        next->heave_m2 > 1e-12 ? std::sqrt(next->rate_m2 / next->heave_m2)
-                               : 2 * std::numbers::pi / 8,
-        kMinOmega, kMaxOmega);
-    constexpr int kMax = 100;  // plan_steps' upper limit
-    double target[kMax];
-    const double frac = lead / step;
-    for (int i = 0; i < k; ++i) {
-      const double tau = (i + 1) * step + lead;
-      if (fresh) {
-        const int j = std::min(i, k - 2);
-        target[i] = in.forecast[i] + (in.forecast[j + 1] - in.forecast[j]) * frac;
-      } else {
-        target[i] = in.heave * std::cos(omega * tau) + in.heave_rate / omega * std::sin(omega * tau);
-      }
-      target[i] *= -0.5 * g;
-    }
-    // r'' over each step, by second differences of the forecast (the measured one now).
-    double target_accel[kMax];
-    for (int i = 0; i < k; ++i) {
-      const double prev = i == 0 ? r.x : target[i - 1], next_r = i + 1 < k ? target[i + 1] : target[i];
-      target_accel[i] = i == 0 ? r.a : (next_r - 2 * target[i] + prev) / (step * step);
-    }
-    const PlanResult plan = planner->Plan(next->plan_x, next->plan_v, next->plan_a,
-                                          {target, size_t(k)}, {target_accel, size_t(k)});
-    next->plan_a = a_new = plan.a;
-    // Calm: a sea whose reference, with kHeadroom on the largest w, w', w'' showed over about
-    // frequency_time (decaying peak holds), stays inside the bounds.
-    const double keep = 1 - p_.planner.margin;
-    const double px = kHeadroom * 0.5 * g * next->heave_peak;
-    const double pv = kHeadroom * 0.5 * g * next->rate_peak;
-    const bool calm = next->engaged >= 0.25 * p_.frequency_time &&
-                      px <= keep * std::min(-p_.position_min, p_.position_max) &&
-                      pv <= keep * std::min(-p_.velocity_min, p_.velocity_max) &&
-                      (in.heave_measured ? kAccelerationHeadroom : kHeadroom) * 0.5 * g *
-                              next->accel_peak <=
-                          p_.planner.acceleration_share * p_.acceleration_max;
-    next->plan_target = plan.free && calm ? 1 : 0;
-    next->plan_ticks = 0;
-    *failed = !plan.ok;
+    a_new = Replan(s, in, r, g, lead, next, planner, failed);
   }
   // Where neither the plan nor the sea needs the bounds, the reference blends (C1, over
   // plan_blend_time) into the direct one: there the rod tracks the measured heave itself, with
@@ -440,6 +463,101 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
   return r;
 }
 
+double VsController::ObserveFriction(const ControllerState& s, const ControlInput& in, double x3,
+                                     double f2, ControllerState* next) const {
+  // Friction observer, eq. (12)-(13), explicit over the tick. It watches the rod's free body
+  // (the measured tension is one of its forces), so its mass is the rod's.
+  if (!p_.observer) return 0.0;
+  const double k = p_.observer_gain, mu = p_.observer_exponent, mo = p_.rod_mass;
+  const double av = std::abs(in.v), th = std::tanh(in.v / p_.observer_eps);
+  const double a_hat = s.z_f - k * std::pow(av, mu);
+  const double w_f = (x3 + f2) / mo;
+  const double rate = av > 0 ? k * mu * std::pow(av, mu - 1) * (w_f - a_hat * th) * Sign(in.v)
+                             : 0.0;
+  next->z_f = s.z_f + p_.control_period * rate;
+  return mo * a_hat * th;
+}
+
+void VsController::WatchSea(const ControllerState& s, const ControlInput& in,
+                            ControllerState* next) const {
+  // Running mean squares of the heave estimate (its mean frequency, for the forecast) and
+  // decaying peak holds (the calm test).
+  const double tc = p_.control_period, blend = tc / (p_.frequency_time + tc);
+  if (!in.heave_valid) return;
+  next->heave_m2 = s.heave_m2 + (in.heave * in.heave - s.heave_m2) * blend;
+  next->rate_m2 = s.rate_m2 + (in.heave_rate * in.heave_rate - s.rate_m2) * blend;
+  const double decay = 1 - blend;
+  next->heave_peak = std::max(std::abs(in.heave), s.heave_peak * decay);
+  next->rate_peak = std::max(std::abs(in.heave_rate), s.rate_peak * decay);
+  next->accel_peak = std::max(std::abs(in.heave_accel), s.accel_peak * decay);
+}
+
+VsController::Velocity VsController::BoundedVelocity(const ControllerState& s,
+                                                     const ControlInput& in,
+                                                     const Reference& ref) const {
+  // Virtual control of x2: tracking, eq. (32), then the VS law's switch to the bound
+  // controllers, eq. (22)-(29).
+  const double tc = p_.control_period;
+  const double e1 = in.x - ref.x;
+  Velocity w{ref.v - p_.k1 * e1, ref.a - p_.k1 * (in.v - ref.v), e1, kTracking};
+  if (p_.kind != ControllerKind::kVs && p_.kind != ControllerKind::kVsPublished) return w;
+  double up_slope, lo_slope;
+  const double up = UpperApproach(in.x, &up_slope), lo = LowerApproach(in.x, &lo_slope);
+  const double hi = std::min(p_.velocity_max, up), low = std::max(p_.velocity_min, -lo);
+  if (w.phi2 > hi) {
+    w.mode = up < p_.velocity_max ? kPositionUpper : kVelocityUpper;
+  } else if (w.phi2 < low) {
+    w.mode = -lo > p_.velocity_min ? kPositionLower : kVelocityLower;
+  }
+  switch (w.mode) {
+    case kPositionUpper: w.phi2 = up; w.phi2_dot = up_slope * in.v; break;
+    case kVelocityUpper: w.phi2 = p_.velocity_max; w.phi2_dot = 0; break;
+    case kPositionLower: w.phi2 = -lo; w.phi2_dot = -lo_slope * in.v; break;
+    case kVelocityLower: w.phi2 = p_.velocity_min; w.phi2_dot = 0; break;
+    default: break;
+  }
+  if (w.mode != kTracking) w.e1_term = 0.0;  // the bound, not x_d, is the target now
+  // The acceleration bound |x2'| <= a_max: phi2 may not move faster than a_max between ticks
+  // (a switch of law would otherwise ask for a velocity step).
+  w.phi2_dot = std::clamp(w.phi2_dot, -p_.acceleration_max, p_.acceleration_max);
+  if (s.primed > 0) {
+    // Near a velocity bound the ramp eases in (first order, time constant
+    // velocity_approach_time): the velocity loop lags an a_max ramp, and a ramp that stops
+    // dead at the bound would carry the piston past it.
+    double rise = p_.acceleration_max * tc, fall = rise;
+    if (p_.velocity_approach_time > 0) {
+      const double ease = tc / (p_.velocity_approach_time + tc);
+      rise = std::min(rise, std::max(0.0, p_.velocity_max - s.phi2) * ease);
+      fall = std::min(fall, std::max(0.0, s.phi2 - p_.velocity_min) * ease);
+    }
+    const double limited = std::clamp(w.phi2, s.phi2 - fall, s.phi2 + rise);
+    if (limited != w.phi2) {
+      w.phi2_dot = (limited - s.phi2) / tc;
+      w.phi2 = limited;
+    }
+  }
+  return w;
+}
+
+double VsController::ValveCommand(const ControlInput& in, double x3, double phi3,
+                                  double phi3_rate, double alpha2) const {
+  // Valve, eq. (39): the chamber stiffnesses at the measured position.
+  const double vc = p_.dead_volume_cap + a_cap_ * (in.x - x_min_);
+  const double vr = p_.dead_volume_rod + a_rod_ * (x_max_ - in.x);
+  const double hc = p_.bulk_modulus / std::max(vc, 1e-9);
+  const double hr = p_.bulk_modulus / std::max(vr, 1e-9);
+  const double f3 = (a_cap_ * a_cap_ * hc + a_rod_ * a_rod_ * hr) * in.v;
+  const double f5 = (a_cap_ * hc + a_rod_ * hr) * p_.internal_leakage * (in.p_cap - in.p_rod);
+  const double alpha3 = x3 - phi3;
+  const double numerator = f3 + f5 + phi3_rate - alpha2 / p_.mass - p_.k2 * alpha3;
+  const double ps = p_.supply_pressure, pt = p_.tank_pressure;
+  const double f4 = numerator >= 0
+      ? k_valve_ * (a_cap_ * hc * Root(ps - in.p_cap) + a_rod_ * hr * Root(in.p_rod - pt))
+      : k_valve_ * (a_cap_ * hc * Root(in.p_cap - pt) + a_rod_ * hr * Root(ps - in.p_rod));
+  const double f4_floor = 1e-3 * k_valve_ * (a_cap_ * hc + a_rod_ * hr) * std::sqrt(ps);
+  return std::clamp(numerator / std::max(f4, f4_floor), -1.0, 1.0);
+}
+
 ControlOutput VsController::Update(const ControllerState& s, const ControlInput& in,
                                    ControllerState* next, ReferencePlanner* planner) const {
   *next = s;
@@ -456,32 +574,9 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   next->tension = tension;
   next->primed_tension = 1;
   const double f2 = -2.0 * tension - p_.rod_mass * (kGravity + in.heave_accel);
-
-  // Friction observer, eq. (12)-(13), explicit over the tick. It watches the rod's free body
-  // (the measured tension is one of its forces), so its mass is the rod's.
-  double friction = 0.0;
-  if (p_.observer) {
-    const double k = p_.observer_gain, mu = p_.observer_exponent, mo = p_.rod_mass;
-    const double av = std::abs(in.v), th = std::tanh(in.v / p_.observer_eps);
-    const double a_hat = s.z_f - k * std::pow(av, mu);
-    friction = mo * a_hat * th;
-    const double w_f = (x3 + f2) / mo;
-    const double rate = av > 0 ? k * mu * std::pow(av, mu - 1) * (w_f - a_hat * th) * Sign(in.v)
-                               : 0.0;
-    next->z_f = s.z_f + tc * rate;
-  }
+  const double friction = ObserveFriction(s, in, x3, f2, next);
   out.friction_est = friction;
-  // Running mean squares of the heave estimate (its mean frequency, for the forecast).
-  const double blend = tc / (p_.frequency_time + tc);
-  if (in.heave_valid) {
-    next->heave_m2 = s.heave_m2 + (in.heave * in.heave - s.heave_m2) * blend;
-    next->rate_m2 = s.rate_m2 + (in.heave_rate * in.heave_rate - s.rate_m2) * blend;
-    const double decay = 1 - blend;
-    next->heave_peak = std::max(std::abs(in.heave), s.heave_peak * decay);
-    next->rate_peak = std::max(std::abs(in.heave_rate), s.rate_peak * decay);
-    next->accel_peak = std::max(std::abs(in.heave_accel), s.accel_peak * decay);
-  }
-
+  WatchSea(s, in, next);
   if (p_.kind == ControllerKind::kOff || !in.enabled) {
     out.mode = kOffMode;
     next->mode = kOffMode;
@@ -499,84 +594,25 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   out.engagement = g;
   const Reference ref = MakeReference(s, in, g, g_dot, next, planner, &out.plan_failed);
   out.x_ref = ref.x;
-
-  // Virtual control of x2: tracking, eq. (32), then the VS law.
-  const double xd = ref.x, xd_dot = ref.v, xd_ddot = ref.a;
-  const double e1 = in.x - xd;
-  double phi2 = xd_dot - p_.k1 * e1;
-  double phi2_dot = xd_ddot - p_.k1 * (in.v - xd_dot);
-  double e1_term = e1;
-  int mode = kTracking;
-  if (p_.kind == ControllerKind::kVs || p_.kind == ControllerKind::kVsPublished) {
-    double up_slope, lo_slope;
-    const double up = UpperApproach(in.x, &up_slope), lo = LowerApproach(in.x, &lo_slope);
-    const double hi = std::min(p_.velocity_max, up), low = std::max(p_.velocity_min, -lo);
-    if (phi2 > hi) {
-      mode = up < p_.velocity_max ? kPositionUpper : kVelocityUpper;
-    } else if (phi2 < low) {
-      mode = -lo > p_.velocity_min ? kPositionLower : kVelocityLower;
-    }
-    switch (mode) {
-      case kPositionUpper: phi2 = up; phi2_dot = up_slope * in.v; break;
-      case kVelocityUpper: phi2 = p_.velocity_max; phi2_dot = 0; break;
-      case kPositionLower: phi2 = -lo; phi2_dot = -lo_slope * in.v; break;
-      case kVelocityLower: phi2 = p_.velocity_min; phi2_dot = 0; break;
-      default: break;
-    }
-    if (mode != kTracking) e1_term = 0.0;  // the bound, not x_d, is the target now
-    // The acceleration bound |x2'| <= a_max: phi2 may not move faster than a_max between ticks
-    // (a switch of law would otherwise ask for a velocity step).
-    phi2_dot = std::clamp(phi2_dot, -p_.acceleration_max, p_.acceleration_max);
-    if (s.primed > 0) {
-      // Near a velocity bound the ramp eases in (first order, time constant
-      // velocity_approach_time): the velocity loop lags an a_max ramp, and a ramp that stops
-      // dead at the bound would carry the piston past it.
-      double up = p_.acceleration_max * tc, down = up;
-      if (p_.velocity_approach_time > 0) {
-        const double ease = tc / (p_.velocity_approach_time + tc);
-        up = std::min(up, std::max(0.0, p_.velocity_max - s.phi2) * ease);
-        down = std::min(down, std::max(0.0, s.phi2 - p_.velocity_min) * ease);
-      }
-      const double limited = std::clamp(phi2, s.phi2 - down, s.phi2 + up);
-      if (limited != phi2) {
-        phi2_dot = (limited - s.phi2) / tc;
-        phi2 = limited;
-      }
-    }
-  }
-  next->phi2 = phi2;
-  out.mode = mode;
-  out.phi2 = phi2;
+  const Velocity w = BoundedVelocity(s, in, ref);
+  next->phi2 = w.phi2;
+  out.mode = w.mode;
+  out.phi2 = w.phi2;
 
   // Force level, eq. (36).
-  const double alpha2 = in.v - phi2;
+  const double alpha2 = in.v - w.phi2;
   const double nu = -p_.rho * std::tanh(alpha2 / p_.rho_boundary);
-  const double phi3 = friction - f2 - m * e1_term + m * (phi2_dot + nu);
+  const double phi3 = friction - f2 - m * w.e1_term + m * (w.phi2_dot + nu);
   double phi3_rate = 0.0;
-  if (s.primed > 0 && s.mode == mode) {
+  if (s.primed > 0 && s.mode == w.mode) {
     const double raw = (phi3 - s.phi3) / tc;
     phi3_rate = s.phi3_rate + (raw - s.phi3_rate) * tc / (p_.derivative_time + tc);
   }
   next->phi3 = phi3;
   next->phi3_rate = phi3_rate;
-  next->mode = mode;
+  next->mode = w.mode;
   next->primed = 1;
-
-  // Valve, eq. (39): the chamber stiffnesses at the measured position.
-  const double vc = p_.dead_volume_cap + a_cap_ * (in.x - x_min_);
-  const double vr = p_.dead_volume_rod + a_rod_ * (x_max_ - in.x);
-  const double hc = p_.bulk_modulus / std::max(vc, 1e-9);
-  const double hr = p_.bulk_modulus / std::max(vr, 1e-9);
-  const double f3 = (a_cap_ * a_cap_ * hc + a_rod_ * a_rod_ * hr) * in.v;
-  const double f5 = (a_cap_ * hc + a_rod_ * hr) * p_.internal_leakage * (in.p_cap - in.p_rod);
-  const double alpha3 = x3 - phi3;
-  const double numerator = f3 + f5 + phi3_rate - alpha2 / m - p_.k2 * alpha3;
-  const double ps = p_.supply_pressure, pt = p_.tank_pressure;
-  const double f4 = numerator >= 0
-      ? k_valve_ * (a_cap_ * hc * Root(ps - in.p_cap) + a_rod_ * hr * Root(in.p_rod - pt))
-      : k_valve_ * (a_cap_ * hc * Root(in.p_cap - pt) + a_rod_ * hr * Root(ps - in.p_rod));
-  const double f4_floor = 1e-3 * k_valve_ * (a_cap_ * hc + a_rod_ * hr) * std::sqrt(ps);
-  out.u = std::clamp(numerator / std::max(f4, f4_floor), -1.0, 1.0);
+  out.u = ValveCommand(in, x3, phi3, phi3_rate, alpha2);
   return out;
 }
 

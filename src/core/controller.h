@@ -182,6 +182,31 @@ class VsController {
   // The reference x_d, x_d', x_d'' of this tick (plans at plan steps); updates next.
   Reference MakeReference(const ControllerState& s, const ControlInput& in, double g, double g_dot,
                           ControllerState* next, ReferencePlanner* planner, bool* failed) const;
+  // The law's pieces, at the paper's seams: the friction observer (eq. (12)-(13); updates z_f,
+  // returns F_f_hat), the sea's running statistics, the virtual control of x2 (tracking and the
+  // bound controllers with the switching law) and the valve command (eq. (39)).
+  struct Velocity {
+    double phi2 = 0, phi2_dot = 0;  // [m/s], [m/s^2]
+    double e1_term = 0;             // the position error the force level feeds back [m]
+    int mode = kTracking;
+  };
+  double ObserveFriction(const ControllerState& s, const ControlInput& in, double x3, double f2,
+                         ControllerState* next) const;
+  void WatchSea(const ControllerState& s, const ControlInput& in, ControllerState* next) const;
+  Velocity BoundedVelocity(const ControllerState& s, const ControlInput& in,
+                           const Reference& ref) const;
+  double ValveCommand(const ControlInput& in, double x3, double phi3, double phi3_rate,
+                      double alpha2) const;
+  // The plan's pieces: its first state (from the rod), the forecast target r_k and r_k'' aimed
+  // lead ahead, whether the recent sea is calm, and a new plan at a step's end (returns its
+  // acceleration).
+  void StartPlan(const ControlInput& in, ControllerState* next) const;
+  void ForecastTarget(const ControlInput& in, const Reference& r, double g, double lead,
+                      const ControllerState& next, double* target, double* target_accel) const;
+  bool Calm(const ControlInput& in, double g, const ControllerState& next) const;
+  double Replan(const ControllerState& s, const ControlInput& in, const Reference& r, double g,
+                double lead, ControllerState* next, ReferencePlanner* planner,
+                bool* failed) const;
   // Runs the shaper's delayed copy of the plan on by one tick; a_new: a new step's acceleration
   // (NAN: none this tick).
   void AdvanceShaper(ControllerState* next, double a_new) const;
