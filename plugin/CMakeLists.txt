@@ -1,8 +1,14 @@
 # libahc_plugin.so: the MuJoCo adapter. Holds the core statically and needs only libmujoco and the
 # C/C++ runtime, so it can be dropped into a MuJoCo release's mujoco_plugin/ folder.
+# Strict config reading, shared with the app (its metrics read the controller's and the
+# cylinder's config through the same declarations).
+add_library(ahc_plugin_config STATIC config.cc)
+target_include_directories(ahc_plugin_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ahc_plugin_config PUBLIC ahc_core ahc::mujoco)
+set_target_properties(ahc_plugin_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(ahc_plugin SHARED
   register.cc
-  config.cc
   vessel/vessel.cc
   cable/cable.cc
   sensor/heave.cc
@@ -11,7 +17,7 @@ add_library(ahc_plugin SHARED
   control/controller.cc
 )
 target_include_directories(ahc_plugin PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(ahc_plugin PRIVATE ahc_core ahc::mujoco)
+target_link_libraries(ahc_plugin PRIVATE ahc_plugin_config ahc_core ahc::mujoco)
 set_target_properties(ahc_plugin PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON

@@ -19,7 +19,8 @@ add_library(ahc_app STATIC
   prediction_study.cc
 )
 target_include_directories(ahc_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ahc_app PUBLIC ahc_core ahc_study ahc::mujoco yaml-cpp tinyxml2::tinyxml2
+target_link_libraries(ahc_app PUBLIC ahc_core ahc_study ahc_plugin_config ahc::mujoco yaml-cpp
+                      tinyxml2::tinyxml2
                       nlohmann_json::nlohmann_json PNG::PNG ${OSMESA_LIBRARY})
 
 set(AHC_VENV_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python")

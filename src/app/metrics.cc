@@ -5,6 +5,7 @@
 #include <cstring>
 #include <string>
 
+#include "plugin/config.h"
 #include "src/app/roles.h"
 #include "src/core/controller.h"
 #include "src/core/hydraulics.h"
@@ -84,17 +85,6 @@ Metrics::Metrics(const mjModel* m, double settle) : settle_(settle), dt_(m->opt.
 
 namespace {
 
-// The instance's config as a ParamSet of `specs` (the model's values over the defaults).
-ParamSet PluginConfig(const mjModel* m, int instance, std::span<const ParamSpec> specs,
-                      const char* plugin) {
-  ParamSet set(specs, std::string(plugin) + " attribute ");
-  for (const ParamSpec& spec : specs) {
-    const char* v = mj_getPluginConfig(m, instance, std::string(spec.name).c_str());
-    if (v && *v) set.Set(spec.name, v);
-  }
-  return set;
-}
-
 int FirstInstance(const mjModel* m, const char* plugin) {
   for (int i = 0; i < m->nplugin; ++i) {
     const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
@@ -108,7 +98,7 @@ int FirstInstance(const mjModel* m, const char* plugin) {
 void Metrics::ReadBounds(const mjModel* m) {
   const int i = FirstInstance(m, "ahc.controller");
   if (i < 0) return;
-  const ParamSet set = PluginConfig(m, i, ControllerParams::Specs(), "ahc.controller");
+  const ParamSet set = plugin::ReadConfig(m, i, ControllerParams::Specs(), "ahc.controller");
   if (set.Text("kind") == "off") return;
   position_min_ = set.Real("position_min");
   position_max_ = set.Real("position_max");
@@ -122,8 +112,8 @@ void Metrics::ReadBounds(const mjModel* m) {
 void Metrics::ReadCapacity(const mjModel* m) {
   const int i = FirstInstance(m, "ahc.cylinder");
   if (i < 0) return;
-  const ParamSet cyl = PluginConfig(m, i, CylinderParams::Specs(), "ahc.cylinder");
-  const ParamSet fric = PluginConfig(m, i, LuGreParams::Specs(), "ahc.cylinder");
+  const ParamSet cyl = plugin::ReadConfig(m, i, CylinderParams::Specs(), "ahc.cylinder");
+  const ParamSet fric = plugin::ReadConfig(m, i, LuGreParams::Specs(), "ahc.cylinder");
   const CylinderParams p = CylinderParams::From(cyl, fric);
   // What the cylinder can hold with the valve in control: cap chamber at supply, rod chamber at
   // tank. Above it the valve has lost the rod (the load pushes oil back toward the supply until
