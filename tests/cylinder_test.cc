@@ -276,7 +276,6 @@ TEST(Numerics, BangBangValveStaysBoundedAndFinite) {
 
 TEST(Cylinder, OpenValveRunsIntoTheEndStopsAndIsCounted) {
   Sim s = Make(kScene, {}, {{"amplitude", "0"}});
-  const CylinderParams p = Params();
   Metrics metrics(s.m(), 0.0);
   double x_max = -INFINITY, x_min = INFINITY, p_max = 0;
   while (s.d()->time < 8.0) {
