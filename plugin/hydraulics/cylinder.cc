@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -171,9 +170,10 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
     if (cparams.mass == 0) cparams.mass = statics.rod_mass + statics.reflected;
     if (cparams.rope_period == 0 && statics.rope_stiffness > 0) {
       // The payload's axial mode on its rope (the rod, position-controlled, is its base).
-      const double k = statics.rope_stiffness, mp = statics.payload_mass;
-      cparams.rope_period = 2 * std::numbers::pi * std::sqrt(mp / k);
-      cparams.rope_damping_ratio = std::min(0.9, statics.rope_damping / (2 * std::sqrt(k * mp)));
+      const AxialMode mode =
+          RopeAxialMode(statics.rope_stiffness, statics.rope_damping, statics.payload_mass);
+      cparams.rope_period = mode.period;
+      cparams.rope_damping_ratio = mode.damping_ratio;
     }
     const double n = cparams.control_period / m->opt.timestep;
     if (std::abs(n - std::round(n)) > 1e-6 * n || std::round(n) < 1) {

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "src/app/metrics.h"
 #include "src/app/renderer.h"
@@ -45,11 +46,6 @@ std::vector<std::string> SensorColumns(const mjModel* m, std::vector<int>* adrs)
     }
   }
   return cols;
-}
-
-double SensorValue(const mjModel* m, const mjData* d, Role role) {
-  const int adr = RoleAddress(m, role);
-  return adr < 0 ? NAN : d->sensordata[adr];
 }
 
 // Overlay lines, drawn when the model has the sensor (the MRU ones only when the controller
@@ -229,6 +225,8 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   std::fprintf(csv, "\n");
 
   Metrics metrics(m, s.settle);
+  std::vector<int> overlay_adr;  // each overlay line's sensordata address (-1: not in the model)
+  for (const OverlayLine& line : kOverlay) overlay_adr.push_back(RoleAddress(m, line.sensor));
   Progress progress(options.progress);
   int frames = 0;
   const auto wall_start = std::chrono::steady_clock::now();
@@ -252,9 +250,10 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
     metrics.Add(t, d->sensordata);
     if (render && t + 0.5 * dt >= frames / s.fps) {
       std::string labels = "time", values = FormatOverlay("%.2f s", t);
-      for (const OverlayLine& line : kOverlay) {
-        const double v = SensorValue(m, d, line.sensor);
-        if (std::isnan(v) || (line.mru && !mru)) continue;
+      for (size_t i = 0; i < std::size(kOverlay); ++i) {
+        const OverlayLine& line = kOverlay[i];
+        if (overlay_adr[i] < 0 || (line.mru && !mru)) continue;
+        const double v = d->sensordata[overlay_adr[i]];
         labels.append("\n").append(line.label);
         values.append("\n").append(FormatOverlay(line.format, v * line.scale));
       }

@@ -1,6 +1,8 @@
 #include "core/cable.h"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 namespace ahc {
 namespace {
@@ -26,6 +28,11 @@ RopeParams RopeParams::From(const ParamSet& set) {
 double StaticUnstretchedLength(double ea, double length, double weight) {
   // EA (L - L0) / L0 = W  =>  L0 = L EA / (EA + W).
   return length * ea / (ea + weight);
+}
+
+AxialMode RopeAxialMode(double stiffness, double damping, double mass) {
+  return {2 * std::numbers::pi * std::sqrt(mass / stiffness),
+          std::min(0.9, damping / (2 * std::sqrt(stiffness * mass)))};
 }
 
 double RopeTension(const RopeParams& p, double length, double rate) {

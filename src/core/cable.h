@@ -30,6 +30,14 @@ namespace ahc {
 // The unstretched length L0 at which a rope of axial stiffness ea [N], stretched to `length` [m],
 // carries `weight` [N].
 double StaticUnstretchedLength(double ea, double length, double weight);
+
+// The axial mode of a mass m [kg] hung on a rope of stiffness k [N/m] and damping c [N s/m]
+// (the rope's top held still): undamped period 2 pi sqrt(m / k) [s] and damping ratio
+// c / (2 sqrt(k m)), at most 0.9.
+struct AxialMode {
+  double period = 0, damping_ratio = 0;
+};
+AxialMode RopeAxialMode(double stiffness, double damping, double mass);
 }  // namespace ahc
 
 #endif  // AHC_CORE_CABLE_H_
