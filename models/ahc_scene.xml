@@ -253,57 +253,11 @@
     <jointpos name="piston_pos" joint="rod"/>
     <jointvel name="piston_vel" joint="rod"/>
     <plugin name="cable_tension" instance="cable"/>
-    <plugin name="p_cap" plugin="ahc.cylinder_sensor">
+    <!-- every cylinder and controller quantity, one column each: p_cap, p_rod, valve_cmd, spool,
+         cylinder_force, friction_force, ctrl_mode, friction_est, position_ref, velocity_ref,
+         heave_input, heave_measured, heave_pred (plugin/hydraulics/cylinder_sensor.h) -->
+    <plugin name="cylinder_signals" plugin="ahc.cylinder_sensor">
       <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="p_cap"/>
-    </plugin>
-    <plugin name="p_rod" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="p_rod"/>
-    </plugin>
-    <plugin name="valve_cmd" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="valve_cmd"/>
-    </plugin>
-    <plugin name="spool" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="spool"/>
-    </plugin>
-    <plugin name="cylinder_force" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="cylinder_force"/>
-    </plugin>
-    <plugin name="friction_force" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="friction_force"/>
-    </plugin>
-    <plugin name="ctrl_mode" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="ctrl_mode"/>
-    </plugin>
-    <plugin name="friction_est" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="friction_est"/>
-    </plugin>
-    <plugin name="position_ref" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="position_ref"/>
-    </plugin>
-    <plugin name="velocity_ref" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="velocity_ref"/>
-    </plugin>
-    <plugin name="heave_input" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="heave_input"/>
-    </plugin>
-    <plugin name="heave_measured" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="heave_measured"/>
-    </plugin>
-    <plugin name="heave_pred" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="heave_pred"/>
     </plugin>
   </sensor>
 </mujoco>

@@ -4,6 +4,7 @@
 #ifndef AHC_PLUGIN_ATTRIBUTES_H_
 #define AHC_PLUGIN_ATTRIBUTES_H_
 
+#include <iterator>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -39,11 +40,39 @@ inline constexpr ParamSpec kControllerMapping[] = {
 };
 inline constexpr ParamSpec kCylinderSensorAttributes[] = {
     Text("actuator", "cylinder", "the ahc.cylinder actuator to read"),
-    Choice("quantity", "p_cap",
-           "p_cap|p_rod|valve_cmd|spool|cylinder_force|friction_force|ctrl_mode|friction_est|"
-           "position_ref|velocity_ref|heave_input|heave_measured|heave_pred",
-           "what to measure (see plugin/hydraulics/cylinder_sensor.h)"),
 };
+
+// What one ahc.cylinder_sensor gives, in its output order: the only list of the quantities (the
+// sensor's compute, the app's column names and the README read it).
+enum class CylinderQuantity { kPCap, kPRod, kValveCmd, kSpool, kCylinderForce, kFrictionForce,
+                              kCtrlMode, kFrictionEst, kPositionRef, kVelocityRef, kHeaveInput,
+                              kHeaveMeasured, kHeavePred };
+struct QuantitySpec {
+  CylinderQuantity id;
+  const char* name;
+  const char* unit;
+  const char* meaning;
+};
+inline constexpr QuantitySpec kCylinderQuantities[] = {
+    {CylinderQuantity::kPCap, "p_cap", "Pa", "cap-chamber pressure (state at the step's start)"},
+    {CylinderQuantity::kPRod, "p_rod", "Pa", "rod-chamber pressure"},
+    {CylinderQuantity::kValveCmd, "valve_cmd", "1", "the valve command u in force, [-1, 1]"},
+    {CylinderQuantity::kSpool, "spool", "1", "the spool position x_v"},
+    {CylinderQuantity::kCylinderForce, "cylinder_force", "N", "A_cap p_cap - A_rod p_rod"},
+    {CylinderQuantity::kFrictionForce, "friction_force", "N",
+     "the LuGre force (opposes the rod's motion; plant truth)"},
+    {CylinderQuantity::kCtrlMode, "ctrl_mode", "1",
+     "controller mode: 0 tracking, +-1 position bound, +-2 velocity bound, 3 off (NaN: open loop)"},
+    {CylinderQuantity::kFrictionEst, "friction_est", "N", "the observer's friction estimate"},
+    {CylinderQuantity::kPositionRef, "position_ref", "m", "the position reference x_d"},
+    {CylinderQuantity::kVelocityRef, "velocity_ref", "m/s", "phi2, the velocity the law asks for"},
+    {CylinderQuantity::kHeaveInput, "heave_input", "m", "the heave w the controller was given"},
+    {CylinderQuantity::kHeaveMeasured, "heave_measured", "m",
+     "the MRU output, delayed and noisy (heave_source = joint: heave_input)"},
+    {CylinderQuantity::kHeavePred, "heave_pred", "m",
+     "SMOPA's prediction one delay ahead (heave_source = joint: heave_input)"},
+};
+inline constexpr int kCylinderQuantityCount = std::size(kCylinderQuantities);
 
 struct PluginAttributes {
   std::string_view plugin;                           // registered name
@@ -62,7 +91,7 @@ inline std::vector<PluginAttributes> AllPluginAttributes() {
       {"ahc.controller", "state-constrained VS controller: its own nominal model, gains, bounds",
        {ControllerParams::Specs(), kControllerMapping, MruParams::Specs(),
         PredictorParams::Specs()}},
-      {"ahc.cylinder_sensor", "sensor: one quantity of an ahc.cylinder actuator",
+      {"ahc.cylinder_sensor", "sensor: every quantity of an ahc.cylinder actuator and its controller",
        {kCylinderSensorAttributes}},
       {"ahc.heave", "sensor: vertical displacement of a site from its reference pose", {}},
   };

@@ -117,6 +117,7 @@ TEST(Runner, RenamedSceneGivesTheSameMetrics) {
       {"instance=\"cylinder\"", "instance=\"ram\""},
       {"<plugin name=\"cylinder\"", "<plugin name=\"ram_actuator\""},
       {"key=\"actuator\" value=\"cylinder\"", "key=\"actuator\" value=\"ram_actuator\""},
+      {"name=\"cylinder_signals\"", "name=\"ram_signals\""},
   };
   for (const auto& [from, to] : renames) {
     size_t n = 0;

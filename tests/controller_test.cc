@@ -34,7 +34,7 @@ Result Simulate(Attrs sea, Attrs controller, double duration, Attrs plant = {},
   DataPtr data(mj_makeData(m));
   mjData* d = data.get();
   Metrics metrics(m, 20.0);
-  const int mode_adr = m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "ctrl_mode")];
+  const int mode_adr = ahc::testing::SignalAdr(m, "ctrl_mode");
   Result r;
   int last = 0;
   while (d->time < duration) {
@@ -167,7 +167,7 @@ TEST(Controller, FrictionObserverConvergesToThePlantFriction) {
   const mjModel* m = model.get();
   DataPtr data(mj_makeData(m));
   mjData* d = data.get();
-  auto adr = [&](const char* n) { return m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, n)]; };
+  auto adr = [&](const char* n) { return ahc::testing::SignalAdr(m, n); };
   const int est = adr("friction_est"), truth = adr("friction_force"), vel = adr("piston_vel");
   const double eps = 0.01, coulomb = 1500;  // the defaults of the scene's blocks
   double sum2 = 0;
@@ -257,7 +257,7 @@ TEST(Controller, ARefusedLoadLeavesLaterLoadsAsTheyWere) {
   DataPtr data(mj_makeData(m));
   mj_forward(m, data.get());
   const double weight = m->body_subtreemass[mj_name2id(m, mjOBJ_BODY, "payload")] * 9.81;
-  const double tension = data->sensordata[m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "cable_tension")]];
+  const double tension = data->sensordata[ahc::testing::SignalAdr(m, "cable_tension")];
   EXPECT_NEAR(tension, weight, 0.01 * weight);
 }
 
@@ -325,7 +325,7 @@ TEST(Controller, ShaperDoesNotRingTheRopesAxialMode) {
   const double ea = 4e7;  // the scene's rope
   const double l0 = length * ea / (ea + mass * 9.81);
   const double f_rope = std::sqrt(ea / (l0 * mass)) / (2 * M_PI);
-  const int adr = m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "cable_tension")];
+  const int adr = ahc::testing::SignalAdr(m, "cable_tension");
   const Attrs sea = {{"kind", "irregular"}, {"hs", "4"}, {"tp", "9"}, {"seed", "1"}};
   constexpr double kDt = 0.005;  // decimated from the 1 ms step
   auto ringing = [&](const char* shaper, double* f_peak) {

@@ -14,6 +14,7 @@
 
 #include "src/app/metrics.h"
 #include "src/app/model.h"
+#include "tests/mujoco_test_util.h"
 #include "src/app/params_cmd.h"
 #include "src/core/hydraulics.h"
 
@@ -31,9 +32,7 @@ struct Sim {
   const mjModel* m() const { return model.get(); }
   mjData* d() const { return data.get(); }
   double Sensor(const char* name) const {
-    const int id = mj_name2id(m(), mjOBJ_SENSOR, name);
-    EXPECT_GE(id, 0) << name;
-    return d()->sensordata[m()->sensor_adr[id]];
+    return d()->sensordata[ahc::testing::SignalAdr(m(), name)];
   }
   const mjtNum* State() const { return d()->plugin_state; }  // the cylinder is the only stateful
   int Joint(const char* name) const { return mj_name2id(m(), mjOBJ_JOINT, name); }

@@ -10,6 +10,7 @@
 
 #include "src/app/metrics.h"
 #include "src/app/model.h"
+#include "tests/mujoco_test_util.h"
 #include "src/core/ideal.h"
 
 namespace ahc::app {
@@ -29,7 +30,7 @@ Outcome Simulate(Attrs sea, Attrs controller, double duration, double t_late = 1
   DataPtr data(mj_makeData(m));
   mjData* d = data.get();
   Metrics metrics(m, 150.0);
-  const int pz = m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "payload_z")];
+  const int pz = ahc::testing::SignalAdr(m, "payload_z");
   std::vector<double> late;
   while (d->time < duration) {
     const double t = d->time;
@@ -158,7 +159,7 @@ Row RunOverRange(const Attrs& sea, const char* kind) {
   DataPtr data(mj_makeData(m));
   mjData* d = data.get();
   Metrics metrics(m, 60.0);
-  const int tip = m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "crane_tip_z")];
+  const int tip = ahc::testing::SignalAdr(m, "crane_tip_z");
   Row r;
   for (long i = 0; i <= 600000; ++i) {
     const double t = i * m->opt.timestep;

@@ -4,7 +4,10 @@
 
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+
+#include "src/app/roles.h"
 
 namespace ahc::testing {
 
@@ -20,6 +23,13 @@ inline std::vector<double> Trajectory(const mjModel* m, mjData* d, int steps,
     if (plugin_state) out.insert(out.end(), d->plugin_state, d->plugin_state + m->npluginstate);
   }
   return out;
+}
+
+// The sensordata address of a logged column (a sensor's name, or a cylinder quantity's).
+inline int SignalAdr(const mjModel* m, const char* name) {
+  const int adr = app::FindColumn(m, name).adr;
+  EXPECT_GE(adr, 0) << name;
+  return adr < 0 ? 0 : adr;
 }
 
 }  // namespace ahc::testing

@@ -28,9 +28,7 @@ ModelPtr Scene(std::vector<std::pair<std::string, std::string>> sea = {}) {
 }
 
 double Sensor(const mjModel* m, const mjData* d, const char* name) {
-  const int id = mj_name2id(m, mjOBJ_SENSOR, name);
-  EXPECT_GE(id, 0) << name;
-  return d->sensordata[m->sensor_adr[id]];
+  return d->sensordata[ahc::testing::SignalAdr(m, name)];
 }
 
 std::string ReadScene() {
@@ -40,13 +38,9 @@ std::string ReadScene() {
   return s.str();
 }
 
-// Compiles scene text with one config value replaced; returns MuJoCo's error ("" if it loads).
-std::string LoadError(const std::string& key, const std::string& value) {
+// Compiles scene text and makes its data; returns MuJoCo's error ("" if it loads).
+std::string XmlLoadError(const std::string& xml) {
   LoadPlugins();
-  std::string xml = ReadScene();
-  const std::regex re("<config key=\"" + key + "\" value=\"[^\"]*\"/>");
-  EXPECT_TRUE(std::regex_search(xml, re)) << key;
-  xml = std::regex_replace(xml, re, "<config key=\"" + key + "\" value=\"" + value + "\"/>");
   char error[2048] = "";
   mjModel* m = nullptr;
   mjSpec* spec = mj_parseXMLString(xml.c_str(), nullptr, error, sizeof(error));
@@ -61,6 +55,23 @@ std::string LoadError(const std::string& key, const std::string& value) {
   }
   mj_deleteSpec(spec);
   return msg;
+}
+
+// The scene with one config value replaced.
+std::string LoadError(const std::string& key, const std::string& value) {
+  std::string xml = ReadScene();
+  const std::regex re("<config key=\"" + key + "\" value=\"[^\"]*\"/>");
+  EXPECT_TRUE(std::regex_search(xml, re)) << key;
+  xml = std::regex_replace(xml, re, "<config key=\"" + key + "\" value=\"" + value + "\"/>");
+  return XmlLoadError(xml);
+}
+
+// The text of the <plugin plugin="NAME"> ... </plugin> block of the scene's extension.
+std::string ExtensionBlock(const std::string& xml, const std::string& name) {
+  const size_t a = xml.find("<plugin plugin=\"" + name + "\">");
+  const size_t b = xml.find("</plugin>", a);
+  EXPECT_NE(a, std::string::npos) << name;
+  return xml.substr(a, b + 9 - a);
 }
 
 TEST(Scene, PulleyMoveOfXChangesRopeByTwoX) {
@@ -159,6 +170,48 @@ TEST(Scene, UnknownPluginAttributeIsRefused) {
 
 using ahc::testing::Trajectory;
 
+// MuJoCo advances plugins in declaration order; the controller reads the pressures its cylinder
+// has just advanced, so it must come after it. Declared before, or named by no cylinder, it is
+// refused by name.
+TEST(Scene, ControllerOutOfOrderOrUnusedIsRefused) {
+  const std::string xml = ReadScene();
+  const std::string cyl = ExtensionBlock(xml, "ahc.cylinder");
+  const std::string ctl = ExtensionBlock(xml, "ahc.controller");
+  std::string swapped = xml;
+  swapped.replace(swapped.find(ctl), ctl.size(), "");
+  swapped.replace(swapped.find(cyl), cyl.size(), ctl + "\n" + cyl);
+  const std::string before = XmlLoadError(swapped);
+  std::printf("declared before its cylinder: %s\n", before.c_str());
+  EXPECT_NE(before.find("must be declared after the ahc.cylinder"), std::string::npos) << before;
+  std::string unused = std::regex_replace(xml, std::regex("<config key=\"controller\" value=\"controller\"/>"), "");
+  const std::string orphan = XmlLoadError(unused);
+  std::printf("named by no cylinder: %s\n", orphan.c_str());
+  EXPECT_NE(orphan.find("no ahc.cylinder names it"), std::string::npos) << orphan;
+}
+
+// The one cylinder sensor computes the forces from its own copy of the plant model, at the
+// velocity stage; the actuator computes its force at the actuation stage. They agree:
+// actuator_force = cylinder_force - friction_force, on a moving rod, to rounding.
+TEST(Scene, CylinderSensorAgreesWithTheActuator) {
+  ModelPtr model = Scene({{"amplitude", "0.5"}, {"ramp", "2"}});
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  const int act = mj_name2id(m, mjOBJ_ACTUATOR, "cylinder");
+  double worst = 0, moving = 0;
+  while (d->time < 10) {
+    mj_step(m, d);
+    mj_forward(m, d);  // sensors and actuator force of the same state
+    const double f = Sensor(m, d, "cylinder_force") - Sensor(m, d, "friction_force");
+    worst = std::max(worst, std::abs(f - d->actuator_force[act]));
+    moving = std::max(moving, std::abs(Sensor(m, d, "piston_vel")));
+  }
+  std::printf("|cylinder_force - friction_force - actuator_force| <= %.3g N, rod up to %.3f m/s\n",
+              worst, moving);
+  EXPECT_GT(moving, 0.02);
+  EXPECT_LT(worst, 1e-6);
+}
+
 TEST(Scene, ParallelDataMatchSequential) {
   ModelPtr model = Scene({{"kind", "irregular"}, {"hs", "2"}});
   const mjModel* m = model.get();
@@ -246,8 +299,8 @@ TEST(Scene, DerivedRopeAndPressureHoldAnyPayloadAtRest) {
                                         {"ahc.vessel", {{"amplitude", "0"}}}});
     const mjModel* m = model.get();
     DataPtr d(mj_makeData(m));
-    const int t = m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "cable_tension")];
-    const int x = m->sensor_adr[mj_name2id(m, mjOBJ_SENSOR, "piston_pos")];
+    const int t = ahc::testing::SignalAdr(m, "cable_tension");
+    const int x = ahc::testing::SignalAdr(m, "piston_pos");
     double xmax = 0;
     for (int i = 0; i < 5000; ++i) {
       mj_step(m, d.get());

@@ -33,9 +33,7 @@ ModelPtr ScenarioModel(const std::string& file, const std::vector<std::string>& 
 }
 
 int SensorAdr(const mjModel* m, const char* name) {
-  const int id = mj_name2id(m, mjOBJ_SENSOR, name);
-  EXPECT_GE(id, 0) << name;
-  return id < 0 ? 0 : m->sensor_adr[id];
+  return ahc::testing::SignalAdr(m, name);
 }
 
 // mj_resetData re-initializes every plugin's state: a rerun after it repeats the first run bit

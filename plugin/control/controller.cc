@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <string>
 #include <vector>
 
 #include "plugin/attributes.h"
+#include "plugin/cable/cable.h"
 #include "plugin/config.h"
+#include "plugin/hydraulics/cylinder.h"
 #include "plugin/lifecycle.h"
 
 namespace ahc::plugin {
@@ -13,16 +17,51 @@ namespace {
 
 constexpr char kName[] = "ahc.controller";
 
+constexpr StateField<ControllerOutputs> kOutputFields[] = {
+    {"u", &ControllerOutputs::u, 0.0, "1"},
+    {"mode_out", &ControllerOutputs::mode, kOffMode, "1"},
+    {"friction_est", &ControllerOutputs::friction_est, 0.0, "N"},
+    {"position_ref", &ControllerOutputs::position_ref, 0.0, "m"},
+    {"phi2_out", &ControllerOutputs::phi2, 0.0, "m/s"},
+    {"heave", &ControllerOutputs::heave, 0.0, "m"},
+};
+static_assert(std::size(kOutputFields) == ControllerLayout::kMru - ControllerLayout::kOutputs);
+
+constexpr StateField<MruSample> kMruFields[] = {
+    {"mru_count", &MruSample::count, 0.0, "1"},
+    {"mru_time", &MruSample::time, 0.0, "s"},
+    {"mru_measured", &MruSample::measured, 0.0, "m"},
+    {"mru_pred", &MruSample::pred, 0.0, "m"},
+    {"mru_pred_rate", &MruSample::pred_rate, 0.0, "m/s"},
+    {"mru_pred_accel", &MruSample::pred_accel, 0.0, "m/s^2"},
+    {"mru_locked", &MruSample::locked, 0.0, "1"},
+};
+
+std::string Attr(const char* name) { return std::string(kName) + " attribute '" + name + "'"; }
+
+// Steps per period; the period must be a whole number of `unit` steps.
+long Multiple(double period, double unit, const std::string& what, const std::string& of) {
+  const double n = period / unit;
+  const long k = std::lround(n);
+  if (std::abs(n - k) > 1e-6 * n || k < 1) {
+    FailConfig(what + ": must be a multiple of " + of);
+  }
+  return k;
+}
+
 }  // namespace
+
+std::span<const StateField<ControllerOutputs>> ControllerOutputs::Fields() { return kOutputFields; }
+std::span<const StateField<MruSample>> MruSample::Fields() { return kMruFields; }
 
 ControllerParams ControllerBlock::Parse(const mjModel* m, int instance) {
   return ControllerParams::From(ReadConfig(m, instance, ControllerParams::Specs(), kName));
 }
 
-ControllerBlock::MruLayout ControllerBlock::Layout(const mjModel* m, int instance) {
-  MruLayout l;
+ControllerLayout ControllerLayout::Of(const mjModel* m, int instance) {
+  ControllerLayout l;
   const ParamSet map = ReadConfig(m, instance, kControllerMapping, kName);
-  l.enabled = map.Text("heave_source") == "mru";
+  l.mru_enabled = map.Text("heave_source") == "mru";
   l.mru = MruParams::From(ReadConfig(m, instance, MruParams::Specs(), kName));
   l.predictor = PredictorParams::From(ReadConfig(m, instance, PredictorParams::Specs(), kName));
   l.predictor.sample_rate = l.mru.sample_rate;
@@ -34,62 +73,211 @@ ControllerBlock::MruLayout ControllerBlock::Layout(const mjModel* m, int instanc
                " s: must be a multiple of the MRU sample period " +
                FormatNumber(1.0 / l.mru.sample_rate) + " s");
   }
-  l.line = MruParams::LineSize(l.delay);
-  l.predictor_state = l.enabled ? SmopaPredictor(l.predictor).StateSize() : 0;
+  if (!l.mru_enabled) return l;
+  l.line = kMru + static_cast<int>(std::size(kMruFields));
+  l.line_size = MruParams::LineSize(l.delay);
+  l.smopa = l.line + l.line_size;
+  l.smopa_size = SmopaPredictor(l.predictor).StateSize();
+  l.size = l.smopa + l.smopa_size;
   return l;
 }
 
-std::unique_ptr<ControllerBlock> ControllerBlock::Create(const mjModel* m, int instance) {
-  Parse(m, instance);
-  Layout(m, instance);
+ControllerBlock::Wiring ControllerBlock::Wire(const mjModel* m, int instance,
+                                              const ControllerParams& p,
+                                              const ControllerLayout& layout) {
+  Wiring w;
+  const char* self = mj_id2name(m, mjOBJ_PLUGIN, instance);
+  const std::string what = std::string(kName) + " instance \"" + (self ? self : "?") + "\"";
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* pl = mjp_getPluginAtSlot(m->plugin[i]);
+    if (!pl || std::string(pl->name) != "ahc.cylinder") continue;
+    const CylinderWiring cw = CylinderActuator::Wire(m, i);
+    if (cw.controller != instance) continue;
+    if (w.cylinder >= 0) FailConfig(what + ": more than one ahc.cylinder names it");
+    w.cylinder = i;
+    w.rod_qpos = m->jnt_qposadr[cw.joint];
+    w.rod_dof = m->jnt_dofadr[cw.joint];
+    w.ctrl = cw.ctrl;
+  }
+  if (w.cylinder < 0) {
+    FailConfig(what + ": no ahc.cylinder names it in its 'controller' attribute");
+  }
+  if (w.cylinder > instance) {
+    FailConfig(what + ": must be declared after the ahc.cylinder instance it commands (MuJoCo "
+               "advances plugins in declaration order; the law reads the advanced pressures)");
+  }
   const ParamSet map = ReadConfig(m, instance, kControllerMapping, kName);
   if (!map.Text("heave_joint").empty()) {
-    RequireId(m, mjOBJ_JOINT, map.Text("heave_joint"), std::string(kName) + " attribute 'heave_joint'");
+    const int hj = RequireId(m, mjOBJ_JOINT, map.Text("heave_joint"), Attr("heave_joint"));
+    w.heave_qpos = m->jnt_qposadr[hj];
+    w.heave_dof = m->jnt_dofadr[hj];
   }
   if (!map.Text("tension_sensor").empty()) {
-    RequireId(m, mjOBJ_SENSOR, map.Text("tension_sensor"),
-              std::string(kName) + " attribute 'tension_sensor'");
+    const int ts = RequireId(m, mjOBJ_SENSOR, map.Text("tension_sensor"), Attr("tension_sensor"));
+    w.tension_adr = m->sensor_adr[ts];
   }
-  return std::unique_ptr<ControllerBlock>(new ControllerBlock(Layout(m, instance)));
+  w.period_steps = Multiple(p.control_period, m->opt.timestep,
+                            std::string(kName) + " attribute control_period = " +
+                                FormatNumber(p.control_period) + " s",
+                            "the model timestep " + FormatNumber(m->opt.timestep) + " s");
+  if (layout.mru_enabled) {
+    if (w.heave_qpos < 0) {
+      FailConfig(std::string(kName) + " attribute heave_source = mru: needs a heave_joint to "
+                 "measure");
+    }
+    w.mru_period_steps = Multiple(1.0 / layout.mru.sample_rate, p.control_period,
+                                  std::string(kName) + " attribute mru_sample_rate = " +
+                                      FormatNumber(layout.mru.sample_rate) + " Hz: its period",
+                                  "the control period " + FormatNumber(p.control_period) + " s") *
+                         w.period_steps;
+  }
+  return w;
 }
 
-ControllerBlock::ControllerBlock(MruLayout layout) : layout_(std::move(layout)) {
-  if (layout_.enabled) {
-    SmopaPredictor predictor(layout_.predictor);
-    predictor_initial_.resize(predictor.StateSize());
-    predictor.Save(predictor_initial_.data());
+std::unique_ptr<ControllerBlock> ControllerBlock::Create(const mjModel* m, int instance) {
+  ControllerParams p = Parse(m, instance);
+  const ControllerLayout layout = ControllerLayout::Of(m, instance);
+  const Wiring w = Wire(m, instance, p, layout);
+  const int joint = CylinderActuator::Wire(m, w.cylinder).joint;
+  // In the reference-pose scratch only the kinematics matter: placeholders for what is derived.
+  const RodStatics st = InReferenceScratch() ? RodStatics{0, 1, 1, 0, 0, 0, 0}
+                                             : CylinderActuator::Statics(m, joint);
+  if (p.rod_mass == 0) p.rod_mass = st.rod_mass;
+  if (p.mass == 0) p.mass = st.rod_mass + st.reflected;
+  if (p.rope_period == 0 && st.rope_stiffness > 0) {
+    // The payload's axial mode on its rope (the rod, position-controlled, is its base).
+    const AxialMode mode = RopeAxialMode(st.rope_stiffness, st.rope_damping, st.payload_mass);
+    p.rope_period = mode.period;
+    p.rope_damping_ratio = mode.damping_ratio;
   }
+  const double x_min = m->jnt_range[2 * joint], x_max = m->jnt_range[2 * joint + 1];
+  return std::unique_ptr<ControllerBlock>(
+      new ControllerBlock(VsController(p, x_min, x_max), w, layout));
+}
+
+ControllerBlock::ControllerBlock(VsController law, Wiring wiring, ControllerLayout layout)
+    : law_(std::move(law)), wiring_(wiring), layout_(std::move(layout)) {
+  const ControllerParams& p = law_.params();
+  if (p.plans()) planner_ = std::make_shared<ReferencePlanner>(p.PlannerConfig());
+  if (!layout_.mru_enabled) return;
+  if (p.plans() && layout_.predictor.horizon > 0) {
+    // SMOPA forecasts the heave over the planner's horizon (its modes run on).
+    layout_.predictor.forecast_step = p.planner.step;
+    forecast_ = std::make_shared<std::vector<double>>(p.planner.steps);
+  }
+  predictor_ = std::make_shared<SmopaPredictor>(layout_.predictor);
+  predictor_initial_.resize(predictor_->StateSize());
+  SmopaPredictor(layout_.predictor).Save(predictor_initial_.data());
 }
 
 void ControllerBlock::Reset(mjtNum* state) const {
-  for (int i = 0; i < kStateSize + layout_.size(); ++i) state[i] = 0;
-  ControllerState::Initial().Save(state);
-  state[kMode] = kOffMode;
-  if (layout_.enabled) {
-    // The predictor's own initial state (history empty, pre-lock model), not zeros.
-    std::copy(predictor_initial_.begin(), predictor_initial_.end(),
-              state + kStateSize + kMruLine + layout_.line);
+  ControllerState::Initial().Save(state + ControllerLayout::kLaw);
+  SaveFields(ControllerOutputs::Fields(), InitialFields(ControllerOutputs::Fields()),
+             state + ControllerLayout::kOutputs);
+  if (!layout_.mru_enabled) return;
+  SaveFields(MruSample::Fields(), InitialFields(MruSample::Fields()), state + ControllerLayout::kMru);
+  std::fill_n(state + layout_.line, layout_.line_size, 0.0);
+  std::copy(predictor_initial_.begin(), predictor_initial_.end(), state + layout_.smopa);
+}
+
+ControllerOutputs ControllerBlock::Outputs(const mjModel* m, const mjData* d, int instance) {
+  return LoadFields(ControllerOutputs::Fields(),
+                    d->plugin_state + m->plugin_stateadr[instance] + ControllerLayout::kOutputs);
+}
+
+MruSample ControllerBlock::Mru(const mjModel* m, const mjData* d, int instance) {
+  if (m->plugin_statenum[instance] > ControllerLayout::kMru) {
+    return LoadFields(MruSample::Fields(),
+                      d->plugin_state + m->plugin_stateadr[instance] + ControllerLayout::kMru);
   }
+  const double w = Outputs(m, d, instance).heave;
+  MruSample ideal;
+  ideal.measured = ideal.pred = w;
+  return ideal;
+}
+
+void ControllerBlock::SampleMru(const mjModel*, mjData* d, mjtNum* state, long step,
+                                ControlInput* in) const {
+  // MRU: sample the true heave into the delay line, read the sample `delay` periods old, add
+  // noise and bias; SMOPA predicts it one delay ahead. Between samples, extrapolate.
+  MruSample s = LoadFields(MruSample::Fields(), state + ControllerLayout::kMru);
+  if (step % wiring_.mru_period_steps == 0) {
+    const long k = static_cast<long>(s.count);
+    const double measured = layout_.mru.Sample(state + layout_.line, layout_.delay, k,
+                                               d->qpos[wiring_.heave_qpos], d->time, s.measured);
+    double* smopa = state + layout_.smopa;
+    predictor_->Load(smopa);
+    const Prediction pr = predictor_->Sample(measured);
+    predictor_->Save(smopa);
+    s = {static_cast<double>(k + 1), d->time, measured, pr.w, pr.w_rate, pr.w_accel,
+         pr.locked ? 1.0 : 0.0};
+    SaveFields(MruSample::Fields(), s, state + ControllerLayout::kMru);
+    if (forecast_) {
+      predictor_->Forecast(forecast_->data(), static_cast<int>(forecast_->size()));
+      in->forecast = *forecast_;
+    }
+  }
+  in->forecast_expected = forecast_ != nullptr;
+  const Prediction held{s.pred, s.pred_rate, s.pred_accel, s.locked > 0};
+  const Prediction now = held.Advanced(d->time - s.time);
+  in->heave = now.w;
+  in->heave_rate = now.w_rate;
+  in->heave_accel = now.w_accel;
+  // Valid once the delay line holds a real sample and, with prediction, SMOPA has locked on.
+  const bool filled = s.count > layout_.delay;
+  in->heave_valid = filled && (layout_.predictor.horizon <= 0 || held.locked);
+  in->heave_measured = true;
+}
+
+void ControllerBlock::Advance(const mjModel* m, mjData* d, int instance) const {
+  const long step = std::lround(d->time / m->opt.timestep);
+  if (step % wiring_.period_steps != 0) return;
+  mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
+  const CylinderState cyl = CylinderActuator::ReadState(m, d, wiring_.cylinder);
+  ControlInput in;
+  in.x = d->qpos[wiring_.rod_qpos];
+  in.v = d->qvel[wiring_.rod_dof];
+  in.p_cap = cyl.p_cap;
+  in.p_rod = cyl.p_rod;
+  in.tension = wiring_.tension_adr >= 0 ? d->sensordata[wiring_.tension_adr] : 0.0;
+  if (layout_.mru_enabled) {
+    SampleMru(m, d, state, step, &in);
+  } else if (wiring_.heave_qpos >= 0) {
+    in.heave = d->qpos[wiring_.heave_qpos];
+    in.heave_rate = d->qvel[wiring_.heave_dof];
+    in.heave_accel = d->qacc[wiring_.heave_dof];
+  }
+  in.enabled = d->ctrl[wiring_.ctrl] > -0.5;
+  ControllerState next;
+  const ControlOutput out =
+      law_.Update(ControllerState::Load(state + ControllerLayout::kLaw), in, &next, planner_.get());
+  next.Save(state + ControllerLayout::kLaw);
+  const ControllerOutputs o{out.u, static_cast<double>(out.mode), out.friction_est, out.x_ref,
+                            out.phi2, in.heave};
+  SaveFields(ControllerOutputs::Fields(), o, state + ControllerLayout::kOutputs);
 }
 
 void ControllerBlock::RegisterPlugin() {
   mjpPlugin plugin;
   mjp_defaultPlugin(&plugin);
   plugin.name = kName;
-  plugin.capabilityflags = 0;  // a parameter block with state; ahc.cylinder runs it
+  plugin.capabilityflags = 0;  // runs in advance only: a discrete-time law, once per tick
   static const std::vector<const char*> attributes = PluginAttributeNames(kName);
   plugin.nattribute = attributes.size();
   plugin.attributes = attributes.data();
   BindLifecycle<ControllerBlock>(&plugin);
   plugin.nstate = +[](const mjModel* m, int instance) {
     try {
-      return kStateSize + Layout(m, instance).size();
+      return ControllerLayout::Of(m, instance).size;
     } catch (const ConfigError&) {
-      return kStateSize;  // init reports the error
+      return ControllerLayout::kMru;  // init reports the error
     }
   };
   plugin.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
     if (data) reinterpret_cast<const ControllerBlock*>(data)->Reset(state);  // null: left out (scratch)
+  };
+  plugin.advance = +[](const mjModel* m, mjData* d, int instance) {
+    if (d->plugin_data[instance]) InstanceOf<ControllerBlock>(d, instance).Advance(m, d, instance);
   };
   mjp_registerPlugin(&plugin);
 }

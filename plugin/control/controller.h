@@ -1,63 +1,119 @@
-// ahc.controller: the controller's parameter block and discrete state. The ahc.cylinder actuator
-// that names this instance in its `controller` attribute runs the law (src/core/controller.h) at
-// every control tick; this plugin only validates the block and owns the state.
+// ahc.controller: the state-constrained VS controller (src/core/controller.h) as a plugin that
+// runs its own law and owns its own state.
 //
 // Contract
 //   <extension><plugin plugin="ahc.controller"><instance name=...>: the controller table of
 //     plugin/README.md (kind, control period, the controller's own nominal plant, gains, bounds,
-//     friction observer) and the measured-signal mapping (`heave_joint`, `tension_sensor`).
-//   No capabilities: compute is never called.
-//   plugin_state: the law's state (ControllerState::Fields(), 15 values), then the held valve
-//     command u, reported mode, friction estimate [N], position reference [m], phi2 [m/s], heave
-//     input [m]; with heave_source = mru the MRU and SMOPA part follows (MruSlot). Reset writes
-//     ControllerState::Initial() (mode off, no plan yet), u = 0, and the SMOPA predictor's
-//     initial state (its pre-lock model), so a reset run repeats the first bit for bit.
+//     friction observer, MRU, predictor) and the measured-signal mapping (`heave_joint`,
+//     `tension_sensor`, `heave_source`, `prediction`).
+//   Exactly one ahc.cylinder names the instance in its `controller` attribute; the instance is
+//     declared after that cylinder's (MuJoCo advances plugins in declaration order, and the law
+//     reads the pressures the cylinder has just advanced). Refused otherwise, by name.
+//   No capabilities. advance: at every control tick (the control period is a multiple of the
+//     timestep) the law reads what a real controller measures: the rod's position and velocity
+//     (its joint), both chamber pressures (the cylinder's state), the `tension_sensor`, the
+//     `heave_joint` (true heave, or through the MRU model and SMOPA), and the cylinder's ctrl as
+//     the compensation switch (<= -0.5 off). It never reads the plant's parameters.
+//   Output channel: the valve command u, held until the next tick, in this instance's state
+//     (ValveCommand()). The cylinder reads it there; no plugin writes another's state.
+//   plugin_state: ControllerLayout below, declared once; Reset writes every block's declared
+//     reset, so a reset run repeats the first bit for bit.
+//   Derived at load (reference pose): nominal_mass = 0 is m_rod + sum (dL/dx)^2 m_payload,
+//     nominal_rod_mass = 0 the rod body's mass, rope_period = 0 the payload's axial mode on the
+//     rope over the rod.
 #ifndef AHC_PLUGIN_CONTROL_CONTROLLER_H_
 #define AHC_PLUGIN_CONTROL_CONTROLLER_H_
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include <mujoco/mujoco.h>
 
 #include "src/core/controller.h"
 #include "src/core/predictor.h"
+#include "src/core/state_fields.h"
 
 namespace ahc::plugin {
 
+// What the law reports at each tick (the sensor's controller quantities) and the held command.
+struct ControllerOutputs {
+  double u = 0;             // valve command [-1, 1], held until the next tick
+  double mode = kOffMode;   // reported mode
+  double friction_est = 0;  // [N]
+  double position_ref = 0;  // x_d [m]
+  double phi2 = 0;          // [m/s]
+  double heave = 0;         // the heave input w [m]
+  static std::span<const StateField<ControllerOutputs>> Fields();
+};
+
+// The MRU model's last sample and SMOPA's prediction from it (heave_source = mru).
+struct MruSample {
+  double count = 0;  // samples taken
+  double time = 0;   // of the last sample [s]
+  double measured = 0, pred = 0, pred_rate = 0, pred_accel = 0;  // [m], [m], [m/s], [m/s^2]
+  double locked = 0;  // SMOPA has locked on
+  static std::span<const StateField<MruSample>> Fields();
+};
+
+// plugin_state of one instance, in order: the law's state (ControllerState::Fields()), the
+// outputs, and with heave_source = mru the MRU sample, the MRU's delay line (zeros at reset) and
+// SMOPA's state (its own initial state at reset: history empty, pre-lock model).
+struct ControllerLayout {
+  bool mru_enabled = false;
+  MruParams mru;
+  PredictorParams predictor;
+  int delay = 0;  // MRU delay in samples
+  static constexpr int kLaw = 0;
+  static constexpr int kOutputs = ControllerState::kSize;
+  static constexpr int kMru = kOutputs + 6;
+  int line = 0, line_size = 0;            // the delay line
+  int smopa = 0, smopa_size = 0;          // SMOPA's state
+  int size = kMru;
+  static ControllerLayout Of(const mjModel* m, int instance);  // throws ConfigError
+};
+
 class ControllerBlock {
  public:
-  static constexpr int kLaw = ControllerState::kSize;
-  static constexpr int kStateSize = kLaw + 6;  // without the MRU + predictor part
-  // With heave_source = mru, after the first kStateSize: sample count, time of the last MRU
-  // sample, measured heave, predicted w, w', w'', locked, the delay line, then the predictor's state.
-  enum MruSlot { kMruCount = 0, kMruTime = 1, kMruMeasured = 2, kMruPred = 3, kMruPredRate = 4,
-                 kMruPredAccel = 5, kMruLocked = 6, kMruLine = 7 };
-  struct MruLayout {
-    bool enabled = false;
-    MruParams mru;
-    PredictorParams predictor;
-    int line = 0;       // delay-line length
-    int delay = 0;      // delay in MRU samples
-    int predictor_state = 0;
-    int size() const { return enabled ? kMruLine + line + predictor_state : 0; }
-  };
-  static MruLayout Layout(const mjModel* m, int instance);  // throws ConfigError
-  // Offsets into the state of what ahc.cylinder writes at each tick.
-  enum Slot { kU = kLaw, kMode = kLaw + 1, kFrictionEst = kLaw + 2, kPositionRef = kLaw + 3,
-              kPhi2 = kLaw + 4, kHeave = kLaw + 5 };
   static void RegisterPlugin();
   static std::unique_ptr<ControllerBlock> Create(const mjModel* m, int instance);  // throws
-  // Parses the block of `instance` (also used by ahc.cylinder). Throws ConfigError.
-  static ControllerParams Parse(const mjModel* m, int instance);
-  void Reset(mjtNum* state) const;
+  // Parses the block of `instance` (also read by ahc.cylinder for its capacity check).
+  static ControllerParams Parse(const mjModel* m, int instance);  // throws ConfigError
 
+  // Reads of an instance's state in d, through the layout (the cylinder and the sensor).
+  static ControllerOutputs Outputs(const mjModel* m, const mjData* d, int instance);
+  // The MRU sample; without the MRU model the heave is measured ideally (all = heave input).
+  static MruSample Mru(const mjModel* m, const mjData* d, int instance);
+
+  void Reset(mjtNum* state) const;
   void Compute(const mjModel*, mjData*, int, int) const {}
+  void Advance(const mjModel* m, mjData* d, int instance) const;
 
  private:
-  explicit ControllerBlock(MruLayout layout);
-  MruLayout layout_;
+  struct Wiring {
+    int rod_qpos = -1, rod_dof = -1;  // the rod's slide joint
+    int cylinder = -1;                // the ahc.cylinder instance it commands
+    int ctrl = -1;                    // that actuator's ctrl (the compensation switch)
+    int heave_qpos = -1, heave_dof = -1;
+    int tension_adr = -1;
+    long period_steps = 1, mru_period_steps = 0;
+  };
+  ControllerBlock(VsController law, Wiring wiring, ControllerLayout layout);
+  static Wiring Wire(const mjModel* m, int instance, const ControllerParams& p,
+                     const ControllerLayout& layout);
+  // The MRU sample at this tick (a new one every MRU period) and the heave it gives the law.
+  void SampleMru(const mjModel* m, mjData* d, mjtNum* state, long step, ControlInput* in) const;
+
+  VsController law_;
+  Wiring wiring_;
+  ControllerLayout layout_;
   std::vector<double> predictor_initial_;  // SMOPA's state after its Reset()
+  // Scratch owned by this mjData (plugin_data): SMOPA's working copy (its state is Loaded and
+  // Saved around each sample), the planner's workspace (every solve starts cold) and SMOPA's
+  // forecast over the planner's horizon. None carries anything from one tick to the next.
+  std::shared_ptr<SmopaPredictor> predictor_;
+  std::shared_ptr<ReferencePlanner> planner_;
+  std::shared_ptr<std::vector<double>> forecast_;
 };
 
 }  // namespace ahc::plugin

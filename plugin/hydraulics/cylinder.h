@@ -11,82 +11,76 @@
 //     step's start.
 //   advance: after MuJoCo integrates the rod, Cylinder::Step advances the spool (exact), the
 //     bristle state (exact) and the pressures (backward Euler) to the new rod position and velocity.
-//   plugin_state (5): p_cap [Pa], p_rod [Pa], spool [1], spool rate [1/s], LuGre z [m]; reset to
-//     the initial pressures with the spool centred. plugin_data holds config only.
+//   plugin_state (5): CylinderState::Fields(): p_cap [Pa], p_rod [Pa], spool [1], spool rate
+//     [1/s], LuGre z [m]; reset to the initial pressures with the spool centred. plugin_data holds
+//     config only.
 //   Derived at load (reference pose qpos0): the static load on the rod, F = sum over the
 //     ahc.cable ropes of T dL/dx + the rod's own weight; initial_cap_pressure = 0 holds it; a
 //     load the cylinder cannot hold while still reaching the controller's velocity bound with
 //     the valve full open is refused, with the payload it can hold and the bore or supply it
-//     would need. The controller's nominal_mass = 0 becomes m_rod + sum (dL/dx)^2 m_payload and
-//     nominal_rod_mass = 0 the rod body's mass.
-//   Closed loop: with `controller` naming an ahc.controller instance, the valve command is the
-//     controller's (held between ticks, computed in advance from the measured rod position and
-//     velocity, both pressures, the rope tension sensor and the heave joint, never from the
-//     plant's parameters). ctrl is then the compensation switch: ctrl <= -0.5 is off (valve
-//     centred, mode 3), anything else is on. The control period must be a multiple of the
-//     timestep.
-//   Sensors: ahc.cylinder_sensor (plugin/hydraulics/cylinder_sensor.h) reads this state.
+//     would need (Statics() also gives the controller its derived nominal masses).
+//   Closed loop: with `controller` naming an ahc.controller instance (plugin/control/controller.h)
+//     the valve command is that controller's, read from its state (its one output channel); ctrl
+//     is then the compensation switch the controller reads (<= -0.5 off), unless its kind is
+//     off, when ctrl is the open-loop command again. This plugin never writes the controller's
+//     state, nor the controller this one's.
+//   Sensors: ahc.cylinder_sensor (plugin/hydraulics/cylinder_sensor.h) reads this state through
+//     ReadState() and builds its own copy of the plant model (PlantModel()).
 #ifndef AHC_PLUGIN_HYDRAULICS_CYLINDER_H_
 #define AHC_PLUGIN_HYDRAULICS_CYLINDER_H_
 
 #include <memory>
-#include <optional>
-#include <vector>
 
 #include <mujoco/mujoco.h>
 
-#include "plugin/control/controller.h"
-#include "src/core/controller.h"
 #include "src/core/hydraulics.h"
 
 namespace ahc::plugin {
 
+// The static load on the rod at the reference pose and what it carries.
+struct RodStatics {
+  double force = 0;         // hydraulic force that holds the rod still [N]
+  double rod_mass = 0;      // the rod body's subtree mass [kg]
+  double reflected = 0;     // sum (dL/dx)^2 m_payload [kg]
+  double payload_mass = 0;  // hung mass [kg] (the first rope over the rod)
+  double ratio = 0;         // dL/dx of that rope [1]
+  double rope_stiffness = 0, rope_damping = 0;  // EA / L0 [N/m], c [N s/m] of that rope
+};
+
+// Where an ahc.cylinder instance acts, checked: its one actuator, the rod's joint, the ctrl, and
+// the controller instance that commands it (-1: open loop).
+struct CylinderWiring {
+  int actuator = -1, joint = -1, ctrl = -1, out = -1;
+  int controller = -1;
+  bool closed_loop = false;  // a controller whose kind is not off
+};
+
 class CylinderActuator {
  public:
-  static constexpr int kStateSize = 5;
+  static constexpr int kStateSize = CylinderState::kSize;
   static void RegisterPlugin();
   static std::unique_ptr<CylinderActuator> Create(const mjModel* m, int instance);  // throws
+
+  static CylinderWiring Wire(const mjModel* m, int instance);  // throws ConfigError
+  static RodStatics Statics(const mjModel* m, int joint);      // at the reference pose
+  // The plant model of `instance` as configured (pressures as given, nothing derived).
+  static Cylinder PlantModel(const mjModel* m, int instance);  // throws ConfigError
+  // The state of `instance` in d, through CylinderState::Fields().
+  static CylinderState ReadState(const mjModel* m, const mjData* d, int instance);
+  // The valve command in force: the controller's held command, or the clamped ctrl.
+  static double ValveCommand(const mjModel* m, const mjData* d, const CylinderWiring& w);
 
   void Reset(mjtNum* plugin_state) const;
   void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
   void Advance(const mjModel* m, mjData* d, int instance) const;
 
-  // State and signals of this instance in d (used by the sensor plugin).
-  CylinderState State(const mjModel* m, const mjData* d, int instance) const;
-  double Command(const mjModel* m, const mjData* d) const;  // the valve command in force
-  double Velocity(const mjData* d) const;
-  // A slot of the controller's state (ControllerBlock::Slot); NaN when open loop.
-  double ControllerValue(const mjModel* m, const mjData* d, int slot) const;
-  // A slot of the MRU part; without the MRU model, the (ideally measured) heave input.
-  double MruValue(const mjModel* m, const mjData* d, int slot) const;
-  const Cylinder& cylinder() const { return cylinder_; }
-
  private:
-  struct Loop {
-    VsController law;
-    int instance;       // the ahc.controller instance (owns the state)
-    long period_steps;  // control period / timestep
-    int heave_qpos = -1, heave_dof = -1;
-    int tension_adr = -1;
-    ControllerBlock::MruLayout mru;
-    long mru_period_steps = 0;
-    // Working copy of the predictor; its state lives in plugin_state (Load/Save around each
-    // sample), so this object is scratch owned by this mjData.
-    std::shared_ptr<SmopaPredictor> predictor;
-    // Scratch of the reference planner (kind vs): its solve depends only on its inputs.
-    std::shared_ptr<ReferencePlanner> planner;
-    // Scratch: SMOPA's forecast over the planner's horizon (MRU with prediction, kind vs).
-    std::shared_ptr<std::vector<double>> forecast;
-  };
-  CylinderActuator(Cylinder cylinder, int qpos_adr, int dof_adr, int ctrl_adr, int out_adr,
-                   std::optional<Loop> loop)
-      : cylinder_(std::move(cylinder)), qpos_adr_(qpos_adr), dof_adr_(dof_adr),
-        ctrl_adr_(ctrl_adr), out_adr_(out_adr), loop_(std::move(loop)) {}
-  void Tick(const mjModel* m, mjData* d, const CylinderState& s, long step) const;
+  CylinderActuator(Cylinder cylinder, CylinderWiring wiring, int qpos_adr, int dof_adr)
+      : cylinder_(std::move(cylinder)), wiring_(wiring), qpos_adr_(qpos_adr), dof_adr_(dof_adr) {}
 
   Cylinder cylinder_;
-  int qpos_adr_, dof_adr_, ctrl_adr_, out_adr_;
-  std::optional<Loop> loop_;
+  CylinderWiring wiring_;
+  int qpos_adr_, dof_adr_;
 };
 
 }  // namespace ahc::plugin

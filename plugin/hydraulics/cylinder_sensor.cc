@@ -1,13 +1,12 @@
 #include "plugin/hydraulics/cylinder_sensor.h"
 
-#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "plugin/control/controller.h"
-#include "plugin/hydraulics/cylinder.h"
 #include "plugin/lifecycle.h"
 
 namespace ahc::plugin {
@@ -19,20 +18,6 @@ constexpr char kName[] = "ahc.cylinder_sensor";
 
 std::unique_ptr<CylinderSensor> CylinderSensor::Create(const mjModel* m, int instance) {
   const ParamSet set = ReadConfig(m, instance, kCylinderSensorAttributes, kName);
-  const std::string& q = set.Text("quantity");
-  const Quantity quantity = q == "p_cap"            ? Quantity::kPCap
-                            : q == "p_rod"          ? Quantity::kPRod
-                            : q == "valve_cmd"      ? Quantity::kValveCmd
-                            : q == "spool"          ? Quantity::kSpool
-                            : q == "cylinder_force" ? Quantity::kCylinderForce
-                            : q == "friction_force" ? Quantity::kFrictionForce
-                            : q == "ctrl_mode"      ? Quantity::kCtrlMode
-                            : q == "friction_est"   ? Quantity::kFrictionEst
-                            : q == "position_ref"   ? Quantity::kPositionRef
-                            : q == "velocity_ref"   ? Quantity::kVelocityRef
-                            : q == "heave_input"    ? Quantity::kHeaveInput
-                            : q == "heave_measured" ? Quantity::kHeaveMeasured
-                                                    : Quantity::kHeavePred;
   const std::string attr = std::string(kName) + " attribute 'actuator'";
   const int actuator = RequireId(m, mjOBJ_ACTUATOR, set.Text("actuator"), attr);
   const int cylinder = m->actuator_plugin[actuator];
@@ -42,38 +27,43 @@ std::unique_ptr<CylinderSensor> CylinderSensor::Create(const mjModel* m, int ins
   }
   int adr = -1;
   for (int j = 0; j < m->nsensor; ++j) {
-    if (m->sensor_type[j] == mjSENS_PLUGIN && m->sensor_plugin[j] == instance) adr = m->sensor_adr[j];
+    if (m->sensor_type[j] != mjSENS_PLUGIN || m->sensor_plugin[j] != instance) continue;
+    if (adr >= 0) FailConfig(std::string(kName) + ": one sensor per instance");
+    adr = m->sensor_adr[j];
   }
-  return std::unique_ptr<CylinderSensor>(new CylinderSensor(quantity, cylinder, adr));
+  const CylinderWiring w = CylinderActuator::Wire(m, cylinder);
+  return std::unique_ptr<CylinderSensor>(new CylinderSensor(
+      CylinderActuator::PlantModel(m, cylinder), w, cylinder, m->jnt_dofadr[w.joint], adr));
 }
 
 void CylinderSensor::Compute(const mjModel* m, mjData* d, int, int) const {
   if (sensor_adr_ < 0) return;
-  const auto& act = InstanceOf<CylinderActuator>(d, cylinder_instance_);
-  const CylinderState s = act.State(m, d, cylinder_instance_);
-  double value = 0;
-  switch (quantity_) {
-    case Quantity::kPCap: value = s.p_cap; break;
-    case Quantity::kPRod: value = s.p_rod; break;
-    case Quantity::kValveCmd: value = act.Command(m, d); break;
-    case Quantity::kSpool: value = s.spool; break;
-    case Quantity::kCylinderForce: value = act.cylinder().HydraulicForce(s); break;
-    case Quantity::kFrictionForce: value = act.cylinder().FrictionForce(s, act.Velocity(d)); break;
-    case Quantity::kCtrlMode: value = act.ControllerValue(m, d, ControllerBlock::kMode); break;
-    case Quantity::kFrictionEst:
-      value = act.ControllerValue(m, d, ControllerBlock::kFrictionEst);
-      break;
-    case Quantity::kPositionRef:
-      value = act.ControllerValue(m, d, ControllerBlock::kPositionRef);
-      break;
-    case Quantity::kVelocityRef: value = act.ControllerValue(m, d, ControllerBlock::kPhi2); break;
-    case Quantity::kHeaveInput: value = act.ControllerValue(m, d, ControllerBlock::kHeave); break;
-    case Quantity::kHeaveMeasured:
-      value = act.MruValue(m, d, ControllerBlock::kMruMeasured);
-      break;
-    case Quantity::kHeavePred: value = act.MruValue(m, d, ControllerBlock::kMruPred); break;
+  const CylinderState s = CylinderActuator::ReadState(m, d, cylinder_instance_);
+  const bool ctrl = wiring_.controller >= 0;
+  const ControllerOutputs out =
+      ctrl ? ControllerBlock::Outputs(m, d, wiring_.controller) : ControllerOutputs{};
+  const MruSample mru = ctrl ? ControllerBlock::Mru(m, d, wiring_.controller) : MruSample{};
+  const double nan = std::nan("");
+  mjtNum* value = d->sensordata + sensor_adr_;
+  for (int i = 0; i < kCylinderQuantityCount; ++i) {
+    double v = 0;
+    switch (kCylinderQuantities[i].id) {
+      case CylinderQuantity::kPCap: v = s.p_cap; break;
+      case CylinderQuantity::kPRod: v = s.p_rod; break;
+      case CylinderQuantity::kValveCmd: v = CylinderActuator::ValveCommand(m, d, wiring_); break;
+      case CylinderQuantity::kSpool: v = s.spool; break;
+      case CylinderQuantity::kCylinderForce: v = plant_.HydraulicForce(s); break;
+      case CylinderQuantity::kFrictionForce: v = plant_.FrictionForce(s, d->qvel[dof_adr_]); break;
+      case CylinderQuantity::kCtrlMode: v = ctrl ? out.mode : nan; break;
+      case CylinderQuantity::kFrictionEst: v = ctrl ? out.friction_est : nan; break;
+      case CylinderQuantity::kPositionRef: v = ctrl ? out.position_ref : nan; break;
+      case CylinderQuantity::kVelocityRef: v = ctrl ? out.phi2 : nan; break;
+      case CylinderQuantity::kHeaveInput: v = ctrl ? out.heave : nan; break;
+      case CylinderQuantity::kHeaveMeasured: v = ctrl ? mru.measured : nan; break;
+      case CylinderQuantity::kHeavePred: v = ctrl ? mru.pred : nan; break;
+    }
+    value[i] = v;
   }
-  d->sensordata[sensor_adr_] = value;
 }
 
 void CylinderSensor::RegisterPlugin() {
@@ -81,12 +71,12 @@ void CylinderSensor::RegisterPlugin() {
   mjp_defaultPlugin(&plugin);
   plugin.name = kName;
   plugin.capabilityflags |= mjPLUGIN_SENSOR;
-  plugin.needstage = mjSTAGE_ACC;
+  plugin.needstage = mjSTAGE_VEL;  // friction_force needs the rod velocity; nothing needs more
   static const std::vector<const char*> attributes = PluginAttributeNames(kName);
   plugin.nattribute = attributes.size();
   plugin.attributes = attributes.data();
   BindLifecycle<CylinderSensor>(&plugin);
-  plugin.nsensordata = +[](const mjModel*, int, int) { return 1; };
+  plugin.nsensordata = +[](const mjModel*, int, int) { return kCylinderQuantityCount; };
   mjp_registerPlugin(&plugin);
 }
 

@@ -1,23 +1,16 @@
-// ahc.cylinder_sensor: one measured quantity of an ahc.cylinder actuator.
+// ahc.cylinder_sensor: every measured quantity of an ahc.cylinder actuator and its controller.
 //
 // Contract
 //   <sensor><plugin name=... plugin="ahc.cylinder_sensor"> with config `actuator` (the
-//     ahc.cylinder actuator's name) and `quantity`:
-//       p_cap, p_rod [Pa]        chamber pressures (state at the step's start)
-//       valve_cmd [1]            the valve command u (ctrl, clamped to [-1, 1])
-//       spool [1]                the spool position x_v
-//       cylinder_force [N]       A_cap p_cap - A_rod p_rod
-//       friction_force [N]       the LuGre force (opposes the rod's motion; plant truth)
-//     with an ahc.controller (NaN when open loop):
-//       ctrl_mode [1]            0 tracking, +-1 position bound, +-2 velocity bound, 3 off
-//       friction_est [N]         the observer's friction estimate
-//       position_ref [m]         x_d = -w/2
-//       velocity_ref [m/s]       phi2, the velocity the VS law asks for
-//       heave_input [m]          the heave w the controller was given
-//     with heave_source = mru (otherwise both equal heave_input: an ideal MRU):
-//       heave_measured [m]       the MRU output (delayed, noisy)
-//       heave_pred [m]           SMOPA's prediction one delay ahead
-//   Output: one value, computed at the acceleration stage. No state.
+//     ahc.cylinder actuator's name). One sensor per actuator gives all of kCylinderQuantities
+//     (plugin/attributes.h, the only list), in that order: p_cap, p_rod, valve_cmd, spool,
+//     cylinder_force, friction_force (the plant), then ctrl_mode, friction_est, position_ref,
+//     velocity_ref, heave_input (NaN when open loop), heave_measured, heave_pred (equal to
+//     heave_input unless heave_source = mru).
+//   Stage: velocity. Everything is the state at the step's start; only friction_force needs the
+//     rod velocity, and none needs the acceleration stage.
+//   Reads the cylinder's and the controller's state through their declared layouts, and its own
+//   copy of the plant model (for the forces). No state.
 #ifndef AHC_PLUGIN_HYDRAULICS_CYLINDER_SENSOR_H_
 #define AHC_PLUGIN_HYDRAULICS_CYLINDER_SENSOR_H_
 
@@ -25,24 +18,25 @@
 
 #include <mujoco/mujoco.h>
 
+#include "plugin/hydraulics/cylinder.h"
+
 namespace ahc::plugin {
 
 class CylinderSensor {
  public:
-  enum class Quantity { kPCap, kPRod, kValveCmd, kSpool, kCylinderForce, kFrictionForce,
-                        kCtrlMode, kFrictionEst, kPositionRef, kVelocityRef, kHeaveInput,
-                        kHeaveMeasured, kHeavePred };
   static void RegisterPlugin();
   static std::unique_ptr<CylinderSensor> Create(const mjModel* m, int instance);  // throws
 
   void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
 
  private:
-  CylinderSensor(Quantity q, int cylinder_instance, int sensor_adr)
-      : quantity_(q), cylinder_instance_(cylinder_instance), sensor_adr_(sensor_adr) {}
-  Quantity quantity_;
-  int cylinder_instance_;
-  int sensor_adr_;
+  CylinderSensor(Cylinder plant, CylinderWiring wiring, int cylinder_instance, int dof_adr,
+                 int sensor_adr)
+      : plant_(std::move(plant)), wiring_(wiring), cylinder_instance_(cylinder_instance),
+        dof_adr_(dof_adr), sensor_adr_(sensor_adr) {}
+  Cylinder plant_;
+  CylinderWiring wiring_;
+  int cylinder_instance_, dof_adr_, sensor_adr_;
 };
 
 }  // namespace ahc::plugin

@@ -75,98 +75,135 @@ int View(const std::string& model) {
   return 1;
 }
 
+// Each command: its options, added to the app, and what it does.
+struct RunCommand {
+  std::string scenario, out;
+  std::vector<std::string> sets;
+  bool no_render = false;
+  CLI::App* cmd = nullptr;
+  void Add(CLI::App& app) {
+    cmd = app.add_subcommand("run", "run a scenario headless");
+    cmd->add_option("scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--out", out, "output folder")->required();
+    cmd->add_option("--set", sets, "override a scenario key: key=value (repeatable)");
+    cmd->add_flag("--no-render", no_render, "skip frames and video");
+  }
+  int Exec() const { return Run(scenario, out, sets, no_render); }
+};
+
+struct ParamsCommand {
+  std::string model;
+  bool markdown = false, scenario_markdown = false;
+  CLI::App* cmd = nullptr;
+  void Add(CLI::App& app) {
+    cmd = app.add_subcommand("params", "print every resolved plugin parameter as JSON");
+    cmd->add_option("model", model, "MJCF model");
+    cmd->add_flag("--markdown", markdown, "print the attribute tables of every plugin instead");
+    cmd->add_flag("--scenario-markdown", scenario_markdown, "print the scenario key table");
+  }
+  int Exec() const {
+    if (scenario_markdown) {
+      std::cout << ahc::app::ScenarioTableMarkdown();
+    } else if (markdown) {
+      std::cout << ahc::app::AttributeTablesMarkdown();
+    } else {
+      if (model.empty()) throw ahc::ConfigError("ahc params: give MODEL.xml (or --markdown)");
+      std::cout << ahc::app::ResolvedParams(model).dump(2) << "\n";
+    }
+    return 0;
+  }
+};
+
+struct ViewCommand {
+  std::string model;
+  CLI::App* cmd = nullptr;
+  void Add(CLI::App& app) {
+    cmd = app.add_subcommand("view", "open MuJoCo's interactive viewer with the plugin");
+    cmd->add_option("model", model, "MJCF model")->required()->check(CLI::ExistingFile);
+  }
+  int Exec() const { return View(model); }
+};
+
+struct StudyCommand {
+  std::string out, name, input;
+  bool no_plots = false;
+  ahc::app::IdealOptions ideal;
+  CLI::App* cmd = nullptr;
+  void Add(CLI::App& app) {
+    cmd = app.add_subcommand(
+        "study", "studies: double-integrator (paper section III), prediction (section II-B), "
+                 "ideal (the offline constrained optimum of a heave record)");
+    cmd->add_option("name", name, "study name")
+        ->required()->check(CLI::IsMember({"double-integrator", "prediction", "ideal"}));
+    cmd->add_option("--out", out, "output folder")->required();
+    cmd->add_flag("--no-plots", no_plots, "skip the PNG plots");
+    cmd->add_option("--input", input, "ideal: t,z CSV or a run's timeseries.csv");
+    cmd->add_option("--settle", ideal.settle, "ideal: reduction over t >= settle [s]")
+        ->capture_default_str();
+    cmd->add_option("--dt", ideal.dt, "ideal: sample interval [s]")->capture_default_str();
+    cmd->add_option("--position-bound", ideal.position_bound, "ideal: |x| bound [m]")
+        ->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--velocity-bound", ideal.velocity_bound, "ideal: |v| bound [m/s]")
+        ->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--acceleration-bound", ideal.acceleration_bound,
+                    "ideal: |a| bound [m/s^2]")->capture_default_str()->check(CLI::PositiveNumber);
+  }
+  int Exec() const {
+    if (name == "ideal") {
+      if (input.empty()) throw ahc::ConfigError("ahc study ideal: --input is required");
+      std::cout << ahc::app::IdealStudy(input, out, ideal).dump(2) << "\n";
+    } else if (name == "prediction") {
+      std::cout << ahc::app::PredictionStudy(out, !no_plots).dump(2) << "\n";
+    } else {
+      std::cout << ahc::app::DoubleIntegratorStudy(out, !no_plots).dump(2) << "\n";
+    }
+    return 0;
+  }
+};
+
+struct PredictCommand {
+  std::string input, out;
+  double horizon = 0.5;
+  CLI::App* cmd = nullptr;
+  void Add(CLI::App& app) {
+    cmd = app.add_subcommand("predict", "SMOPA heave prediction on a t,z record");
+    cmd->add_option("--input", input, "t,z CSV (uniform samples)")->required();
+    cmd->add_option("--horizon", horizon, "prediction horizon H [s]")->required();
+    cmd->add_option("--out", out, "output t,z_pred CSV")->required();
+  }
+  int Exec() const {
+    const nlohmann::json e = ahc::app::Predict(input, horizon, out);
+    std::printf("relative RMS error of z(t+%.3g s), after %.0f s lock-on (%ld samples):\n",
+                horizon, e["lock_on"].get<double>(), e["samples_scored"].get<long>());
+    std::printf("  SMOPA                %.4f\n", e["smopa"].get<double>());
+    std::printf("  delayed measurement  %.4f\n", e["delayed"].get<double>());
+    std::printf("  AR(40) least squares %.4f\n", e["ar"].get<double>());
+    return 0;
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"ahc: active heave compensation in MuJoCo"};
   app.require_subcommand(1);
-
-  std::string scenario, out, model;
-  std::vector<std::string> sets;
-  bool no_render = false, markdown = false;
-  auto* run = app.add_subcommand("run", "run a scenario headless");
-  run->add_option("scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
-  run->add_option("--out", out, "output folder")->required();
-  run->add_option("--set", sets, "override a scenario key: key=value (repeatable)");
-  run->add_flag("--no-render", no_render, "skip frames and video");
-
-  auto* params = app.add_subcommand("params", "print every resolved plugin parameter as JSON");
-  params->add_option("model", model, "MJCF model");
-  params->add_flag("--markdown", markdown, "print the attribute tables of every plugin instead");
-  bool scenario_markdown = false;
-  params->add_flag("--scenario-markdown", scenario_markdown, "print the scenario key table");
-
-  std::string view_model;
-  auto* view = app.add_subcommand("view", "open MuJoCo's interactive viewer with the plugin");
-  view->add_option("model", view_model, "MJCF model")->required()->check(CLI::ExistingFile);
-
-  std::string study_out, study_name, study_input;
-  bool no_plots = false;
-  ahc::app::IdealOptions ideal;
-  auto* study = app.add_subcommand(
-      "study", "studies: double-integrator (paper section III), prediction (section II-B), "
-               "ideal (the offline constrained optimum of a heave record)");
-  study->add_option("name", study_name, "study name")
-      ->required()->check(CLI::IsMember({"double-integrator", "prediction", "ideal"}));
-  study->add_option("--out", study_out, "output folder")->required();
-  study->add_flag("--no-plots", no_plots, "skip the PNG plots");
-  study->add_option("--input", study_input, "ideal: t,z CSV or a run's timeseries.csv");
-  study->add_option("--settle", ideal.settle, "ideal: reduction over t >= settle [s]")
-      ->capture_default_str();
-  study->add_option("--dt", ideal.dt, "ideal: sample interval [s]")->capture_default_str();
-  study->add_option("--position-bound", ideal.position_bound, "ideal: |x| bound [m]")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  study->add_option("--velocity-bound", ideal.velocity_bound, "ideal: |v| bound [m/s]")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  study->add_option("--acceleration-bound", ideal.acceleration_bound,
-                    "ideal: |a| bound [m/s^2]")->capture_default_str()->check(CLI::PositiveNumber);
-
-  std::string pred_in, pred_out;
-  double horizon = 0.5;
-  auto* predict = app.add_subcommand("predict", "SMOPA heave prediction on a t,z record");
-  predict->add_option("--input", pred_in, "t,z CSV (uniform samples)")->required();
-  predict->add_option("--horizon", horizon, "prediction horizon H [s]")->required();
-  predict->add_option("--out", pred_out, "output t,z_pred CSV")->required();
-
+  RunCommand run;
+  ParamsCommand params;
+  ViewCommand view;
+  StudyCommand study;
+  PredictCommand predict;
+  run.Add(app);
+  params.Add(app);
+  view.Add(app);
+  study.Add(app);
+  predict.Add(app);
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*run) return Run(scenario, out, sets, no_render);
-    if (*params) {
-      if (scenario_markdown) {
-        std::cout << ahc::app::ScenarioTableMarkdown();
-        return 0;
-      }
-      if (markdown) {
-        std::cout << ahc::app::AttributeTablesMarkdown();
-        return 0;
-      }
-      if (model.empty()) throw ahc::ConfigError("ahc params: give MODEL.xml (or --markdown)");
-      std::cout << ahc::app::ResolvedParams(model).dump(2) << "\n";
-      return 0;
-    }
-    if (*view) return View(view_model);
-    if (*predict) {
-      const nlohmann::json e = ahc::app::Predict(pred_in, horizon, pred_out);
-      std::printf("relative RMS error of z(t+%.3g s), after %.0f s lock-on (%ld samples):\n",
-                  horizon, e["lock_on"].get<double>(), e["samples_scored"].get<long>());
-      std::printf("  SMOPA                %.4f\n", e["smopa"].get<double>());
-      std::printf("  delayed measurement  %.4f\n", e["delayed"].get<double>());
-      std::printf("  AR(40) least squares %.4f\n", e["ar"].get<double>());
-      return 0;
-    }
-    if (*study) {
-      if (study_name == "ideal") {
-        if (study_input.empty()) throw ahc::ConfigError("ahc study ideal: --input is required");
-        std::cout << ahc::app::IdealStudy(study_input, study_out, ideal).dump(2) << "\n";
-        return 0;
-      }
-      if (study_name == "prediction") {
-        std::cout << ahc::app::PredictionStudy(study_out, !no_plots).dump(2) << "\n";
-      } else {
-        std::cout << ahc::app::DoubleIntegratorStudy(study_out, !no_plots).dump(2) << "\n";
-      }
-      return 0;
-    }
+    if (*run.cmd) return run.Exec();
+    if (*params.cmd) return params.Exec();
+    if (*view.cmd) return view.Exec();
+    if (*predict.cmd) return predict.Exec();
+    if (*study.cmd) return study.Exec();
   } catch (const ahc::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

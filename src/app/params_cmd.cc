@@ -108,6 +108,15 @@ std::string AttributeTablesMarkdown() {
       for (const ParamSpec& s : table) Row(md, std::string(s.name), s);
     }
     md << "\n";
+    if (pa.plugin == "ahc.cylinder_sensor") {
+      md << "Its output, in this order (one column each in `timeseries.csv`):\n\n";
+      md << "| # | quantity | unit | meaning |\n|---|---|---|---|\n";
+      for (int i = 0; i < plugin::kCylinderQuantityCount; ++i) {
+        const plugin::QuantitySpec& q = plugin::kCylinderQuantities[i];
+        md << "| " << i << " | `" << q.name << "` | " << q.unit << " | " << q.meaning << " |\n";
+      }
+      md << "\n";
+    }
   }
   return md.str();
 }

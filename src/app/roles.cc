@@ -3,6 +3,7 @@
 #include <cstring>
 #include <string>
 
+#include "plugin/attributes.h"
 #include "src/core/params.h"
 
 namespace ahc::app {
@@ -34,24 +35,60 @@ const RoleSpec& Spec(Role role) {
 
 std::span<const RoleSpec> Roles() { return kRoles; }
 
-int RoleSensor(const mjModel* m, Role role) {
+namespace {
+
+bool IsCylinderSensor(const mjModel* m, int sensor) {
+  if (m->sensor_type[sensor] != mjSENS_PLUGIN) return false;
+  const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[m->sensor_plugin[sensor]]);
+  return p && std::strcmp(p->name, "ahc.cylinder_sensor") == 0 &&
+         m->sensor_dim[sensor] == plugin::kCylinderQuantityCount;
+}
+
+}  // namespace
+
+std::vector<Column> Columns(const mjModel* m) {
+  int cylinder_sensors = 0;
+  for (int i = 0; i < m->nsensor; ++i) cylinder_sensors += IsCylinderSensor(m, i);
+  std::vector<Column> cols;
+  for (int i = 0; i < m->nsensor; ++i) {
+    const char* name = mj_id2name(m, mjOBJ_SENSOR, i);
+    if (!name || !*name) continue;
+    const int dim = m->sensor_dim[i];
+    for (int k = 0; k < dim; ++k) {
+      std::string col = dim == 1 ? std::string(name) : std::string(name) + "_" + std::to_string(k);
+      if (IsCylinderSensor(m, i)) {
+        col = std::string(cylinder_sensors > 1 ? std::string(name) + "." : "") +
+              plugin::kCylinderQuantities[k].name;
+      }
+      cols.push_back({col, i, m->sensor_adr[i] + k});
+    }
+  }
+  return cols;
+}
+
+Column FindColumn(const mjModel* m, std::string_view name) {
+  for (Column& c : Columns(m)) {
+    if (c.name == name) return c;
+  }
+  return {};
+}
+
+Column RoleColumn(const mjModel* m, Role role) {
   const RoleSpec& spec = Spec(role);
   const std::string key = std::string(kPrefix) + spec.name;
   const int text = mj_name2id(m, mjOBJ_TEXT, key.c_str());
-  if (text < 0) return mj_name2id(m, mjOBJ_SENSOR, spec.name);
-  const char* sensor = m->text_data + m->text_adr[text];
-  const int id = mj_name2id(m, mjOBJ_SENSOR, sensor);
-  if (id < 0) {
-    FailConfig("custom text \"" + key + "\" = \"" + sensor + "\": the model has no sensor of "
-               "that name");
+  if (text < 0) return FindColumn(m, spec.name);
+  const char* column = m->text_data + m->text_adr[text];
+  const Column c = FindColumn(m, column);
+  if (c.sensor < 0) {
+    FailConfig("custom text \"" + key + "\" = \"" + column + "\": the model has no sensor (or "
+               "cylinder quantity) of that name");
   }
-  return id;
+  return c;
 }
 
-int RoleAddress(const mjModel* m, Role role) {
-  const int id = RoleSensor(m, role);
-  return id < 0 ? -1 : m->sensor_adr[id];
-}
+int RoleSensor(const mjModel* m, Role role) { return RoleColumn(m, role).sensor; }
+int RoleAddress(const mjModel* m, Role role) { return RoleColumn(m, role).adr; }
 
 void RequireScoredRoles(const mjModel* m, const char* model_name) {
   std::string missing;

@@ -1,11 +1,17 @@
 // The signals the app logs, scores and draws, found in the model by role, not by a hard-wired
-// sensor name: the sensor named for the role, or the one a custom text names,
+// sensor name: the column (below) named for the role, or the one a custom text names,
 //   <custom><text name="ahc.role.payload_z" data="hook_heave"/></custom>
 // so that a scene with other names (a full-scale vessel, a renamed copy) works unchanged.
+// Columns: one per value of every named sensor, named for the sensor (name_k for a vector
+// sensor), except an ahc.cylinder_sensor's, named for its quantities (plugin/attributes.h),
+// prefixed "SENSOR." where the model has more than one.
 #ifndef AHC_APP_ROLES_H_
 #define AHC_APP_ROLES_H_
 
 #include <span>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -24,11 +30,20 @@ struct RoleSpec {
 };
 std::span<const RoleSpec> Roles();
 
-// The sensor id that plays the role, or -1 where the model has none. A custom text that names
-// a sensor the model lacks is refused (ConfigError naming the text and the sensor).
-int RoleSensor(const mjModel* m, Role role);
-// Its first sensordata address, or -1.
-int RoleAddress(const mjModel* m, Role role);
+struct Column {
+  std::string name;
+  int sensor = -1;  // sensor id
+  int adr = -1;     // sensordata address
+};
+std::vector<Column> Columns(const mjModel* m);
+// The column of that name, or one with sensor -1.
+Column FindColumn(const mjModel* m, std::string_view name);
+
+// The column that plays the role (sensor -1 where the model has none). A custom text that names
+// a column the model lacks is refused (ConfigError naming the text and the column).
+Column RoleColumn(const mjModel* m, Role role);
+int RoleSensor(const mjModel* m, Role role);   // its sensor id, or -1
+int RoleAddress(const mjModel* m, Role role);  // its sensordata address, or -1
 // Refuses a model that lacks a scored role, naming every missing one and how to declare it.
 void RequireScoredRoles(const mjModel* m, const char* model_name);
 

@@ -34,20 +34,6 @@ long StepsPer(double interval, double dt, const std::string& key) {
   return steps;
 }
 
-std::vector<std::string> SensorColumns(const mjModel* m, std::vector<int>* adrs) {
-  std::vector<std::string> cols;
-  for (int i = 0; i < m->nsensor; ++i) {
-    const char* name = mj_id2name(m, mjOBJ_SENSOR, i);
-    if (!name || !*name) continue;
-    const int dim = m->sensor_dim[i];
-    for (int k = 0; k < dim; ++k) {
-      cols.push_back(dim == 1 ? std::string(name) : std::string(name) + "_" + std::to_string(k));
-      adrs->push_back(m->sensor_adr[i] + k);
-    }
-  }
-  return cols;
-}
-
 // Overlay lines, drawn when the model has the sensor (the MRU ones only when the controller
 // reads the MRU: otherwise they repeat the true heave).
 struct OverlayLine {
@@ -216,12 +202,13 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
     fs::remove_all(out / "frames");
     fs::create_directories(out / "frames");
   }
+  const std::vector<Column> cols = Columns(m);
   std::vector<int> adrs;
-  const std::vector<std::string> cols = SensorColumns(m, &adrs);
+  for (const Column& c : cols) adrs.push_back(c.adr);
   std::FILE* csv = std::fopen((out / "timeseries.csv").c_str(), "w");
   if (!csv) FailConfig("cannot write " + (out / "timeseries.csv").string());
   std::fprintf(csv, "time");
-  for (const auto& c : cols) std::fprintf(csv, ",%s", c.c_str());
+  for (const Column& c : cols) std::fprintf(csv, ",%s", c.name.c_str());
   std::fprintf(csv, "\n");
 
   Metrics metrics(m, s.settle);

@@ -90,9 +90,13 @@ double ValveCommand::At(double t) const {
   return 0.0;
 }
 
-Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir,
-                       const std::vector<std::string>& overrides) {
-  std::vector<std::pair<std::string, std::string>> entries;
+namespace {
+
+using Entries = std::vector<std::pair<std::string, std::string>>;
+
+// The YAML's leaves, then the --set overrides (later entries win).
+Entries CollectEntries(const std::string& yaml_text, const std::vector<std::string>& overrides) {
+  Entries entries;
   try {
     Flatten(YAML::Load(yaml_text), "", &entries);
   } catch (const YAML::Exception& e) {
@@ -105,20 +109,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
     }
     entries.emplace_back(o.substr(0, eq), o.substr(eq + 1));
   }
+  return entries;
+}
 
-  ParamSet top(kScenarioSpecs, "");
-  ParamSet sea(SeaStateParams::Specs(), "sea.");
-  for (const auto& [key, value] : entries) {
-    if (key.rfind("sea.", 0) == 0 && sea.Has(key.substr(4))) {
-      sea.Set(key.substr(4), value);
-    } else if (top.Has(key)) {
-      top.Set(key, value);
-    } else {
-      FailConfig(key + ": unknown scenario key (known: " + KnownKeys() + ")");
-    }
-  }
-
-  Scenario s;
+std::string ModelPath(const ParamSet& top, const std::string& base_dir) {
   if (!top.IsSet("model") || top.Text("model").empty()) {
     FailConfig("model: required, not given (an MJCF path relative to the scenario file)");
   }
@@ -129,23 +123,29 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
     FailConfig("model = \"" + top.Text("model") + "\": file not found (looked for " +
                model.lexically_normal().string() + ")");
   }
-  s.model = fs::absolute(model).lexically_normal().string();
-  s.duration = top.Real("duration");
-  s.settle = top.Real("settle");
-  if (s.settle >= s.duration) {
-    FailConfig("settle = " + FormatNumber(s.settle) + ": must be below duration = " +
-               FormatNumber(s.duration) + " s");
+  return fs::absolute(model).lexically_normal().string();
+}
+
+void ReadRun(const ParamSet& top, Scenario* s) {
+  s->duration = top.Real("duration");
+  s->settle = top.Real("settle");
+  if (s->settle >= s->duration) {
+    FailConfig("settle = " + FormatNumber(s->settle) + ": must be below duration = " +
+               FormatNumber(s->duration) + " s");
   }
-  s.log_interval = top.Real("log.interval");
-  s.render = top.Text("render.enabled") == "true";
-  s.fps = top.Real("render.fps");
-  s.width = static_cast<int>(top.Integer("render.width"));
-  s.height = static_cast<int>(top.Integer("render.height"));
-  s.camera = top.Text("render.camera");
-  const std::string& valve = top.Text("valve.kind");
-  if (top.IsSet("controller.kind")) s.controller.emplace_back("kind", top.Text("controller.kind"));
+  s->log_interval = top.Real("log.interval");
+  s->render = top.Text("render.enabled") == "true";
+  s->fps = top.Real("render.fps");
+  s->width = static_cast<int>(top.Integer("render.width"));
+  s->height = static_cast<int>(top.Integer("render.height"));
+  s->camera = top.Text("render.camera");
+}
+
+// The plugin attributes the scenario overrides: controller, MRU, payload; the open-loop valve.
+void ReadOverrides(const ParamSet& top, Scenario* s) {
+  if (top.IsSet("controller.kind")) s->controller.emplace_back("kind", top.Text("controller.kind"));
   if (top.IsSet("controller.prediction")) {
-    s.controller.emplace_back("prediction", top.Text("controller.prediction"));
+    s->controller.emplace_back("prediction", top.Text("controller.prediction"));
   }
   // Any mru.* key switches the controller to the MRU heave source.
   bool mru = false;
@@ -153,20 +153,25 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
     const std::string name = std::string("mru.") + key;
     if (!top.IsSet(name)) continue;
     mru = true;
-    s.controller.emplace_back(std::string("mru_") + key, top.ValueText(name));
+    s->controller.emplace_back(std::string("mru_") + key, top.ValueText(name));
   }
-  if (mru) s.controller.emplace_back("heave_source", "mru");
-  if (top.IsSet("payload.mass")) s.payload.emplace_back("mass", top.ValueText("payload.mass"));
-  s.valve.kind = valve == "none"       ? ValveCommand::Kind::kNone
-                 : valve == "constant" ? ValveCommand::Kind::kConstant
-                 : valve == "sine"     ? ValveCommand::Kind::kSine
-                                       : ValveCommand::Kind::kSquare;
-  s.valve.offset = top.Real("valve.offset");
-  s.valve.amplitude = top.Real("valve.amplitude");
-  s.valve.frequency = top.Real("valve.frequency");
+  if (mru) s->controller.emplace_back("heave_source", "mru");
+  if (top.IsSet("payload.mass")) s->payload.emplace_back("mass", top.ValueText("payload.mass"));
+  const std::string& valve = top.Text("valve.kind");
+  s->valve.kind = valve == "none"       ? ValveCommand::Kind::kNone
+                  : valve == "constant" ? ValveCommand::Kind::kConstant
+                  : valve == "sine"     ? ValveCommand::Kind::kSine
+                                        : ValveCommand::Kind::kSquare;
+  s->valve.offset = top.Real("valve.offset");
+  s->valve.amplitude = top.Real("valve.amplitude");
+  s->valve.frequency = top.Real("valve.frequency");
+}
 
-  // Validate the sea section as a whole (cross-checks) even though the model applies it.
+// The sea section, validated as a whole (cross-checks) even though the model applies it; a
+// file's path resolved and its record checked to cover the run.
+void ReadSea(const ParamSet& sea, const std::string& base_dir, Scenario* s) {
   SeaStateParams sea_params = SeaStateParams::From(sea);
+  std::error_code ec;
   for (const ParamSpec& spec : SeaStateParams::Specs()) {
     if (!sea.IsSet(spec.name)) continue;
     std::string value = sea.ValueText(spec.name);
@@ -180,16 +185,38 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
       value = fs::absolute(f).lexically_normal().string();
       sea_params.file = value;
     }
-    s.sea.emplace_back(std::string(spec.name), value);
+    s->sea.emplace_back(std::string(spec.name), value);
   }
   if (sea_params.kind == SeaStateParams::Kind::kFile && sea.IsSet("file")) {
     const HeaveRecord rec = HeaveRecord::Read(sea_params.file, "sea.file");  // malformed rows
-    if (rec.t.back() < s.duration) {
+    if (rec.t.back() < s->duration) {
       FailConfig("sea.file = \"" + sea.Text("file") + "\": record ends at t = " +
                  FormatNumber(rec.t.back()) + " s, before duration = " +
-                 FormatNumber(s.duration) + " s");
+                 FormatNumber(s->duration) + " s");
     }
   }
+}
+
+}  // namespace
+
+Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir,
+                       const std::vector<std::string>& overrides) {
+  ParamSet top(kScenarioSpecs, "");
+  ParamSet sea(SeaStateParams::Specs(), "sea.");
+  for (const auto& [key, value] : CollectEntries(yaml_text, overrides)) {
+    if (key.rfind("sea.", 0) == 0 && sea.Has(key.substr(4))) {
+      sea.Set(key.substr(4), value);
+    } else if (top.Has(key)) {
+      top.Set(key, value);
+    } else {
+      FailConfig(key + ": unknown scenario key (known: " + KnownKeys() + ")");
+    }
+  }
+  Scenario s;
+  s.model = ModelPath(top, base_dir);
+  ReadRun(top, &s);
+  ReadOverrides(top, &s);
+  ReadSea(sea, base_dir, &s);
   return s;
 }
 

@@ -82,37 +82,37 @@ constexpr ParamSpec kControllerSpecs[] = {
 };
 
 constexpr ControllerState::Field kStateFields[] = {
-    {"observer_z", &ControllerState::z_f, 0.0},
-    {"phi3", &ControllerState::phi3, 0.0},
-    {"phi3_rate", &ControllerState::phi3_rate, 0.0},
-    {"mode", &ControllerState::mode, kOffMode},
-    {"primed", &ControllerState::primed, 0.0},
-    {"tension", &ControllerState::tension, 0.0},
-    {"primed_tension", &ControllerState::primed_tension, 0.0},
-    {"phi2", &ControllerState::phi2, 0.0},
-    {"engaged", &ControllerState::engaged, 0.0},
-    {"plan_x", &ControllerState::plan_x, 0.0},
-    {"plan_v", &ControllerState::plan_v, 0.0},
-    {"plan_a", &ControllerState::plan_a, 0.0},
-    {"plan_ticks", &ControllerState::plan_ticks, -1.0},
-    {"heave_m2", &ControllerState::heave_m2, 0.0},
-    {"rate_m2", &ControllerState::rate_m2, 0.0},
-    {"heave_peak", &ControllerState::heave_peak, 0.0},
-    {"rate_peak", &ControllerState::rate_peak, 0.0},
-    {"accel_peak", &ControllerState::accel_peak, 0.0},
-    {"plan_target", &ControllerState::plan_target, 0.0},
-    {"plan_blend", &ControllerState::plan_blend, 0.0},
-    {"shaper_x", &ControllerState::shaper_x, 0.0},
-    {"shaper_v", &ControllerState::shaper_v, 0.0},
-    {"shaper_a", &ControllerState::shaper_a, 0.0},
-    {"shaper_a0", &ControllerState::shaper_a0, 0.0},
-    {"shaper_a1", &ControllerState::shaper_a1, 0.0},
-    {"shaper_a2", &ControllerState::shaper_a2, 0.0},
-    {"shaper_a3", &ControllerState::shaper_a3, 0.0},
-    {"shaper_due0", &ControllerState::shaper_due0, 0.0},
-    {"shaper_due1", &ControllerState::shaper_due1, 0.0},
-    {"shaper_due2", &ControllerState::shaper_due2, 0.0},
-    {"shaper_due3", &ControllerState::shaper_due3, 0.0},
+    {"observer_z", &ControllerState::z_f, 0.0, "m/s^2"},
+    {"phi3", &ControllerState::phi3, 0.0, "N"},
+    {"phi3_rate", &ControllerState::phi3_rate, 0.0, "N/s"},
+    {"mode", &ControllerState::mode, kOffMode, "1"},
+    {"primed", &ControllerState::primed, 0.0, "1"},
+    {"tension", &ControllerState::tension, 0.0, "N"},
+    {"primed_tension", &ControllerState::primed_tension, 0.0, "1"},
+    {"phi2", &ControllerState::phi2, 0.0, "m/s"},
+    {"engaged", &ControllerState::engaged, 0.0, "s"},
+    {"plan_x", &ControllerState::plan_x, 0.0, "m"},
+    {"plan_v", &ControllerState::plan_v, 0.0, "m/s"},
+    {"plan_a", &ControllerState::plan_a, 0.0, "m/s^2"},
+    {"plan_ticks", &ControllerState::plan_ticks, -1.0, "1"},
+    {"heave_m2", &ControllerState::heave_m2, 0.0, "m^2"},
+    {"rate_m2", &ControllerState::rate_m2, 0.0, "m^2/s^2"},
+    {"heave_peak", &ControllerState::heave_peak, 0.0, "m"},
+    {"rate_peak", &ControllerState::rate_peak, 0.0, "m/s"},
+    {"accel_peak", &ControllerState::accel_peak, 0.0, "m/s^2"},
+    {"plan_target", &ControllerState::plan_target, 0.0, "1"},
+    {"plan_blend", &ControllerState::plan_blend, 0.0, "1"},
+    {"shaper_x", &ControllerState::shaper_x, 0.0, "m"},
+    {"shaper_v", &ControllerState::shaper_v, 0.0, "m/s"},
+    {"shaper_a", &ControllerState::shaper_a, 0.0, "m/s^2"},
+    {"shaper_a0", &ControllerState::shaper_a0, 0.0, "m/s^2"},
+    {"shaper_a1", &ControllerState::shaper_a1, 0.0, "m/s^2"},
+    {"shaper_a2", &ControllerState::shaper_a2, 0.0, "m/s^2"},
+    {"shaper_a3", &ControllerState::shaper_a3, 0.0, "m/s^2"},
+    {"shaper_due0", &ControllerState::shaper_due0, 0.0, "1"},
+    {"shaper_due1", &ControllerState::shaper_due1, 0.0, "1"},
+    {"shaper_due2", &ControllerState::shaper_due2, 0.0, "1"},
+    {"shaper_due3", &ControllerState::shaper_due3, 0.0, "1"},
 };
 static_assert(std::size(kStateFields) == ControllerState::kSize);
 
@@ -135,21 +135,9 @@ std::span<const ParamSpec> ControllerParams::Specs() { return kControllerSpecs; 
 
 std::span<const ControllerState::Field> ControllerState::Fields() { return kStateFields; }
 
-void ControllerState::Save(double* out) const {
-  for (int i = 0; i < kSize; ++i) out[i] = this->*kStateFields[i].member;
-}
-
-ControllerState ControllerState::Load(const double* in) {
-  ControllerState s;
-  for (int i = 0; i < kSize; ++i) s.*kStateFields[i].member = in[i];
-  return s;
-}
-
-ControllerState ControllerState::Initial() {
-  ControllerState s;
-  for (const Field& f : kStateFields) s.*f.member = f.reset;
-  return s;
-}
+void ControllerState::Save(double* out) const { SaveFields(Fields(), *this, out); }
+ControllerState ControllerState::Load(const double* in) { return LoadFields(Fields(), in); }
+ControllerState ControllerState::Initial() { return InitialFields(Fields()); }
 
 PlannerParams ControllerParams::PlannerConfig() const {
   PlannerParams q = planner;

@@ -45,6 +45,7 @@
 
 #include "core/params.h"
 #include "core/planner.h"
+#include "core/state_fields.h"
 
 namespace ahc {
 
@@ -135,11 +136,7 @@ struct ControllerState {
   double shaper_a0 = 0, shaper_a1 = 0, shaper_a2 = 0, shaper_a3 = 0;
   double shaper_due0 = 0, shaper_due1 = 0, shaper_due2 = 0, shaper_due3 = 0;
 
-  struct Field {
-    const char* name;
-    double ControllerState::*member;
-    double reset;
-  };
+  using Field = StateField<ControllerState>;
   static std::span<const Field> Fields();
   static constexpr int kSize = 31;
   static constexpr int kShaperSlots = 4;

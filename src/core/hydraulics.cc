@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <string>
 #include <numbers>
 
@@ -173,6 +174,21 @@ Cylinder::Cylinder(const CylinderParams& params, double x_min, double x_max, dou
   spool_phi_ = e.topLeftCorner<2, 2>();
   spool_gamma_ = e.topRightCorner<2, 1>();
 }
+
+namespace {
+
+constexpr StateField<CylinderState> kCylinderStateFields[] = {
+    {"p_cap", &CylinderState::p_cap, 0.0, "Pa"},
+    {"p_rod", &CylinderState::p_rod, 0.0, "Pa"},
+    {"spool", &CylinderState::spool, 0.0, "1"},
+    {"spool_rate", &CylinderState::spool_rate, 0.0, "1/s"},
+    {"bristle", &CylinderState::bristle, 0.0, "m"},
+};
+static_assert(std::size(kCylinderStateFields) == CylinderState::kSize);
+
+}  // namespace
+
+std::span<const StateField<CylinderState>> CylinderState::Fields() { return kCylinderStateFields; }
 
 CylinderState Cylinder::InitialState() const {
   CylinderState s;

@@ -32,6 +32,7 @@
 
 #include "core/friction.h"
 #include "core/params.h"
+#include "core/state_fields.h"
 
 namespace ahc {
 
@@ -87,6 +88,13 @@ struct CylinderState {
   double spool = 0;       // x_v [1]
   double spool_rate = 0;  // [1/s]
   double bristle = 0;     // LuGre z [m]
+
+  // The layout in a flat array (plugin_state). Reset is Cylinder::InitialState(): the pressures
+  // from the parameters (their table rows say 0), the spool and bristle at rest.
+  static std::span<const StateField<CylinderState>> Fields();
+  static constexpr int kSize = 5;
+  void Save(double* out) const { SaveFields(Fields(), *this, out); }
+  static CylinderState Load(const double* in) { return LoadFields(Fields(), in); }
 };
 
 struct CylinderInput {

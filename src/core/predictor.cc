@@ -344,13 +344,10 @@ double SmopaPredictor::Refine(std::vector<double>* freq, ObserverPoles* poles) c
   return fvec.squaredNorm() / rows;
 }
 
-bool SmopaPredictor::Identify() {
+// Identification candidates: the distinct peaks of the windowed spectrum of the history [Hz].
+std::vector<double> SmopaPredictor::SpectralPeaks(size_t have, double mean) {
   const size_t len = history_.size();
-  const size_t have = std::min<size_t>(len, count_);
   const size_t nfft = fft_in_.size();
-  double mean = 0;
-  for (size_t i = 0; i < have; ++i) mean += history_[(count_ - have + i) % len];
-  mean /= have;
   std::fill(fft_in_.begin(), fft_in_.end(), 0.0);
   for (size_t i = 0; i < have; ++i) {
     const double wnd = 0.5 - 0.5 * std::cos(2 * kPi * i / (have - 1));
@@ -384,46 +381,51 @@ bool SmopaPredictor::Identify() {
     for (double c : chosen) far &= std::abs(c - f) > std::max(4 * cell, 0.2 * std::min(c, f));
     if (far) chosen.push_back(f);
   }
-  if (chosen.empty()) return false;
   std::sort(chosen.begin(), chosen.end());
-  ObserverPoles poles{p_.observer_pole, kPoleSpread};
-  if (p_.identification == PredictorParams::kPem && p_.horizon >= ts_) {
-    // Refine the peaks by prediction-error minimization; a broadband sea also gets a candidate
-    // with one more mode above the peaks, for the spectral tail that dominates the error of a
-    // short-horizon prediction. The candidate with the smallest window error wins, among the raw
-    // peaks, the refined ones and the model in use, refined too (so an identification does not
-    // trade a good model for a worse start). Each is scored over the window after its observer
-    // has settled.
-    const SmoModel raw = BuildModel(chosen, poles);
-    double best = raw.predict.allFinite() && raw.phi.allFinite()
-                      ? WindowError(raw, Settle(poles), nullptr, 0)
-                      : std::numeric_limits<double>::infinity();
-    std::vector<double> pick = chosen;
-    ObserverPoles pick_poles = poles;
-    const auto consider = [&](std::vector<double> f, ObserverPoles pl) {
-      const double ms = Refine(&f, &pl);
-      if (ms < best) {
-        best = ms;
-        pick = f;
-        pick_poles = pl;
-      }
-    };
-    if (locked_) consider(freq_, poles_);  // the model in use, refined on the new window
-    consider(chosen, poles);
-    if (static_cast<int>(chosen.size()) < p_.modes) {
-      std::vector<double> tail = chosen;
-      tail.push_back(std::min(2 * chosen.back(), 1.9 * p_.band_high));
-      consider(tail, poles);
+  return chosen;
+}
+
+// Scoring: refine the peaks by prediction-error minimization; a broadband sea also gets a
+// candidate with one more mode above the peaks, for the spectral tail that dominates the error of
+// a short-horizon prediction. The candidate with the smallest window error wins, among the raw
+// peaks, the refined ones and the model in use, refined too (so an identification does not trade
+// a good model for a worse start). Each is scored over the window after its observer has settled.
+void SmopaPredictor::PickCandidate(std::vector<double>* chosen, ObserverPoles* poles) const {
+  const SmoModel raw = BuildModel(*chosen, *poles);
+  double best = raw.predict.allFinite() && raw.phi.allFinite()
+                    ? WindowError(raw, Settle(*poles), nullptr, 0)
+                    : std::numeric_limits<double>::infinity();
+  std::vector<double> pick = *chosen;
+  ObserverPoles pick_poles = *poles;
+  const auto consider = [&](std::vector<double> f, ObserverPoles pl) {
+    const double ms = Refine(&f, &pl);
+    if (ms < best) {
+      best = ms;
+      pick = f;
+      pick_poles = pl;
     }
-    chosen = pick;
-    poles = pick_poles;
+  };
+  if (locked_) consider(freq_, poles_);  // the model in use, refined on the new window
+  consider(*chosen, *poles);
+  if (static_cast<int>(chosen->size()) < p_.modes) {
+    std::vector<double> tail = *chosen;
+    tail.push_back(std::min(2 * chosen->back(), 1.9 * p_.band_high));
+    consider(tail, *poles);
   }
-  // The observer state belongs to the old model: its higher derivatives are estimates under the
-  // old frequencies (or missing when the order grows), and a slow observer would take many time
-  // constants to forget them. Re-run the new observer over the recent history instead: 20 time
-  // constants of its slowest pole (at most the window).
-  const SmoModel model = BuildModel(chosen, poles);
-  const int n = 2 * static_cast<int>(chosen.size());
+  *chosen = pick;
+  *poles = pick_poles;
+}
+
+// The observer state belongs to the old model: its higher derivatives are estimates under the
+// old frequencies (or missing when the order grows), and a slow observer would take many time
+// constants to forget them. Re-run the new observer over the recent history instead: 20 time
+// constants of its slowest pole (at most the window). False (the model in use kept) when the
+// re-run goes astray.
+bool SmopaPredictor::Adopt(const std::vector<double>& freq, const ObserverPoles& poles,
+                           size_t have, double mean) {
+  const size_t len = history_.size();
+  const SmoModel model = BuildModel(freq, poles);
+  const int n = 2 * static_cast<int>(freq.size());
   const size_t rerun = std::min<size_t>(have, Settle(poles) * 2);
   double peak = 0;
   Vec x = Vec::Zero(n);
@@ -438,13 +440,28 @@ bool SmopaPredictor::Identify() {
   // caller then steps them on this sample.
   const double w = (model.predict.row(0) * x.reverse())(0);
   if (!x.allFinite() || !(std::abs(w - mean) <= 10 * peak + 1e-6)) return false;
-  freq_ = chosen;
+  freq_ = freq;
   poles_ = poles;
   n_ = n;
   model_ = model;
   xhat_ = x;
   locked_ = true;
   return true;
+}
+
+bool SmopaPredictor::Identify() {
+  const size_t len = history_.size();
+  const size_t have = std::min<size_t>(len, count_);
+  double mean = 0;
+  for (size_t i = 0; i < have; ++i) mean += history_[(count_ - have + i) % len];
+  mean /= have;
+  std::vector<double> chosen = SpectralPeaks(have, mean);
+  if (chosen.empty()) return false;
+  ObserverPoles poles{p_.observer_pole, kPoleSpread};
+  if (p_.identification == PredictorParams::kPem && p_.horizon >= ts_) {
+    PickCandidate(&chosen, &poles);
+  }
+  return Adopt(chosen, poles, have, mean);
 }
 
 void SmopaPredictor::Rebuild() { model_ = BuildModel(freq_, poles_); }

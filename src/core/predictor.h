@@ -152,6 +152,12 @@ class SmopaPredictor {
 
  private:
   bool Identify();  // false when no mode was found (the model is kept)
+  // Its parts: the candidate frequencies (spectral peaks of the last `have` samples, mean
+  // removed), the PEM scoring among candidates, and adopting the winner (observer re-run).
+  std::vector<double> SpectralPeaks(size_t have, double mean);
+  void PickCandidate(std::vector<double>* freq, ObserverPoles* poles) const;
+  bool Adopt(const std::vector<double>& freq, const ObserverPoles& poles, size_t have,
+             double mean);
   // p clamped to what the kept measurements make plausible.
   Prediction Plausible(Prediction p) const;
   void PlausibleRange(double* mean, double* bound) const;

@@ -26,17 +26,11 @@
   <sensor>
     <jointpos name="piston_pos" joint="rod"/>
     <jointvel name="piston_vel" joint="rod"/>
-    <plugin name="p_cap" plugin="ahc.cylinder_sensor">
+    <!-- every cylinder and controller quantity, one column each: p_cap, p_rod, valve_cmd, spool,
+         cylinder_force, friction_force, ctrl_mode, friction_est, position_ref, velocity_ref,
+         heave_input, heave_measured, heave_pred (plugin/hydraulics/cylinder_sensor.h) -->
+    <plugin name="cylinder_signals" plugin="ahc.cylinder_sensor">
       <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="p_cap"/>
-    </plugin>
-    <plugin name="p_rod" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="p_rod"/>
-    </plugin>
-    <plugin name="friction_force" plugin="ahc.cylinder_sensor">
-      <config key="actuator" value="cylinder"/>
-      <config key="quantity" value="friction_force"/>
     </plugin>
   </sensor>
 </mujoco>
