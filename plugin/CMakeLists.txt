@@ -11,6 +11,7 @@ add_library(ahc_plugin SHARED
   register.cc
   vessel/vessel.cc
   cable/cable.cc
+  cable/rope.cc
   sensor/heave.cc
   hydraulics/cylinder.cc
   hydraulics/cylinder_sensor.cc

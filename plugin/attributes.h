@@ -16,6 +16,7 @@
 #include "src/core/params.h"
 #include "src/core/predictor.h"
 #include "src/core/sea_state.h"
+#include "src/core/wire_rope.h"
 
 namespace ahc::plugin {
 
@@ -25,6 +26,14 @@ inline constexpr ParamSpec kVesselMapping[] = {
 inline constexpr ParamSpec kCableMapping[] = {
     Text("tendon", "cable", "the spatial tendon along which the rope runs"),
 };
+
+inline constexpr ParamSpec kRopeMapping[] = {
+    Text("tendon", "rope_air", "the spatial tendon of the in-air part, ending where the rope "
+         "leaves the last sheave (the exit point)"),
+    Text("hook", "hook", "the site on the payload where the rope ends"),
+};
+// The ahc.rope sensor's values, in order (the app's column names).
+inline constexpr const char* kRopeQuantities[] = {"cable_tension", "payload_tension"};
 
 inline constexpr ParamSpec kCylinderMapping[] = {
     Text("controller", "", "ahc.controller instance that closes the loop (empty: open loop)"),
@@ -86,6 +95,8 @@ inline std::vector<PluginAttributes> AllPluginAttributes() {
        {SeaStateParams::Specs(), kVesselMapping}},
       {"ahc.cable", "tension-only elastic hoisting rope along a spatial tendon",
        {RopeParams::Specs(), kCableMapping}},
+      {"ahc.rope", "wire rope with mass: lumped nodes below the sheave, a tendon above it",
+       {WireRopeParams::Specs(), kRopeMapping}},
       {"ahc.cylinder", "servo valve + differential cylinder + LuGre rod friction (the plant)",
        {CylinderParams::Specs(), LuGreParams::Specs(), kCylinderMapping}},
       {"ahc.controller", "state-constrained VS controller: its own nominal model, gains, bounds",

@@ -1,6 +1,7 @@
 #include <mujoco/mjplugin.h>
 
 #include "plugin/cable/cable.h"
+#include "plugin/cable/rope.h"
 #include "plugin/control/controller.h"
 #include "plugin/hydraulics/cylinder.h"
 #include "plugin/hydraulics/cylinder_sensor.h"
@@ -12,6 +13,7 @@ namespace ahc::plugin {
 mjPLUGIN_LIB_INIT(ahc) {
   Vessel::RegisterPlugin();
   Cable::RegisterPlugin();
+  Rope::RegisterPlugin();
   HeaveSensor::RegisterPlugin();
   CylinderActuator::RegisterPlugin();
   CylinderSensor::RegisterPlugin();

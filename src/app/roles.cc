@@ -37,28 +37,45 @@ std::span<const RoleSpec> Roles() { return kRoles; }
 
 namespace {
 
-bool IsCylinderSensor(const mjModel* m, int sensor) {
-  if (m->sensor_type[sensor] != mjSENS_PLUGIN) return false;
+// The names of a plugin sensor's values where its plugin declares them (empty otherwise).
+std::vector<std::string> QuantityNames(const mjModel* m, int sensor) {
+  std::vector<std::string> names;
+  if (m->sensor_type[sensor] != mjSENS_PLUGIN) return names;
   const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[m->sensor_plugin[sensor]]);
-  return p && std::strcmp(p->name, "ahc.cylinder_sensor") == 0 &&
-         m->sensor_dim[sensor] == plugin::kCylinderQuantityCount;
+  if (p && std::strcmp(p->name, "ahc.cylinder_sensor") == 0) {
+    for (const plugin::QuantitySpec& q : plugin::kCylinderQuantities) names.push_back(q.name);
+  } else if (p && std::strcmp(p->name, "ahc.rope") == 0) {
+    for (const char* q : plugin::kRopeQuantities) names.push_back(q);
+  }
+  if (static_cast<int>(names.size()) != m->sensor_dim[sensor]) names.clear();
+  return names;
 }
 
 }  // namespace
 
 std::vector<Column> Columns(const mjModel* m) {
-  int cylinder_sensors = 0;
-  for (int i = 0; i < m->nsensor; ++i) cylinder_sensors += IsCylinderSensor(m, i);
+  // Sensors with named values: prefixed with the sensor's name where another of the same
+  // plugin would give the same names.
+  std::vector<int> same(m->nsensor, 0);
+  for (int i = 0; i < m->nsensor; ++i) {
+    for (int j = 0; j < m->nsensor; ++j) {
+      if (!QuantityNames(m, i).empty() && m->sensor_type[j] == mjSENS_PLUGIN &&
+          m->sensor_type[i] == mjSENS_PLUGIN &&
+          m->plugin[m->sensor_plugin[i]] == m->plugin[m->sensor_plugin[j]]) {
+        ++same[i];
+      }
+    }
+  }
   std::vector<Column> cols;
   for (int i = 0; i < m->nsensor; ++i) {
     const char* name = mj_id2name(m, mjOBJ_SENSOR, i);
     if (!name || !*name) continue;
     const int dim = m->sensor_dim[i];
+    const std::vector<std::string> quantities = QuantityNames(m, i);
     for (int k = 0; k < dim; ++k) {
       std::string col = dim == 1 ? std::string(name) : std::string(name) + "_" + std::to_string(k);
-      if (IsCylinderSensor(m, i)) {
-        col = std::string(cylinder_sensors > 1 ? std::string(name) + "." : "") +
-              plugin::kCylinderQuantities[k].name;
+      if (!quantities.empty()) {
+        col = (same[i] > 1 ? std::string(name) + "." : std::string()) + quantities[k];
       }
       cols.push_back({col, i, m->sensor_adr[i] + k});
     }

@@ -4,6 +4,7 @@ add_library(ahc_core STATIC
   sea_state.cc
   spectrum.cc
   cable.cc
+  wire_rope.cc
   friction.cc
   hydraulics.cc
   controller.cc

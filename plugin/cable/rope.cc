@@ -1,0 +1,190 @@
+#include "plugin/cable/rope.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "plugin/attributes.h"
+#include "plugin/cable/cable.h"
+#include "plugin/config.h"
+#include "plugin/lifecycle.h"
+
+namespace ahc::plugin {
+namespace {
+
+constexpr char kName[] = "ahc.rope";
+constexpr float kRopeRgba[4] = {0.12f, 0.12f, 0.12f, 1.0f};
+
+Vec3 ToVec(const mjtNum* p) { return Vec3(p[0], p[1], p[2]); }
+
+// Linear velocity of a site (world frame) from the step's kinematics.
+Vec3 SiteVelocity(const mjModel* m, const mjData* d, int site) {
+  mjtNum v[6];
+  mj_objectVelocity(m, d, mjOBJ_SITE, site, v, 0);
+  return Vec3(v[3], v[4], v[5]);
+}
+
+}  // namespace
+
+std::unique_ptr<Rope> Rope::Create(const mjModel* m, int instance) {
+  const WireRopeParams p = WireRopeParams::From(ReadConfig(m, instance, WireRopeParams::Specs(),
+                                                           kName));
+  const ParamSet map = ReadConfig(m, instance, kRopeMapping, kName);
+  Wiring w;
+  const std::string tattr = std::string(kName) + " attribute 'tendon'";
+  w.tendon = RequireId(m, mjOBJ_TENDON, map.Text("tendon"), tattr);
+  if (m->tendon_stiffness[w.tendon] != 0 || m->tendon_damping[w.tendon] != 0) {
+    FailConfig(tattr + " = \"" + map.Text("tendon") + "\": the tendon has stiffness or damping "
+               "of its own; set both to 0, the rope force comes from this plugin");
+  }
+  const int last = m->tendon_adr[w.tendon] + m->tendon_num[w.tendon] - 1;
+  if (m->wrap_type[last] != mjWRAP_SITE) {
+    FailConfig(tattr + " = \"" + map.Text("tendon") + "\": must end at a site (where the rope "
+               "leaves the last sheave)");
+  }
+  w.exit_site = m->wrap_objid[last];
+  w.exit_body = m->site_bodyid[w.exit_site];
+  w.hook_site = RequireId(m, mjOBJ_SITE, map.Text("hook"), std::string(kName) + " attribute 'hook'");
+  w.hook_body = m->site_bodyid[w.hook_site];
+  const Vec3 gravity = ToVec(m->opt.gravity);
+  const double g = gravity.norm();
+  const double mass = m->body_subtreemass[w.hook_body];
+  if (InReferenceScratch() || !(g > 0)) {
+    // The scratch only needs kinematics: a placeholder chain (no statics to derive).
+    WireRope rope(p, 1.0, std::max(mass, 1.0), gravity.norm() > 0 ? gravity : Vec3(0, 0, -1));
+    return std::unique_ptr<Rope>(
+        new Rope(std::move(rope), w, 1.0, std::vector<double>(6 * (p.segments - 1), 0.0)));
+  }
+  const ReferencePose ref(m);
+  const Vec3 top = ToVec(ref.data()->site_xpos + 3 * w.exit_site);
+  const Vec3 hook = ToVec(ref.data()->site_xpos + 3 * w.hook_site);
+  const Vec3 span = hook - top;
+  const double down = span.dot(gravity / g);
+  const double off = (span - down * gravity / g).norm();
+  const std::string where = std::string(kName) + " attribute 'hook' = \"" + map.Text("hook") +
+                            "\"";
+  if (!(down > 0) || off > 0.01 * down) {
+    FailConfig(where + ": the hook must hang below the exit point (site \"" +
+               std::string(mj_id2name(m, mjOBJ_SITE, w.exit_site) ?: "?") + "\"), within 1 % of the "
+               "vertical; it is " + FormatNumber(down) + " m below and " + FormatNumber(off) +
+               " m to the side");
+  }
+  const double weight = mass * g;
+  const double length = WireRope::LengthForDistance(p, span.norm(), weight, g);
+  WireRope rope(p, length, mass, gravity);
+  const double top_tension = weight + p.mass_per_length * length * g;  // at the sheave
+  if (top_tension > p.mbl) {
+    FailConfig(std::string(kName) + ": the static top tension " +
+               FormatNumber(std::round(top_tension)) + " N (payload " + FormatNumber(mass) +
+               " kg, " + FormatNumber(std::round(length * 1e3) / 1e3) + " m of rope at " + FormatNumber(p.mass_per_length) +
+               " kg/m) is above the rope's MBL " + FormatNumber(std::round(p.mbl)) + " N");
+  }
+  std::vector<double> initial(rope.StateSize());
+  const double air_l0 =
+      rope.StaticState(top, hook, weight, ref.data()->ten_length[w.tendon], initial.data());
+  return std::unique_ptr<Rope>(new Rope(std::move(rope), w, air_l0, std::move(initial)));
+}
+
+void Rope::Reset(mjtNum* state) const { std::copy(initial_.begin(), initial_.end(), state); }
+
+RopeEnds Rope::Ends(const mjModel* m, const mjData* d) const {
+  RopeEnds e;
+  e.top = ToVec(d->site_xpos + 3 * w_.exit_site);
+  e.top_velocity = SiteVelocity(m, d, w_.exit_site);
+  e.air_length = d->ten_length[w_.tendon];
+  e.air_rate = d->ten_velocity[w_.tendon];
+  e.hook = ToVec(d->site_xpos + 3 * w_.hook_site);
+  e.hook_velocity = SiteVelocity(m, d, w_.hook_site);
+  return e;
+}
+
+void Rope::Compute(const mjModel* m, mjData* d, int instance, int capability) const {
+  const mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
+  const RopeEnds e = Ends(m, d);
+  const RopeForces f = rope_.Forces(state, e, air_l0_);
+  if (capability & mjPLUGIN_PASSIVE) {
+    const int adr = m->ten_J_rowadr[w_.tendon];
+    for (int k = 0; k < m->ten_J_rownnz[w_.tendon]; ++k) {
+      d->qfrc_passive[m->ten_J_colind[adr + k]] -= f.sheave_tension * d->ten_J[adr + k];
+    }
+    mjtNum force[3], torque[3] = {0, 0, 0}, point[3];
+    // The top segment pulls the exit point toward node 1; its upper half hangs there.
+    const double half = 0.5 * rope_.node_mass();
+    for (int k = 0; k < 3; ++k) {
+      force[k] = f.top_tension * f.top_direction(k) + half * m->opt.gravity[k];
+      point[k] = e.top(k);
+    }
+    mj_applyFT(m, d, force, torque, point, w_.exit_body, d->qfrc_passive);
+    // The bottom segment and half its weight on the payload, at the hook.
+    for (int k = 0; k < 3; ++k) {
+      force[k] = f.bottom_tension * f.bottom_direction(k) + half * m->opt.gravity[k];
+      point[k] = e.hook(k);
+    }
+    mj_applyFT(m, d, force, torque, point, w_.hook_body, d->qfrc_passive);
+  }
+  if (capability & mjPLUGIN_SENSOR) {
+    for (int j = 0; j < m->nsensor; ++j) {
+      if (m->sensor_type[j] == mjSENS_PLUGIN && m->sensor_plugin[j] == instance) {
+        d->sensordata[m->sensor_adr[j]] = f.sheave_tension;
+        d->sensordata[m->sensor_adr[j] + 1] = f.hook_tension;
+      }
+    }
+  }
+}
+
+void Rope::Advance(const mjModel* m, mjData* d, int instance) const {
+  rope_.Step(d->plugin_state + m->plugin_stateadr[instance], Ends(m, d), air_l0_,
+             m->opt.timestep, {}, &ws_);
+}
+
+void Rope::Visualize(const mjModel* m, const mjData* d, mjvScene* scn, int instance) const {
+  const mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
+  const int n = rope_.nodes();
+  const double width = 0.5 * std::max(rope_.params().diameter, 0.02);
+  Vec3 prev = ToVec(d->site_xpos + 3 * w_.exit_site);
+  for (int i = 0; i <= n && scn->ngeom < scn->maxgeom; ++i) {
+    const Vec3 next = i < n ? ToVec(state + 3 * i) : ToVec(d->site_xpos + 3 * w_.hook_site);
+    mjvGeom* g = scn->geoms + scn->ngeom;
+    mjv_initGeom(g, mjGEOM_CAPSULE, nullptr, nullptr, nullptr, kRopeRgba);
+    mjv_connector(g, mjGEOM_CAPSULE, width, prev.data(), next.data());
+    g->category = mjCAT_DECOR;
+    ++scn->ngeom;
+    prev = next;
+  }
+}
+
+void Rope::RegisterPlugin() {
+  mjpPlugin plugin;
+  mjp_defaultPlugin(&plugin);
+  plugin.name = kName;
+  plugin.capabilityflags |= mjPLUGIN_PASSIVE | mjPLUGIN_SENSOR;
+  plugin.needstage = mjSTAGE_VEL;
+  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
+  plugin.nattribute = attributes.size();
+  plugin.attributes = attributes.data();
+  BindLifecycle<Rope>(&plugin);
+  plugin.nstate = +[](const mjModel* m, int instance) {
+    try {
+      const WireRopeParams p =
+          WireRopeParams::From(ReadConfig(m, instance, WireRopeParams::Specs(), kName));
+      return 6 * (p.segments - 1);
+    } catch (const ConfigError&) {
+      return 0;  // init reports the error
+    }
+  };
+  plugin.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
+    if (data) reinterpret_cast<const Rope*>(data)->Reset(state);  // null: left out (scratch)
+  };
+  plugin.nsensordata = +[](const mjModel*, int, int) { return 2; };
+  plugin.advance = +[](const mjModel* m, mjData* d, int instance) {
+    if (d->plugin_data[instance]) InstanceOf<Rope>(d, instance).Advance(m, d, instance);
+  };
+  plugin.visualize = +[](const mjModel* m, mjData* d, const mjvOption*, mjvScene* scn,
+                         int instance) {
+    if (d->plugin_data[instance]) InstanceOf<Rope>(d, instance).Visualize(m, d, scn, instance);
+  };
+  mjp_registerPlugin(&plugin);
+}
+
+}  // namespace ahc::plugin

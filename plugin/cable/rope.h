@@ -1,0 +1,70 @@
+// ahc.rope: a hoisting wire rope with mass (src/core/wire_rope.h). The paid-out part below the
+// sheave is a chain of lumped nodes that this plugin integrates; the wrapped, in-air part is a
+// MuJoCo spatial tendon, in series with the chain's top segment.
+//
+// Contract
+//   <extension><plugin plugin="ahc.rope"><instance name=...>: the rope table of plugin/README.md
+//     (diameter, EA, mass per length, MBL, damping ratio, segments) and the mapping: `tendon`
+//     (the in-air part, stiffness and damping 0, ending at a site: the exit point where the rope
+//     leaves the last sheave) and `hook` (a site on the payload body).
+//   Derived at load (reference pose qpos0): the paid-out unstretched length L, from the exit
+//     point's distance to the hook and the static tension profile (payload and rope weight), and
+//     the in-air part's unstretched length; the chain starts straight and at rest, in
+//     equilibrium. Refused by name: a hook not below the exit point (more than 1 % off the
+//     vertical), a static top tension above the MBL.
+//   compute (passive, at the velocity stage): the tension at the sheave (the top segment's,
+//     plus the weight of its upper half) acts along the tendon (-T J); the top segment and its
+//     upper half's weight act on the exit point's body; the bottom segment and its lower half's
+//     weight on the payload at the hook. (The in-air part stretches with the top segment's
+//     strain: the half segment's weight is left out of its stretch, < 1 mm.)
+//   advance: the nodes take one linearly implicit Euler step with the ends moving as at the
+//     step's start.
+//   Sensor (one per instance, 2 values): cable_tension (at the sheave: what the in-air part,
+//     the sheaves and the pulley carry) and payload_tension (at the hook) [N].
+//   plugin_state: the S - 1 nodes' positions, then their velocities [m], [m/s] (world frame);
+//     reset to the static chain.
+//   visualize: the chain drawn as the rope, from the exit point to the hook.
+#ifndef AHC_PLUGIN_CABLE_ROPE_H_
+#define AHC_PLUGIN_CABLE_ROPE_H_
+
+#include <memory>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "src/core/wire_rope.h"
+
+namespace ahc::plugin {
+
+class Rope {
+ public:
+  static void RegisterPlugin();
+  static std::unique_ptr<Rope> Create(const mjModel* m, int instance);  // throws ConfigError
+
+  void Reset(mjtNum* state) const;
+  void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
+  void Advance(const mjModel* m, mjData* d, int instance) const;
+  void Visualize(const mjModel* m, const mjData* d, mjvScene* scn, int instance) const;
+
+  const WireRope& rope() const { return rope_; }
+  double air_unstretched() const { return air_l0_; }
+
+ private:
+  struct Wiring {
+    int tendon = -1, exit_site = -1, exit_body = -1, hook_site = -1, hook_body = -1;
+  };
+  Rope(WireRope rope, Wiring w, double air_l0, std::vector<double> initial)
+      : rope_(std::move(rope)), w_(w), air_l0_(air_l0), initial_(std::move(initial)),
+        ws_(rope_.MakeWorkspace()) {}
+  RopeEnds Ends(const mjModel* m, const mjData* d) const;
+
+  WireRope rope_;
+  Wiring w_;
+  double air_l0_;
+  std::vector<double> initial_;  // the static chain (reset)
+  mutable WireRope::Workspace ws_;  // scratch owned by this mjData
+};
+
+}  // namespace ahc::plugin
+
+#endif  // AHC_PLUGIN_CABLE_ROPE_H_

@@ -1,0 +1,236 @@
+#include "core/wire_rope.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace ahc {
+namespace {
+
+// Steel wire rope, 6x36 class with a steel core (IWRC), grade 1960, the usual offshore lifting
+// rope; catalogue factors as in EN 12385-4: mass 4.16 kg/m per (d/mm)^2 x 1e-3, minimum breaking
+// load K d^2 R with K = 0.356 and R = 1960 N/mm^2; EA from a metallic area of 0.58 d^2 at a rope
+// modulus of 110 GPa (25 mm: 2.6 kg/m, 436 kN, 40 MN).
+constexpr double kMassFactor = 4160.0;               // [kg/m per m^2 of d^2]
+constexpr double kMblFactor = 0.356 * 1960e6;        // [N per m^2 of d^2]
+constexpr double kEaFactor = 0.58 * 110e9;           // [N per m^2 of d^2]
+
+constexpr ParamSpec kWireRopeSpecs[] = {
+    Real("diameter", "m", 0.025, 0.004, 0.2, "nominal rope diameter d"),
+    Real("ea", "N", 0.0, 0.0, 1.0e11,
+         "axial stiffness EA; 0: derived, 0.58 d^2 x 110 GPa (6x36 IWRC; 40 MN at 25 mm)"),
+    Real("mass_per_length", "kg/m", 0.0, 0.0, 1000.0,
+         "rope mass per length mu; 0: derived, 4160 d^2 (6x36 IWRC, EN 12385-4; 2.6 kg/m at 25 mm)"),
+    Real("mbl", "N", 0.0, 0.0, 1.0e9,
+         "minimum breaking load; 0: derived, 0.356 d^2 x 1960 MPa (6x36 IWRC grade 1960; 436 kN "
+         "at 25 mm)"),
+    Real("damping_ratio", "1", 0.05, 0.0, 0.5,
+         "damping ratio of the fundamental axial mode (the payload on the rope), the same at "
+         "every length (stiffness-proportional internal damping)"),
+    Integer("segments", 20, 1, 1000, "hanging segments S (S - 1 lumped nodes)"),
+};
+
+}  // namespace
+
+std::span<const ParamSpec> WireRopeParams::Specs() { return kWireRopeSpecs; }
+
+WireRopeParams WireRopeParams::From(const ParamSet& s) {
+  WireRopeParams p;
+  p.diameter = s.Real("diameter");
+  const double d2 = p.diameter * p.diameter;
+  p.ea = s.Real("ea") > 0 ? s.Real("ea") : kEaFactor * d2;
+  p.mass_per_length = s.Real("mass_per_length") > 0 ? s.Real("mass_per_length") : kMassFactor * d2;
+  p.mbl = s.Real("mbl") > 0 ? s.Real("mbl") : kMblFactor * d2;
+  p.damping_ratio = s.Real("damping_ratio");
+  p.segments = static_cast<int>(s.Integer("segments"));
+  return p;
+}
+
+double RopeFundamental(double ea, double mu, double length, double payload_mass) {
+  const double r = mu * length / payload_mass;
+  // beta tan beta = r on (0, pi/2): f = beta sin beta - r cos beta rises from -r to pi/2.
+  double lo = 0, hi = std::numbers::pi / 2;
+  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (mid * std::sin(mid) - r * std::cos(mid) < 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi) * std::sqrt(ea / mu) / length;
+}
+
+WireRope::WireRope(const WireRopeParams& p, double length, double payload_mass,
+                   const Vec3& gravity)
+    : p_(p), length_(length), g_(gravity) {
+  if (!(length > 0)) FailConfig("rope length = " + FormatNumber(length) + " m: must be > 0");
+  if (p.segments < 1) {
+    FailConfig("segments = " + std::to_string(p.segments) + ": must be at least 1");
+  }
+  l_ = length / p.segments;
+  mu_ = p.mass_per_length;
+  const double omega = RopeFundamental(p.ea, mu_, length, payload_mass);
+  tau_ = 2 * p.damping_ratio / omega;
+}
+
+double WireRope::StaticTopTension(double w) const {
+  return w + mu_ * g_.norm() * (length_ - 0.5 * l_);
+}
+
+double WireRope::StaticHangingLength(double w) const {
+  const double g = g_.norm();
+  double sum = 0;
+  for (int i = 1; i <= p_.segments; ++i) {
+    const double t = w + mu_ * g * l_ * (0.5 + p_.segments - i);
+    sum += l_ * (1 + t / p_.ea);
+  }
+  return sum;
+}
+
+double WireRope::LengthForDistance(const WireRopeParams& p, double distance, double w, double g) {
+  // S l + (l / EA) (S W + mu g l S^2 / 2) = distance: a l^2 + b l - distance = 0.
+  const double s = p.segments;
+  const double a = p.mass_per_length * g * s * s / (2 * p.ea);
+  const double b = s * (1 + w / p.ea);
+  const double l = a > 0 ? (-b + std::sqrt(b * b + 4 * a * distance)) / (2 * a) : distance / b;
+  return s * l;
+}
+
+double WireRope::StaticState(const Vec3& top, const Vec3& hook, double w, double air_length,
+                             double* state) const {
+  const Vec3 u = (hook - top).normalized();
+  const double g = g_.norm(), s = p_.segments;
+  // Segment i carries W + mu g l (S - i + 1/2): the nodes below it and the half segment at the
+  // hook.
+  Vec3 p = top;
+  const int n = nodes();
+  for (int i = 1; i <= n; ++i) {
+    const double t = w + mu_ * g * l_ * (0.5 + s - i);
+    p += u * l_ * (1 + t / p_.ea);
+    state[3 * (i - 1)] = p.x();
+    state[3 * (i - 1) + 1] = p.y();
+    state[3 * (i - 1) + 2] = p.z();
+  }
+  std::fill(state + 3 * n, state + 6 * n, 0.0);
+  return air_length * p_.ea / (p_.ea + StaticTopTension(w));
+}
+
+double WireRope::Tension(double l0, double length, double rate) const {
+  if (length <= l0) return 0.0;
+  const double k = p_.ea / l0;
+  return std::max(0.0, k * (length - l0) + tau_ * k * rate);
+}
+
+RopeForces WireRope::Forces(const double* state, const RopeEnds& e, double air_l0) const {
+  const int n = nodes();
+  RopeForces f;
+  const Vec3 p1 = n > 0 ? Vec3(state[0], state[1], state[2]) : e.hook;
+  const Vec3 v1 = n > 0 ? Vec3(state[3 * n], state[3 * n + 1], state[3 * n + 2]) : e.hook_velocity;
+  Vec3 d = p1 - e.top;
+  double len = d.norm();
+  f.top_direction = len > 0 ? Vec3(d / len) : Vec3(0, 0, -1);
+  f.top_tension = Tension(air_l0 + l_, e.air_length + len,
+                          e.air_rate + f.top_direction.dot(v1 - e.top_velocity));
+  const double half = 0.5 * node_mass();
+  f.sheave_tension = f.top_tension + half * g_.dot(f.top_direction);
+  if (n == 0) {
+    f.bottom_tension = f.top_tension;
+    f.bottom_direction = -f.top_direction;
+    f.hook_tension = f.bottom_tension + half * g_.dot(f.bottom_direction);
+    return f;
+  }
+  const Vec3 pn(state[3 * (n - 1)], state[3 * (n - 1) + 1], state[3 * (n - 1) + 2]);
+  const Vec3 vn(state[3 * (2 * n - 1)], state[3 * (2 * n - 1) + 1], state[3 * (2 * n - 1) + 2]);
+  d = pn - e.hook;
+  len = d.norm();
+  f.bottom_direction = len > 0 ? Vec3(d / len) : Vec3(0, 0, 1);
+  f.bottom_tension = Tension(l_, len, f.bottom_direction.dot(vn - e.hook_velocity));
+  f.hook_tension = f.bottom_tension + half * g_.dot(f.bottom_direction);
+  return f;
+}
+
+WireRope::Workspace WireRope::MakeWorkspace() const {
+  const int n = std::max(1, nodes());
+  Workspace ws;
+  ws.diag.assign(n, Eigen::Matrix3d::Zero());
+  ws.upper.assign(n, Eigen::Matrix3d::Zero());
+  ws.cprime.assign(n, Eigen::Matrix3d::Zero());
+  ws.rhs.assign(n, Vec3::Zero());
+  ws.dprime.assign(n, Vec3::Zero());
+  return ws;
+}
+
+void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
+                    std::span<const Vec3> external, Workspace* ws) const {
+  const int n = nodes();
+  if (n == 0) return;
+  const double m = node_mass();
+  auto pos = [&](int i) -> Vec3 {  // i = 0 top, 1..n nodes, n + 1 hook
+    if (i == 0) return e.top;
+    if (i == n + 1) return e.hook;
+    return Vec3(state[3 * (i - 1)], state[3 * (i - 1) + 1], state[3 * (i - 1) + 2]);
+  };
+  auto vel = [&](int i) -> Vec3 {
+    if (i == 0) return e.top_velocity;
+    if (i == n + 1) return e.hook_velocity;
+    const double* v = state + 3 * n + 3 * (i - 1);
+    return Vec3(v[0], v[1], v[2]);
+  };
+  for (int i = 0; i < n; ++i) {
+    ws->diag[i] = m * Eigen::Matrix3d::Identity();
+    ws->upper[i].setZero();
+    ws->rhs[i] = h * (m * g_ + (external.empty() ? Vec3::Zero() : external[i]));
+  }
+  // Segment j joins point j - 1 (upper) and point j (lower), j = 1 .. n + 1.
+  for (int j = 1; j <= n + 1; ++j) {
+    const Vec3 pu = pos(j - 1), pl = pos(j), vu = vel(j - 1), vl = vel(j);
+    const Vec3 d = pu - pl;
+    const double len = d.norm();
+    if (!(len > 0)) continue;
+    const Vec3 u = d / len;  // from the lower point up
+    const bool top = j == 1;
+    const double l0 = top ? air_l0 + l_ : l_;
+    const double stretched = top ? e.air_length + len : len;
+    const double rate = u.dot(vu - vl) + (top ? e.air_rate : 0.0);
+    const double t = Tension(l0, stretched, rate);
+    if (t <= 0) continue;
+    const double k = p_.ea / l0, c = tau_ * k;
+    const Eigen::Matrix3d nn = u * u.transpose();
+    const Eigen::Matrix3d ks = k * nn + (t / len) * (Eigen::Matrix3d::Identity() - nn);
+    const Eigen::Matrix3d s = h * c * nn + h * h * ks;
+    // Force t u on the lower point, -t u on the upper; the implicit terms.
+    const Vec3 drift = h * h * (ks * (vu - vl) + (top ? Vec3(k * e.air_rate * u) : Vec3::Zero()));
+    const int a = j - 2, b = j - 1;  // node indices (0-based) of the upper and lower points
+    if (b < n) {
+      ws->diag[b] += s;
+      ws->rhs[b] += h * t * u + drift;
+    }
+    if (a >= 0) {
+      ws->diag[a] += s;
+      ws->rhs[a] -= h * t * u + drift;
+    }
+    if (a >= 0 && b < n) ws->upper[a] -= s;
+  }
+  // Block Thomas (symmetric): the system is SPD (mass plus PSD stiffness and damping).
+  Eigen::Matrix3d denom = ws->diag[0];
+  Eigen::Matrix3d inv = denom.inverse();
+  ws->cprime[0] = inv * ws->upper[0];
+  ws->dprime[0] = inv * ws->rhs[0];
+  for (int i = 1; i < n; ++i) {
+    denom = ws->diag[i] - ws->upper[i - 1].transpose() * ws->cprime[i - 1];
+    inv = denom.inverse();
+    ws->cprime[i] = inv * ws->upper[i];
+    ws->dprime[i] = inv * (ws->rhs[i] - ws->upper[i - 1].transpose() * ws->dprime[i - 1]);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    if (i < n - 1) ws->dprime[i] -= ws->cprime[i] * ws->dprime[i + 1];
+    double* v = state + 3 * n + 3 * i;
+    double* x = state + 3 * i;
+    for (int k = 0; k < 3; ++k) {
+      v[k] += ws->dprime[i](k);
+      x[k] += h * v[k];
+    }
+  }
+}
+
+}  // namespace ahc
