@@ -16,6 +16,7 @@
 #include "src/core/params.h"
 #include "src/core/predictor.h"
 #include "src/core/sea_state.h"
+#include "src/core/winch.h"
 #include "src/core/wire_rope.h"
 
 namespace ahc::plugin {
@@ -31,6 +32,9 @@ inline constexpr ParamSpec kRopeMapping[] = {
     Text("tendon", "rope_air", "the spatial tendon of the in-air part, ending where the rope "
          "leaves the last sheave (the exit point)"),
     Text("hook", "hook", "the site on the payload where the rope ends"),
+};
+inline constexpr ParamSpec kWinchMapping[] = {
+    Text("rope", "rope", "the ahc.rope instance it pays out"),
 };
 // The ahc.rope sensor's values, in order (the app's column names).
 inline constexpr const char* kRopeQuantities[] = {"cable_tension", "payload_tension"};
@@ -97,6 +101,8 @@ inline std::vector<PluginAttributes> AllPluginAttributes() {
        {RopeParams::Specs(), kCableMapping}},
       {"ahc.rope", "wire rope with mass: lumped nodes below the sheave, a tendon above it",
        {WireRopeParams::Specs(), kRopeMapping}},
+      {"ahc.winch", "storage winch: pays the rope out or hauls it in, acceleration-limited",
+       {WinchParams::Specs(), kWinchMapping}},
       {"ahc.cylinder", "servo valve + differential cylinder + LuGre rod friction (the plant)",
        {CylinderParams::Specs(), LuGreParams::Specs(), kCylinderMapping}},
       {"ahc.controller", "state-constrained VS controller: its own nominal model, gains, bounds",

@@ -7,6 +7,7 @@
 #include "plugin/hydraulics/cylinder_sensor.h"
 #include "plugin/sensor/heave.h"
 #include "plugin/vessel/vessel.h"
+#include "plugin/winch/winch.h"
 
 namespace ahc::plugin {
 
@@ -14,6 +15,7 @@ mjPLUGIN_LIB_INIT(ahc) {
   Vessel::RegisterPlugin();
   Cable::RegisterPlugin();
   Rope::RegisterPlugin();
+  WinchPlugin::RegisterPlugin();
   HeaveSensor::RegisterPlugin();
   CylinderActuator::RegisterPlugin();
   CylinderSensor::RegisterPlugin();

@@ -29,4 +29,5 @@ ahc_mujoco_test(rope_test)
 # Benchmark: prints figures, never a pass/fail test. Run: build/bin/ahc_bench
 add_executable(ahc_bench bench.cc)
 target_link_libraries(ahc_bench PRIVATE ahc_app)
+target_include_directories(ahc_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ahc_bench PRIVATE AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -8,6 +8,7 @@
 #include "src/app/renderer.h"
 #include "src/core/predictor.h"
 #include "src/core/sea_state.h"
+#include "tests/rope_column.h"
 
 int main() {
   using Clock = std::chrono::steady_clock;
@@ -34,6 +35,21 @@ int main() {
     const double s = std::chrono::duration<double>(Clock::now() - t0).count();
     std::printf("step (irregular sea, MRU + SMOPA, 200 s): %.2f us/step, %.0f x real time\n",
                 1e6 * s / steps, steps * model->opt.timestep / s);
+  }
+  for (int segments : {25, 50, 100, 200}) {
+    // The rope with mass: 2000 m column, 4 t payload, no frames.
+    ahc::testing::Column c;
+    c.length = 2000;
+    c.segments = segments;
+    ahc::app::ModelPtr model = ahc::testing::LoadColumn(c);
+    ahc::app::DataPtr data(mj_makeData(model.get()));
+    const int steps = 20000;
+    const auto t0 = Clock::now();
+    for (int i = 0; i < steps; ++i) mj_step(model.get(), data.get());
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::printf("step (ahc.rope 2000 m, %d segments): %.2f us/step, %.0f x real time, %.3f us "
+                "per segment\n", segments, 1e6 * s / steps, steps * model->opt.timestep / s,
+                1e6 * s / steps / segments);
   }
   for (const char* method : {"peaks", "pem"}) {
     // SMOPA alone on a JONSWAP record at 20 Hz: cost per sample, identifications included.

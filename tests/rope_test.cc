@@ -15,90 +15,20 @@
 #include <mujoco/mujoco.h>
 
 #include "src/app/model.h"
+#include "src/core/winch.h"
 #include "src/core/wire_rope.h"
 #include "tests/mujoco_test_util.h"
+#include "tests/rope_column.h"
 
 namespace ahc::app {
 namespace {
 
-namespace fs = std::filesystem;
 constexpr double kPi = std::numbers::pi;
-constexpr double kG = 9.81, kPayload = 4000;
-
-struct Column {
-  double length = 100;   // unstretched paid-out length [m]
-  int segments = 20;
-  double damping_ratio = 0.05;
-  double heave_amplitude = 0, heave_period = 8;  // prescribed heave of the exit point
-  std::string extra;     // more rope config
-};
-
-// The scene text: the exit point 0.01 m below an anchor (the in-air part), the payload hung at
-// the static stretched length below it, so the plugin derives `length` back.
-std::string ColumnXml(const Column& c) {
-  WireRopeParams p;
-  p.diameter = 0.025;
-  p.ea = 0.58 * 110e9 * p.diameter * p.diameter;
-  p.mass_per_length = 4160 * p.diameter * p.diameter;
-  p.mbl = 1e9;
-  p.segments = c.segments;
-  const WireRope rope(p, c.length, kPayload, Vec3(0, 0, -kG));
-  const double drop = rope.StaticHangingLength(kPayload * kG);
-  const bool heave = c.heave_amplitude > 0;
-  char buf[4096];
-  std::snprintf(buf, sizeof(buf), R"(<mujoco model="rope_column">
-  <option timestep="0.001" integrator="implicitfast" gravity="0 0 -%g"><flag contact="disable"/></option>
-  <size memory="64M"/>
-  <extension>
-    %s
-    <plugin plugin="ahc.rope"><instance name="rope">
-      <config key="segments" value="%d"/><config key="damping_ratio" value="%g"/>%s
-    </instance></plugin>
-  </extension>
-  <worldbody>
-    <body name="crane">
-      %s
-      <inertial pos="0 0 0" mass="1e6" diaginertia="1 1 1"/>
-      <site name="anchor" pos="0 0 0.01"/>
-      <site name="exit" pos="0 0 0"/>
-    </body>
-    <body name="payload" pos="0 0 %.9f">
-      <freejoint/>
-      <inertial pos="0 0 0" mass="%g" diaginertia="1813 1813 2667"/>
-      <site name="hook" pos="0 0 0.5"/>
-      <site name="cog" pos="0 0 0"/>
-    </body>
-  </worldbody>
-  <tendon><spatial name="rope_air"><site site="anchor"/><site site="exit"/></spatial></tendon>
-  <sensor>
-    <plugin name="rope" instance="rope"/>
-    <framepos name="payload_pos" objtype="site" objname="cog"/>
-  </sensor>
-</mujoco>)",
-                kG,
-                heave ? "<plugin plugin=\"ahc.vessel\"><instance name=\"sea\"><config key=\"joint\" "
-                        "value=\"heave\"/><config key=\"ramp\" value=\"2\"/></instance></plugin>"
-                      : "",
-                c.segments, c.damping_ratio, c.extra.c_str(),
-                heave ? "<joint name=\"heave\" type=\"slide\" axis=\"0 0 1\"/>" : "",
-                -drop - 0.5, kPayload);
-  std::string xml = buf;
-  if (heave) {
-    const std::string sea = "<config key=\"amplitude\" value=\"" + std::to_string(c.heave_amplitude) +
-                            "\"/><config key=\"period\" value=\"" +
-                            std::to_string(c.heave_period) + "\"/>";
-    xml.replace(xml.find("<config key=\"ramp\""), 0, sea);
-  }
-  return xml;
-}
-
-ModelPtr LoadColumn(const Column& c) {
-  const fs::path dir = fs::temp_directory_path() / ("ahc_rope_test_" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  const fs::path file = dir / "column.xml";
-  std::ofstream(file) << ColumnXml(c);
-  return LoadModel(file.string(), {});
-}
+using ahc::testing::Column;
+using ahc::testing::ColumnXml;
+using ahc::testing::LoadColumn;
+using ahc::testing::kG;
+using ahc::testing::kPayload;
 
 double RopeMass(double length) { return 4160 * 0.025 * 0.025 * length; }
 
@@ -203,6 +133,56 @@ TEST(Rope, DoublingTheSegmentsChangesTheResonantPeakByAtMostTwoPercent) {
               "100 %.0f N (%+.2f %%)\n", a, b, 100 * (b / a - 1), c, 100 * (c / b - 1));
   EXPECT_LE(std::abs(c / b - 1), 0.02);
   EXPECT_LE(std::abs(b / a - 1), 0.02);
+}
+
+// Paying out 30 m at 0.5 m/s from 100 m: the winch's paid-out length follows the commanded
+// trapezoid (closed form) within 0.5 % of the run; the payload ends lowered by the static
+// stretched length of what was paid out; the top tension never jumps by more than 1 % of static
+// from one step to the next (every segment takes its share: no boundary moves).
+TEST(Rope, WinchPaysOutSmoothlyAlongItsProfile) {
+  Column c;
+  c.length = 100;
+  c.segments = 50;
+  c.winch = "<config key=\"speed\" value=\"0.5\"/><config key=\"start\" value=\"1\"/>"
+            "<config key=\"stop_length\" value=\"130\"/>"
+            "<config key=\"acceleration\" value=\"0.2\"/>";
+  ModelPtr model = LoadColumn(c);
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  mj_forward(m, d);
+  const int top = ahc::testing::SignalAdr(m, "cable_tension");
+  const int z = ahc::testing::SignalAdr(m, "payload_pos_2");
+  const int winch = mj_name2id(m, mjOBJ_PLUGIN, "winch");
+  const double static_top = d->sensordata[top], z0 = d->sensordata[z];
+  WinchParams wp{0.5, 1, 130, 0.2};
+  const Winch profile(wp, 100);
+  double worst_length = 0, worst_jump = 0, prev = static_top;
+  while (d->time < 80) {
+    mj_step(m, d);
+    const double paid = d->plugin_state[m->plugin_stateadr[winch]];
+    worst_length = std::max(worst_length, std::abs(paid - profile.ProfileLength(d->time)));
+    worst_jump = std::max(worst_jump, std::abs(d->sensordata[top] - prev));
+    prev = d->sensordata[top];
+  }
+  const double paid = d->plugin_state[m->plugin_stateadr[winch]];
+  const double drop = z0 - d->sensordata[z];
+  // What 30 m of rope stretches to between the payload and the 100 m above it, at rest.
+  WireRopeParams p;
+  p.ea = 0.58 * 110e9 * 0.025 * 0.025;
+  p.mass_per_length = 4160 * 0.025 * 0.025;
+  p.segments = 50;
+  const double expected = WireRope(p, 130, kPayload, Vec3(0, 0, -kG)).StaticHangingLength(kPayload * kG) -
+                          WireRope(p, 100, kPayload, Vec3(0, 0, -kG)).StaticHangingLength(kPayload * kG);
+  std::printf("winch: paid out %.4f m (stop 130), worst |L - profile| %.2e m (%.4f %% of 30 m); "
+              "payload lowered %.4f m, static stretched %.4f m (%+.3f %%); largest tension step "
+              "%.2f N (%.4f %% of static %.0f N)\n", paid, worst_length, 100 * worst_length / 30,
+              drop, expected, 100 * (drop / expected - 1), worst_jump, 100 * worst_jump / static_top,
+              static_top);
+  EXPECT_NEAR(paid, 130, 1e-9);
+  EXPECT_LE(worst_length, 0.005 * 30);
+  EXPECT_NEAR(drop, expected, 0.005 * expected);
+  EXPECT_LE(worst_jump, 0.01 * static_top);
 }
 
 std::string ColumnError(const Column& c, const std::string& xml_override = "") {

@@ -9,6 +9,7 @@
 #include "plugin/cable/cable.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
+#include "plugin/winch/winch.h"
 
 namespace ahc::plugin {
 namespace {
@@ -27,62 +28,93 @@ Vec3 SiteVelocity(const mjModel* m, const mjData* d, int site) {
 
 }  // namespace
 
-std::unique_ptr<Rope> Rope::Create(const mjModel* m, int instance) {
-  const WireRopeParams p = WireRopeParams::From(ReadConfig(m, instance, WireRopeParams::Specs(),
-                                                           kName));
+WireRopeStatics Rope::Statics(const mjModel* m, int instance) {
+  WireRopeStatics st;
+  st.params = WireRopeParams::From(ReadConfig(m, instance, WireRopeParams::Specs(), kName));
   const ParamSet map = ReadConfig(m, instance, kRopeMapping, kName);
-  Wiring w;
   const std::string tattr = std::string(kName) + " attribute 'tendon'";
-  w.tendon = RequireId(m, mjOBJ_TENDON, map.Text("tendon"), tattr);
-  if (m->tendon_stiffness[w.tendon] != 0 || m->tendon_damping[w.tendon] != 0) {
+  st.tendon = RequireId(m, mjOBJ_TENDON, map.Text("tendon"), tattr);
+  if (m->tendon_stiffness[st.tendon] != 0 || m->tendon_damping[st.tendon] != 0) {
     FailConfig(tattr + " = \"" + map.Text("tendon") + "\": the tendon has stiffness or damping "
                "of its own; set both to 0, the rope force comes from this plugin");
   }
-  const int last = m->tendon_adr[w.tendon] + m->tendon_num[w.tendon] - 1;
+  const int last = m->tendon_adr[st.tendon] + m->tendon_num[st.tendon] - 1;
   if (m->wrap_type[last] != mjWRAP_SITE) {
     FailConfig(tattr + " = \"" + map.Text("tendon") + "\": must end at a site (where the rope "
                "leaves the last sheave)");
   }
-  w.exit_site = m->wrap_objid[last];
-  w.exit_body = m->site_bodyid[w.exit_site];
-  w.hook_site = RequireId(m, mjOBJ_SITE, map.Text("hook"), std::string(kName) + " attribute 'hook'");
-  w.hook_body = m->site_bodyid[w.hook_site];
+  st.exit_site = m->wrap_objid[last];
+  st.hook_site =
+      RequireId(m, mjOBJ_SITE, map.Text("hook"), std::string(kName) + " attribute 'hook'");
   const Vec3 gravity = ToVec(m->opt.gravity);
-  const double g = gravity.norm();
-  const double mass = m->body_subtreemass[w.hook_body];
-  if (InReferenceScratch() || !(g > 0)) {
+  st.g = gravity.norm();
+  st.payload_mass = m->body_subtreemass[m->site_bodyid[st.hook_site]];
+  st.payload_weight = st.payload_mass * st.g;
+  st.mass_per_length = st.params.mass_per_length;
+  st.mbl = st.params.mbl;
+  if (!(st.g > 0)) FailConfig(std::string(kName) + ": needs gravity (the rope hangs)");
+  const ReferencePose ref(m);
+  st.top = ToVec(ref.data()->site_xpos + 3 * st.exit_site);
+  st.hook = ToVec(ref.data()->site_xpos + 3 * st.hook_site);
+  st.air_length = ref.data()->ten_length[st.tendon];
+  const Vec3 span = st.hook - st.top;
+  const double down = span.dot(gravity / st.g);
+  const double off = (span - down * gravity / st.g).norm();
+  if (!(down > 0) || off > 0.01 * down) {
+    FailConfig(std::string(kName) + " attribute 'hook' = \"" + map.Text("hook") + "\": the hook "
+               "must hang below the exit point (site \"" +
+               std::string(mj_id2name(m, mjOBJ_SITE, st.exit_site) ?: "?") + "\"), within 1 % of "
+               "the vertical; it is " + FormatNumber(down) + " m below and " + FormatNumber(off) +
+               " m to the side");
+  }
+  st.length = WireRope::LengthForDistance(st.params, span.norm(), st.payload_weight, st.g);
+  const double top_tension = st.payload_weight + st.mass_per_length * st.length * st.g;
+  if (top_tension > st.mbl) {
+    FailConfig(std::string(kName) + ": the static top tension " +
+               FormatNumber(std::round(top_tension)) + " N (payload " +
+               FormatNumber(st.payload_mass) + " kg, " +
+               FormatNumber(std::round(st.length * 1e3) / 1e3) + " m of rope at " +
+               FormatNumber(st.mass_per_length) + " kg/m) is above the rope's MBL " +
+               FormatNumber(std::round(st.mbl)) + " N");
+  }
+  return st;
+}
+
+std::unique_ptr<Rope> Rope::Create(const mjModel* m, int instance) {
+  Wiring w;
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    if (!p || std::string(p->name) != "ahc.winch" || WinchPlugin::RopeOf(m, i) != instance) {
+      continue;
+    }
+    if (w.winch >= 0) FailConfig(std::string(kName) + ": more than one ahc.winch feeds it");
+    w.winch = i;
+  }
+  if (InReferenceScratch()) {
     // The scratch only needs kinematics: a placeholder chain (no statics to derive).
-    WireRope rope(p, 1.0, std::max(mass, 1.0), gravity.norm() > 0 ? gravity : Vec3(0, 0, -1));
+    const WireRopeParams p =
+        WireRopeParams::From(ReadConfig(m, instance, WireRopeParams::Specs(), kName));
+    const ParamSet map = ReadConfig(m, instance, kRopeMapping, kName);
+    w.tendon = RequireId(m, mjOBJ_TENDON, map.Text("tendon"), "ahc.rope attribute 'tendon'");
+    const int last = m->tendon_adr[w.tendon] + m->tendon_num[w.tendon] - 1;
+    w.exit_site = m->wrap_objid[last];
+    w.hook_site = RequireId(m, mjOBJ_SITE, map.Text("hook"), "ahc.rope attribute 'hook'");
+    w.exit_body = m->site_bodyid[w.exit_site];
+    w.hook_body = m->site_bodyid[w.hook_site];
+    WireRope rope(p, 1.0, 1.0, Vec3(0, 0, -1));
     return std::unique_ptr<Rope>(
         new Rope(std::move(rope), w, 1.0, std::vector<double>(6 * (p.segments - 1), 0.0)));
   }
-  const ReferencePose ref(m);
-  const Vec3 top = ToVec(ref.data()->site_xpos + 3 * w.exit_site);
-  const Vec3 hook = ToVec(ref.data()->site_xpos + 3 * w.hook_site);
-  const Vec3 span = hook - top;
-  const double down = span.dot(gravity / g);
-  const double off = (span - down * gravity / g).norm();
-  const std::string where = std::string(kName) + " attribute 'hook' = \"" + map.Text("hook") +
-                            "\"";
-  if (!(down > 0) || off > 0.01 * down) {
-    FailConfig(where + ": the hook must hang below the exit point (site \"" +
-               std::string(mj_id2name(m, mjOBJ_SITE, w.exit_site) ?: "?") + "\"), within 1 % of the "
-               "vertical; it is " + FormatNumber(down) + " m below and " + FormatNumber(off) +
-               " m to the side");
-  }
-  const double weight = mass * g;
-  const double length = WireRope::LengthForDistance(p, span.norm(), weight, g);
-  WireRope rope(p, length, mass, gravity);
-  const double top_tension = weight + p.mass_per_length * length * g;  // at the sheave
-  if (top_tension > p.mbl) {
-    FailConfig(std::string(kName) + ": the static top tension " +
-               FormatNumber(std::round(top_tension)) + " N (payload " + FormatNumber(mass) +
-               " kg, " + FormatNumber(std::round(length * 1e3) / 1e3) + " m of rope at " + FormatNumber(p.mass_per_length) +
-               " kg/m) is above the rope's MBL " + FormatNumber(std::round(p.mbl)) + " N");
-  }
+  const WireRopeStatics st = Statics(m, instance);
+  w.tendon = st.tendon;
+  w.exit_site = st.exit_site;
+  w.hook_site = st.hook_site;
+  w.exit_body = m->site_bodyid[st.exit_site];
+  w.hook_body = m->site_bodyid[st.hook_site];
+  WireRope rope(st.params, st.length, st.payload_mass, ToVec(m->opt.gravity));
   std::vector<double> initial(rope.StateSize());
   const double air_l0 =
-      rope.StaticState(top, hook, weight, ref.data()->ten_length[w.tendon], initial.data());
+      rope.StaticState(st.top, st.hook, st.payload_weight, st.air_length, initial.data());
   return std::unique_ptr<Rope>(new Rope(std::move(rope), w, air_l0, std::move(initial)));
 }
 
@@ -96,6 +128,7 @@ RopeEnds Rope::Ends(const mjModel* m, const mjData* d) const {
   e.air_rate = d->ten_velocity[w_.tendon];
   e.hook = ToVec(d->site_xpos + 3 * w_.hook_site);
   e.hook_velocity = SiteVelocity(m, d, w_.hook_site);
+  if (w_.winch >= 0) e.paid_out = WinchPlugin::ReadState(m, d, w_.winch).paid_out;
   return e;
 }
 
@@ -110,7 +143,7 @@ void Rope::Compute(const mjModel* m, mjData* d, int instance, int capability) co
     }
     mjtNum force[3], torque[3] = {0, 0, 0}, point[3];
     // The top segment pulls the exit point toward node 1; its upper half hangs there.
-    const double half = 0.5 * rope_.node_mass();
+    const double half = 0.5 * rope_.At(e.paid_out).m;
     for (int k = 0; k < 3; ++k) {
       force[k] = f.top_tension * f.top_direction(k) + half * m->opt.gravity[k];
       point[k] = e.top(k);

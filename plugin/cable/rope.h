@@ -24,6 +24,8 @@
 //   plugin_state: the S - 1 nodes' positions, then their velocities [m], [m/s] (world frame);
 //     reset to the static chain.
 //   visualize: the chain drawn as the rope, from the exit point to the hook.
+//   Winch: an ahc.winch naming this instance sets the paid-out length at every step (read from
+//     the winch's state); every segment takes its share of the change.
 #ifndef AHC_PLUGIN_CABLE_ROPE_H_
 #define AHC_PLUGIN_CABLE_ROPE_H_
 
@@ -36,10 +38,23 @@
 
 namespace ahc::plugin {
 
+// What ahc.rope derives at load from the reference pose.
+struct WireRopeStatics {
+  WireRopeParams params;
+  int tendon = -1, exit_site = -1, hook_site = -1;
+  Vec3 top = Vec3::Zero(), hook = Vec3::Zero();  // exit point and hook [m]
+  double air_length = 0;    // the in-air part's length [m]
+  double length = 0;        // paid-out unstretched length [m]
+  double payload_mass = 0;  // [kg]
+  double payload_weight = 0, g = 0, mass_per_length = 0, mbl = 0;
+};
+
 class Rope {
  public:
   static void RegisterPlugin();
   static std::unique_ptr<Rope> Create(const mjModel* m, int instance);  // throws ConfigError
+  // The statics of `instance` at the reference pose, checked (throws ConfigError).
+  static WireRopeStatics Statics(const mjModel* m, int instance);
 
   void Reset(mjtNum* state) const;
   void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
@@ -52,6 +67,7 @@ class Rope {
  private:
   struct Wiring {
     int tendon = -1, exit_site = -1, exit_body = -1, hook_site = -1, hook_body = -1;
+    int winch = -1;  // the ahc.winch instance that feeds it (-1: fixed length)
   };
   Rope(WireRope rope, Wiring w, double air_l0, std::vector<double> initial)
       : rope_(std::move(rope)), w_(w), air_l0_(air_l0), initial_(std::move(initial)),

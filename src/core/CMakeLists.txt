@@ -5,6 +5,7 @@ add_library(ahc_core STATIC
   spectrum.cc
   cable.cc
   wire_rope.cc
+  winch.cc
   friction.cc
   hydraulics.cc
   controller.cc

@@ -53,7 +53,7 @@ double RopeFundamental(double ea, double mu, double length, double payload_mass)
   const double r = mu * length / payload_mass;
   // beta tan beta = r on (0, pi/2): f = beta sin beta - r cos beta rises from -r to pi/2.
   double lo = 0, hi = std::numbers::pi / 2;
-  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
+  for (int i = 0; i < 64 && hi - lo > 1e-15; ++i) {
     const double mid = 0.5 * (lo + hi);
     (mid * std::sin(mid) - r * std::cos(mid) < 0 ? lo : hi) = mid;
   }
@@ -62,7 +62,7 @@ double RopeFundamental(double ea, double mu, double length, double payload_mass)
 
 WireRope::WireRope(const WireRopeParams& p, double length, double payload_mass,
                    const Vec3& gravity)
-    : p_(p), length_(length), g_(gravity) {
+    : p_(p), length_(length), payload_mass_(payload_mass), g_(gravity) {
   if (!(length > 0)) FailConfig("rope length = " + FormatNumber(length) + " m: must be > 0");
   if (p.segments < 1) {
     FailConfig("segments = " + std::to_string(p.segments) + ": must be at least 1");
@@ -115,23 +115,31 @@ double WireRope::StaticState(const Vec3& top, const Vec3& hook, double w, double
   return air_length * p_.ea / (p_.ea + StaticTopTension(w));
 }
 
-double WireRope::Tension(double l0, double length, double rate) const {
+double WireRope::Tension(double ea, double tau, double l0, double length, double rate) {
   if (length <= l0) return 0.0;
-  const double k = p_.ea / l0;
-  return std::max(0.0, k * (length - l0) + tau_ * k * rate);
+  const double k = ea / l0;
+  return std::max(0.0, k * (length - l0) + tau * k * rate);
+}
+
+WireRope::Current WireRope::At(double paid_out) const {
+  if (paid_out <= 0 || paid_out == length_) return {l_, mu_ * l_, tau_};
+  const double l = paid_out / p_.segments;
+  const double omega = RopeFundamental(p_.ea, mu_, paid_out, payload_mass_);
+  return {l, mu_ * l, 2 * p_.damping_ratio / omega};
 }
 
 RopeForces WireRope::Forces(const double* state, const RopeEnds& e, double air_l0) const {
   const int n = nodes();
+  const Current now = At(e.paid_out);
   RopeForces f;
   const Vec3 p1 = n > 0 ? Vec3(state[0], state[1], state[2]) : e.hook;
   const Vec3 v1 = n > 0 ? Vec3(state[3 * n], state[3 * n + 1], state[3 * n + 2]) : e.hook_velocity;
   Vec3 d = p1 - e.top;
   double len = d.norm();
   f.top_direction = len > 0 ? Vec3(d / len) : Vec3(0, 0, -1);
-  f.top_tension = Tension(air_l0 + l_, e.air_length + len,
+  f.top_tension = Tension(p_.ea, now.tau, air_l0 + now.l, e.air_length + len,
                           e.air_rate + f.top_direction.dot(v1 - e.top_velocity));
-  const double half = 0.5 * node_mass();
+  const double half = 0.5 * now.m;
   f.sheave_tension = f.top_tension + half * g_.dot(f.top_direction);
   if (n == 0) {
     f.bottom_tension = f.top_tension;
@@ -144,7 +152,7 @@ RopeForces WireRope::Forces(const double* state, const RopeEnds& e, double air_l
   d = pn - e.hook;
   len = d.norm();
   f.bottom_direction = len > 0 ? Vec3(d / len) : Vec3(0, 0, 1);
-  f.bottom_tension = Tension(l_, len, f.bottom_direction.dot(vn - e.hook_velocity));
+  f.bottom_tension = Tension(p_.ea, now.tau, now.l, len, f.bottom_direction.dot(vn - e.hook_velocity));
   f.hook_tension = f.bottom_tension + half * g_.dot(f.bottom_direction);
   return f;
 }
@@ -164,7 +172,8 @@ void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
                     std::span<const Vec3> external, Workspace* ws) const {
   const int n = nodes();
   if (n == 0) return;
-  const double m = node_mass();
+  const Current now = At(e.paid_out);
+  const double m = now.m;
   auto pos = [&](int i) -> Vec3 {  // i = 0 top, 1..n nodes, n + 1 hook
     if (i == 0) return e.top;
     if (i == n + 1) return e.hook;
@@ -189,12 +198,12 @@ void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
     if (!(len > 0)) continue;
     const Vec3 u = d / len;  // from the lower point up
     const bool top = j == 1;
-    const double l0 = top ? air_l0 + l_ : l_;
+    const double l0 = top ? air_l0 + now.l : now.l;
     const double stretched = top ? e.air_length + len : len;
     const double rate = u.dot(vu - vl) + (top ? e.air_rate : 0.0);
-    const double t = Tension(l0, stretched, rate);
+    const double t = Tension(p_.ea, now.tau, l0, stretched, rate);
     if (t <= 0) continue;
-    const double k = p_.ea / l0, c = tau_ * k;
+    const double k = p_.ea / l0, c = now.tau * k;
     const Eigen::Matrix3d nn = u * u.transpose();
     const Eigen::Matrix3d ks = k * nn + (t / len) * (Eigen::Matrix3d::Identity() - nn);
     const Eigen::Matrix3d s = h * c * nn + h * h * ks;

@@ -53,6 +53,9 @@ struct RopeEnds {
   Vec3 top = Vec3::Zero(), top_velocity = Vec3::Zero();  // the exit point
   double air_length = 0, air_rate = 0;  // the in-air part's stretched length [m] and its rate
   Vec3 hook = Vec3::Zero(), hook_velocity = Vec3::Zero();
+  // The paid-out unstretched length now [m] (a winch changes it; every segment takes its share,
+  // so no segment boundary moves through the rope); 0: the length the rope was built with.
+  double paid_out = 0;
 };
 
 struct RopeForces {
@@ -88,10 +91,17 @@ class WireRope {
   // l/2), and the stretched hanging length they give.
   double StaticTopTension(double payload_weight) const;
   double StaticHangingLength(double payload_weight) const;
+  double payload_mass() const { return payload_mass_; }
   // The unstretched length for which the chain, hung from a point `distance` [m] above the hook,
   // holds `payload_weight` [N] at rest.
   static double LengthForDistance(const WireRopeParams& p, double distance, double payload_weight,
                                   double g);
+
+  // Segment length, node mass and damping time at paid-out length `paid_out` (0: built length).
+  struct Current {
+    double l, m, tau;
+  };
+  Current At(double paid_out) const;
 
   RopeForces Forces(const double* state, const RopeEnds& ends, double air_unstretched) const;
 
@@ -108,10 +118,10 @@ class WireRope {
 
  private:
   // Tension of a segment of unstretched length l0 from its stretched length and rate.
-  double Tension(double l0, double length, double rate) const;
+  static double Tension(double ea, double tau, double l0, double length, double rate);
 
   WireRopeParams p_;
-  double length_, l_, mu_, tau_;
+  double length_, payload_mass_, l_, mu_, tau_;
   Vec3 g_;
 };
 

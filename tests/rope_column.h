@@ -1,0 +1,103 @@
+// A plain rope column for the rope tests and the benchmark: ahc.rope hung from a fixed (or
+// prescribed-heave) exit point with a 4 t payload on a free joint, the payload placed at the
+// static stretched length so the plugin derives the paid-out length back.
+#ifndef AHC_TESTS_ROPE_COLUMN_H_
+#define AHC_TESTS_ROPE_COLUMN_H_
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "src/app/model.h"
+#include "src/core/wire_rope.h"
+
+namespace ahc::testing {
+
+inline constexpr double kG = 9.81, kPayload = 4000;
+
+struct Column {
+  double length = 100;   // unstretched paid-out length [m]
+  int segments = 20;
+  double damping_ratio = 0.05;
+  double heave_amplitude = 0, heave_period = 8;  // prescribed heave of the exit point
+  std::string extra;     // more rope config
+  std::string winch;     // ahc.winch config (empty: no winch)
+};
+
+// The scene text: the exit point 0.01 m below an anchor (the in-air part), the payload hung at
+// the static stretched length below it, so the plugin derives `length` back.
+inline std::string ColumnXml(const Column& c) {
+  WireRopeParams p;
+  p.diameter = 0.025;
+  p.ea = 0.58 * 110e9 * p.diameter * p.diameter;
+  p.mass_per_length = 4160 * p.diameter * p.diameter;
+  p.mbl = 1e9;
+  p.segments = c.segments;
+  const WireRope rope(p, c.length, kPayload, Vec3(0, 0, -kG));
+  const double drop = rope.StaticHangingLength(kPayload * kG);
+  const bool heave = c.heave_amplitude > 0;
+  char buf[4096];
+  std::snprintf(buf, sizeof(buf), R"(<mujoco model="rope_column">
+  <option timestep="0.001" integrator="implicitfast" gravity="0 0 -%g"><flag contact="disable"/></option>
+  <size memory="64M"/>
+  <extension>
+    %s%s
+    <plugin plugin="ahc.rope"><instance name="rope">
+      <config key="segments" value="%d"/><config key="damping_ratio" value="%g"/>%s
+    </instance></plugin>
+  </extension>
+  <worldbody>
+    <body name="crane">
+      %s
+      <inertial pos="0 0 0" mass="1e6" diaginertia="1 1 1"/>
+      <site name="anchor" pos="0 0 0.01"/>
+      <site name="exit" pos="0 0 0"/>
+    </body>
+    <body name="payload" pos="0 0 %.9f">
+      <freejoint/>
+      <inertial pos="0 0 0" mass="%g" diaginertia="1813 1813 2667"/>
+      <site name="hook" pos="0 0 0.5"/>
+      <site name="cog" pos="0 0 0"/>
+    </body>
+  </worldbody>
+  <tendon><spatial name="rope_air"><site site="anchor"/><site site="exit"/></spatial></tendon>
+  <sensor>
+    <plugin name="rope" instance="rope"/>
+    <framepos name="payload_pos" objtype="site" objname="cog"/>
+  </sensor>
+</mujoco>)",
+                kG,
+                heave ? "<plugin plugin=\"ahc.vessel\"><instance name=\"sea\"><config key=\"joint\" "
+                        "value=\"heave\"/><config key=\"ramp\" value=\"2\"/></instance></plugin>"
+                      : "",
+                c.winch.empty() ? "" : ("<plugin plugin=\"ahc.winch\"><instance name=\"winch\">"
+                                        "<config key=\"rope\" value=\"rope\"/>" + c.winch +
+                                        "</instance></plugin>").c_str(),
+                c.segments, c.damping_ratio, c.extra.c_str(),
+                heave ? "<joint name=\"heave\" type=\"slide\" axis=\"0 0 1\"/>" : "",
+                -drop - 0.5, kPayload);
+  std::string xml = buf;
+  if (heave) {
+    const std::string sea = "<config key=\"amplitude\" value=\"" + std::to_string(c.heave_amplitude) +
+                            "\"/><config key=\"period\" value=\"" +
+                            std::to_string(c.heave_period) + "\"/>";
+    xml.replace(xml.find("<config key=\"ramp\""), 0, sea);
+  }
+  return xml;
+}
+
+inline app::ModelPtr LoadColumn(const Column& c) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("ahc_rope_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "column.xml";
+  std::ofstream(file) << ColumnXml(c);
+  return app::LoadModel(file.string(), {});
+}
+
+}  // namespace ahc::testing
+
+#endif  // AHC_TESTS_ROPE_COLUMN_H_
