@@ -37,7 +37,7 @@ inline constexpr ParamSpec kWinchMapping[] = {
     Text("rope", "rope", "the ahc.rope instance it pays out"),
 };
 // The ahc.rope sensor's values, in order (the app's column names).
-inline constexpr const char* kRopeQuantities[] = {"cable_tension", "payload_tension"};
+inline constexpr const char* kRopeQuantities[] = {"cable_tension", "payload_tension", "paid_out"};
 
 inline constexpr ParamSpec kCylinderMapping[] = {
     Text("controller", "", "ahc.controller instance that closes the loop (empty: open loop)"),

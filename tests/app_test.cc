@@ -150,7 +150,10 @@ TEST(Runner, RenamedSceneGivesTheSameMetrics) {
   int compared = 0;
   for (const auto& [key, value] : a.items()) {
     if (key == "wall_time" || key == "realtime_factor") continue;
-    EXPECT_FALSE(value.is_null()) << key;
+    // A rope with mass's own metrics (ahc.rope): none for the rig's massless ahc.cable.
+    const bool rope_only = key == "payload_tension_min" || key == "payload_tension_max" ||
+                           key == "rope_length_final" || key == "mbl_utilisation";
+    EXPECT_EQ(value.is_null(), rope_only) << key;
     EXPECT_EQ(b[key], value) << key;
     ++compared;
   }

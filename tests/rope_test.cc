@@ -15,6 +15,8 @@
 #include <mujoco/mujoco.h>
 
 #include "src/app/model.h"
+#include "src/app/runner.h"
+#include "src/app/scenario.h"
 #include "src/core/winch.h"
 #include "src/core/wire_rope.h"
 #include "tests/mujoco_test_util.h"
@@ -23,6 +25,7 @@
 namespace ahc::app {
 namespace {
 
+namespace fs = std::filesystem;
 constexpr double kPi = std::numbers::pi;
 using ahc::testing::Column;
 using ahc::testing::ColumnXml;
@@ -183,6 +186,36 @@ TEST(Rope, WinchPaysOutSmoothlyAlongItsProfile) {
   EXPECT_LE(worst_length, 0.005 * 30);
   EXPECT_NEAR(drop, expected, 0.005 * expected);
   EXPECT_LE(worst_jump, 0.01 * static_top);
+}
+
+// The compensator at depth: the shipped deep scenario (1000 m of rope with mass, regular 0.2 m /
+// 8 s sea, off the rope's 2.2 s resonance): the default controller reduces the payload heave by
+// at least 95 %, with no end-stop hit, at 1000 and 2000 m.
+TEST(Rope, CompensatesAtDepth) {
+  const std::string file = std::string(AHC_SOURCE_DIR) + "/models/scenarios/deep.yaml";
+  for (const char* length : {"1000", "2000"}) {
+    const std::vector<std::string> sets = {"duration=120", "settle=40",
+                                           std::string("rope.length=") + length};
+    const Scenario on = LoadScenario(file, sets);
+    std::vector<std::string> off_sets = sets;
+    off_sets.push_back("controller.kind=off");
+    const Scenario off = LoadScenario(file, off_sets);
+    const fs::path dir = fs::temp_directory_path() / ("ahc_rope_depth_" + std::to_string(getpid()));
+    const auto a = RunScenario(on, (dir / "on").string(), {false, false, false}).metrics;
+    const auto b = RunScenario(off, (dir / "off").string(), {false, false, false}).metrics;
+    std::printf("%s m: reduction %.4f (uncompensated %.4f), payload rms %.2f mm (%.1f mm), hits "
+                "%d, top tension %.1f..%.1f kN (%.1f..%.1f), MBL use %.3f, paid out %.3f m\n",
+                length, a["heave_reduction"].get<double>(), b["heave_reduction"].get<double>(),
+                1e3 * a["payload_heave_rms"].get<double>(), 1e3 * b["payload_heave_rms"].get<double>(),
+                a["endstop_hits"].get<int>(), 1e-3 * a["cable_tension_min"].get<double>(),
+                1e-3 * a["cable_tension_max"].get<double>(), 1e-3 * b["cable_tension_min"].get<double>(),
+                1e-3 * b["cable_tension_max"].get<double>(), a["mbl_utilisation"].get<double>(),
+                a["rope_length_final"].get<double>());
+    EXPECT_GE(a["heave_reduction"].get<double>(), 0.95);
+    EXPECT_EQ(a["endstop_hits"], 0);
+    EXPECT_NEAR(a["rope_length_final"].get<double>(), std::stod(length), 1e-6);
+    fs::remove_all(dir);
+  }
 }
 
 std::string ColumnError(const Column& c, const std::string& xml_override = "") {

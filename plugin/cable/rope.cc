@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -161,6 +162,7 @@ void Rope::Compute(const mjModel* m, mjData* d, int instance, int capability) co
       if (m->sensor_type[j] == mjSENS_PLUGIN && m->sensor_plugin[j] == instance) {
         d->sensordata[m->sensor_adr[j]] = f.sheave_tension;
         d->sensordata[m->sensor_adr[j] + 1] = f.hook_tension;
+        d->sensordata[m->sensor_adr[j] + 2] = e.paid_out > 0 ? e.paid_out : rope_.length();
       }
     }
   }
@@ -209,7 +211,9 @@ void Rope::RegisterPlugin() {
   plugin.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
     if (data) reinterpret_cast<const Rope*>(data)->Reset(state);  // null: left out (scratch)
   };
-  plugin.nsensordata = +[](const mjModel*, int, int) { return 2; };
+  plugin.nsensordata = +[](const mjModel*, int, int) {
+    return static_cast<int>(std::size(kRopeQuantities));
+  };
   plugin.advance = +[](const mjModel* m, mjData* d, int instance) {
     if (d->plugin_data[instance]) InstanceOf<Rope>(d, instance).Advance(m, d, instance);
   };

@@ -19,8 +19,9 @@
 //     strain: the half segment's weight is left out of its stretch, < 1 mm.)
 //   advance: the nodes take one linearly implicit Euler step with the ends moving as at the
 //     step's start.
-//   Sensor (one per instance, 2 values): cable_tension (at the sheave: what the in-air part,
-//     the sheaves and the pulley carry) and payload_tension (at the hook) [N].
+//   Sensor (one per instance, 3 values): cable_tension (at the sheave: what the in-air part,
+//     the sheaves and the pulley carry) and payload_tension (at the hook) [N], paid_out (the
+//     unstretched paid-out length) [m].
 //   plugin_state: the S - 1 nodes' positions, then their velocities [m], [m/s] (world frame);
 //     reset to the static chain.
 //   visualize: the chain drawn as the rope, from the exit point to the hook.

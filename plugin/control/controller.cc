@@ -140,15 +140,18 @@ std::unique_ptr<ControllerBlock> ControllerBlock::Create(const mjModel* m, int i
   const Wiring w = Wire(m, instance, p, layout);
   const int joint = CylinderActuator::Wire(m, w.cylinder).joint;
   // In the reference-pose scratch only the kinematics matter: placeholders for what is derived.
-  const RodStatics st = InReferenceScratch() ? RodStatics{0, 1, 1, 0, 0, 0, 0}
-                                             : CylinderActuator::Statics(m, joint);
+  RodStatics st;
+  if (InReferenceScratch()) {
+    st.rod_mass = st.reflected = 1;
+  } else {
+    st = CylinderActuator::Statics(m, joint);
+  }
   if (p.rod_mass == 0) p.rod_mass = st.rod_mass;
   if (p.mass == 0) p.mass = st.rod_mass + st.reflected;
-  if (p.rope_period == 0 && st.rope_stiffness > 0) {
+  if (p.rope_period == 0 && st.rope_period > 0) {
     // The payload's axial mode on its rope (the rod, position-controlled, is its base).
-    const AxialMode mode = RopeAxialMode(st.rope_stiffness, st.rope_damping, st.payload_mass);
-    p.rope_period = mode.period;
-    p.rope_damping_ratio = mode.damping_ratio;
+    p.rope_period = st.rope_period;
+    p.rope_damping_ratio = st.rope_damping_ratio;
   }
   const double x_min = m->jnt_range[2 * joint], x_max = m->jnt_range[2 * joint + 1];
   return std::unique_ptr<ControllerBlock>(

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "plugin/attributes.h"
 #include "plugin/cable/cable.h"
+#include "plugin/cable/rope.h"
 #include "plugin/control/controller.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
@@ -29,24 +31,46 @@ RodStatics CylinderActuator::Statics(const mjModel* m, int joint) {
   RodStatics st;
   const int body = m->jnt_bodyid[joint], dof = m->jnt_dofadr[joint];
   st.rod_mass = m->body_subtreemass[body];
-  for (int i = 0; i < m->nplugin; ++i) {
-    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
-    if (!p || std::string(p->name) != "ahc.cable") continue;
-    const RopeStatics rope = Cable::Statics(m, d, i);
-    double j = 0;
-    const int adr = m->ten_J_rowadr[rope.tendon];
-    for (int k = 0; k < m->ten_J_rownnz[rope.tendon]; ++k) {
-      if (m->ten_J_colind[adr + k] == dof) j = d->ten_J[adr + k];
+  // Each rope over the rod: its static tension there, the mass it reflects to the rod, and (the
+  // first) its axial mode.
+  auto rod_ratio = [&](int tendon) {
+    const int adr = m->ten_J_rowadr[tendon];
+    for (int k = 0; k < m->ten_J_rownnz[tendon]; ++k) {
+      if (m->ten_J_colind[adr + k] == dof) return d->ten_J[adr + k];
     }
-    if (j == 0) continue;
-    st.force += rope.tension * j;
-    const double hung = m->body_subtreemass[rope.hung_body];
-    st.reflected += j * j * hung;
+    return 0.0;
+  };
+  auto add = [&](double j, double tension, double hung, double reflected, AxialMode mode) {
+    st.force += tension * j;
+    st.reflected += j * j * reflected;
     if (st.ratio == 0) {
       st.ratio = j;
       st.payload_mass = hung;
-      st.rope_stiffness = rope.rope.stiffness();
-      st.rope_damping = rope.rope.damping;
+      st.rope_period = mode.period;
+      st.rope_damping_ratio = mode.damping_ratio;
+    }
+  };
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    if (p && std::string(p->name) == "ahc.cable") {
+      const RopeStatics rope = Cable::Statics(m, d, i);
+      const double j = rod_ratio(rope.tendon);
+      if (j == 0) continue;
+      const double hung = m->body_subtreemass[rope.hung_body];
+      add(j, rope.tension, hung, hung,
+          RopeAxialMode(rope.rope.stiffness(), rope.rope.damping, hung));
+    } else if (p && std::string(p->name) == "ahc.rope") {
+      // The rope with mass: the tension at the sheave carries the payload and the rope; a third
+      // of the rope's mass moves with the payload (Rayleigh); its fundamental axial mode.
+      const WireRopeStatics rope = Rope::Statics(m, i);
+      const double j = rod_ratio(rope.tendon);
+      if (j == 0) continue;
+      const double rope_mass = rope.mass_per_length * rope.length;
+      const double omega = RopeFundamental(rope.params.ea, rope.mass_per_length, rope.length,
+                                           rope.payload_mass);
+      add(j, rope.payload_weight + rope_mass * rope.g, rope.payload_mass,
+          rope.payload_mass + rope_mass / 3,
+          AxialMode{2 * std::numbers::pi / omega, rope.params.damping_ratio});
     }
   }
   // The rod's own weight along the joint axis (kinematics at qpos0 are in d).

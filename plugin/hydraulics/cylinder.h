@@ -44,7 +44,7 @@ struct RodStatics {
   double reflected = 0;     // sum (dL/dx)^2 m_payload [kg]
   double payload_mass = 0;  // hung mass [kg] (the first rope over the rod)
   double ratio = 0;         // dL/dx of that rope [1]
-  double rope_stiffness = 0, rope_damping = 0;  // EA / L0 [N/m], c [N s/m] of that rope
+  double rope_period = 0, rope_damping_ratio = 0;  // that rope's axial mode [s], [1] (0: none)
 };
 
 // Where an ahc.cylinder instance acts, checked: its one actuator, the rod's joint, the ctrl, and

@@ -10,6 +10,7 @@
 #include "src/core/controller.h"
 #include "src/core/hydraulics.h"
 #include "src/core/params.h"
+#include "src/core/wire_rope.h"
 
 namespace ahc::app {
 namespace {
@@ -81,6 +82,25 @@ Metrics::Metrics(const mjModel* m, double settle) : settle_(settle), dt_(m->opt.
       }
     }
   }
+  if (tension_id >= 0) ReadRope(m, tension_id);
+}
+
+// A rope with mass starts in static equilibrium: its tension at reset is the static one; its MBL
+// is in its config (derived from the diameter by default).
+void Metrics::ReadRope(const mjModel* m, int sensor) {
+  if (m->sensor_type[sensor] != mjSENS_PLUGIN) return;
+  const int instance = m->sensor_plugin[sensor];
+  const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[instance]);
+  if (!p || std::string(p->name) != "ahc.rope") return;
+  mjData* d = mj_makeData(m);
+  if (!d) return;
+  mj_forward(m, d);
+  static_tension_ = d->sensordata[tension_.adr];
+  mj_deleteData(d);
+  mbl_ = WireRopeParams::From(plugin::ReadConfig(m, instance, WireRopeParams::Specs(), "ahc.rope"))
+             .mbl;
+  payload_tension_.adr = FindColumn(m, "payload_tension").adr;
+  paid_out_adr_ = FindColumn(m, "paid_out").adr;
 }
 
 namespace {
@@ -132,6 +152,8 @@ void Metrics::Add(double t, const mjtNum* sensordata) {
   };
   sample(crane_);
   sample(payload_);
+  sample(payload_tension_);
+  if (paid_out_adr_ >= 0) paid_out_ = sensordata[paid_out_adr_];
   sample(piston_pos_);
   sample(piston_vel_);
   sample(tension_);
@@ -228,6 +250,9 @@ nlohmann::json Metrics::Finish() const {
   const bool tension = tension_.adr >= 0 && !tension_.values.empty();
   j["cable_tension_mean"] = OrNull(tension, Mean(tension_.values));
   j["cable_tension_static"] = OrNull(static_tension_ > 0, static_tension_);
+  extremes(payload_tension_, "payload_tension_min", "payload_tension_max");
+  j["rope_length_final"] = OrNull(paid_out_adr_ >= 0 && samples_ > 0, paid_out_);
+  j["mbl_utilisation"] = OrNull(mbl_ > 0 && tension_.seen, tension_.max / mbl_);
   j["dynamic_amplification"] =
       OrNull(tension_.seen && static_tension_ > 0, tension_.max / static_tension_);
   j["slack_events"] = tension_.seen && static_tension_ > 0 ? nlohmann::json(slack_events_)

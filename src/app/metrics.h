@@ -44,6 +44,11 @@ class Metrics {
   double stroke_min_ = 0, stroke_max_ = 0;
   bool has_stroke_ = false;
   double static_tension_ = -1;
+  // The rope with mass (ahc.rope): tension at the payload, paid-out length, breaking load.
+  Channel payload_tension_;
+  int paid_out_adr_ = -1;
+  double paid_out_ = 0, mbl_ = -1;
+  void ReadRope(const mjModel* m, int tension_sensor);
   double position_bound_ = -1, velocity_bound_ = -1, acceleration_bound_ = -1;
   double position_min_ = 0, position_max_ = 0, velocity_min_ = 0, velocity_max_ = 0;
   double capacity_ = -1, relief_capacity_ = -1;  // A_cap p_s (p_relief) - A_rod p_t [N]

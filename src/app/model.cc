@@ -11,7 +11,10 @@
 
 #include <tinyxml2.h>
 
+#include "plugin/attributes.h"
+#include "plugin/config.h"
 #include "src/core/params.h"
+#include "src/core/wire_rope.h"
 
 namespace ahc::app {
 namespace {
@@ -124,6 +127,97 @@ void SetPayloadMass(XMLElement* root, const std::string& value, const std::strin
 
 }  // namespace
 
+namespace {
+
+ModelPtr CompileXml(const std::string& xml, const std::string& path) {
+  char error[2048] = "";
+  mjSpec* spec = mj_parseXMLString(xml.c_str(), nullptr, error, sizeof(error));
+  if (!spec) FailConfig("model \"" + path + "\": " + error);
+  mjModel* m = mj_compile(spec, nullptr);
+  if (!m) {
+    const std::string msg = mjs_getError(spec);
+    mj_deleteSpec(spec);
+    FailConfig("model \"" + path + "\": " + msg);
+  }
+  mj_deleteSpec(spec);
+  return ModelPtr(m);
+}
+
+// A site's world position at the reference pose (every joint at 0: body frames composed).
+void ReferenceSitePos(const mjModel* m, int site, mjtNum out[3]) {
+  mjtNum pos[3], quat[4];
+  mju_copy3(pos, m->site_pos + 3 * site);
+  mju_copy4(quat, m->site_quat + 4 * site);
+  for (int b = m->site_bodyid[site]; b > 0; b = m->body_parentid[b]) {
+    mjtNum rotated[3], q[4];
+    mju_rotVecQuat(rotated, pos, m->body_quat + 4 * b);
+    mju_add3(pos, rotated, m->body_pos + 3 * b);
+    mju_mulQuat(q, m->body_quat + 4 * b, quat);
+    mju_copy4(quat, q);
+  }
+  mju_copy3(out, pos);
+}
+
+// rope.length: compiles the model as edited so far, finds the ahc.rope's exit point and hook,
+// and moves the hook's body so that it hangs at rest on `value` metres of paid-out rope.
+void PlaceForRopeLength(tinyxml2::XMLDocument& doc, const std::string& value,
+                        const std::string& path) {
+  double length = 0;
+  if (!ParseReal(value, &length) || !(length >= 1) || length > 20000) {
+    FailConfig("rope.length = \"" + value + "\": out of range; allowed: [1, 20000] m");
+  }
+  tinyxml2::XMLPrinter printer;
+  doc.Print(&printer);
+  const ModelPtr model = CompileXml(printer.CStr(), path);
+  const mjModel* m = model.get();
+  int rope = -1;
+  for (int i = 0; i < m->nplugin && rope < 0; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    if (p && std::string(p->name) == "ahc.rope") rope = i;
+  }
+  if (rope < 0) FailConfig("rope.length: model \"" + path + "\" has no ahc.rope");
+  const WireRopeParams p =
+      WireRopeParams::From(plugin::ReadConfig(m, rope, WireRopeParams::Specs(), "ahc.rope"));
+  const ParamSet map = plugin::ReadConfig(m, rope, plugin::kRopeMapping, "ahc.rope");
+  const int tendon = mj_name2id(m, mjOBJ_TENDON, map.Text("tendon").c_str());
+  const int hook = mj_name2id(m, mjOBJ_SITE, map.Text("hook").c_str());
+  if (tendon < 0 || hook < 0) FailConfig("rope.length: the ahc.rope's tendon or hook is missing");
+  const int last = m->tendon_adr[tendon] + m->tendon_num[tendon] - 1;
+  if (m->wrap_type[last] != mjWRAP_SITE) FailConfig("rope.length: the rope's tendon must end at a site");
+  const int body = m->site_bodyid[hook];
+  if (m->body_parentid[body] != 0) {
+    FailConfig("rope.length: the payload body (of site \"" + map.Text("hook") + "\") must be a "
+               "child of worldbody, to be placed");
+  }
+  mjtNum top[3], at[3];
+  ReferenceSitePos(m, m->wrap_objid[last], top);
+  ReferenceSitePos(m, hook, at);
+  const Vec3 g(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
+  const double mass = m->body_subtreemass[body];
+  const double drop = WireRope(p, length, mass, g).StaticHangingLength(mass * g.norm());
+  const Vec3 target = Vec3(top[0], top[1], top[2]) + drop * g.normalized();
+  const Vec3 shift = target - Vec3(at[0], at[1], at[2]);
+  const char* name = mj_id2name(m, mjOBJ_BODY, body);
+  std::vector<XMLElement*> stack{doc.RootElement()};
+  while (!stack.empty()) {
+    XMLElement* e = stack.back();
+    stack.pop_back();
+    if (std::string(e->Name()) == "body" && e->Attribute("name") && name &&
+        std::string(e->Attribute("name")) == name) {
+      const Vec3 pos = Vec3(m->body_pos[3 * body], m->body_pos[3 * body + 1],
+                            m->body_pos[3 * body + 2]) + shift;
+      char buf[128];
+      std::snprintf(buf, sizeof(buf), "%.12g %.12g %.12g", pos.x(), pos.y(), pos.z());
+      e->SetAttribute("pos", buf);
+      return;
+    }
+    for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+  }
+  FailConfig("rope.length: the payload body has no name in \"" + path + "\"");
+}
+
+}  // namespace
+
 std::string PluginLibraryPath() {
   if (const char* env = std::getenv("AHC_PLUGIN_LIB"); env && *env) return env;
   std::error_code ec;
@@ -159,6 +253,7 @@ ModelPtr LoadModel(const std::string& path, const std::vector<PluginOverride>& o
   }
   for (const PluginOverride& o : overrides) {
     if (o.attributes.empty()) continue;
+    if (o.plugin == kRopeLengthOverride) continue;  // below, on the compiled model
     if (o.plugin == kPayloadOverride) {
       for (const auto& [k, v] : o.attributes) {
         if (k == "mass") SetPayloadMass(root, v, path);
@@ -186,22 +281,17 @@ ModelPtr LoadModel(const std::string& path, const std::vector<PluginOverride>& o
     }
   }
   AbsolutizePaths(root, fs::absolute(path).parent_path());
+  for (const PluginOverride& o : overrides) {
+    if (o.plugin != kRopeLengthOverride) continue;
+    for (const auto& [k, v] : o.attributes) {
+      if (k == "length") PlaceForRopeLength(doc, v, path);
+    }
+  }
   tinyxml2::XMLPrinter printer;
   doc.Print(&printer);
   const std::string xml = printer.CStr();
   if (resolved_xml) *resolved_xml = xml;
-
-  char error[2048] = "";
-  mjSpec* spec = mj_parseXMLString(xml.c_str(), nullptr, error, sizeof(error));
-  if (!spec) FailConfig("model \"" + path + "\": " + error);
-  mjModel* m = mj_compile(spec, nullptr);
-  if (!m) {
-    const std::string msg = mjs_getError(spec);
-    mj_deleteSpec(spec);
-    FailConfig("model \"" + path + "\": " + msg);
-  }
-  mj_deleteSpec(spec);
-  return ModelPtr(m);
+  return CompileXml(xml, path);
 }
 
 }  // namespace ahc::app

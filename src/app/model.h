@@ -30,6 +30,10 @@ void LoadPlugins();
 // kPayloadOverride edits the payload instead: ("mass", kg) sets the mass of the body the rope ends
 // at (scenario key payload.mass).
 inline constexpr char kPayloadOverride[] = "payload";
+// kRopeLengthOverride: ("length", m) moves the payload (the body of the ahc.rope's hook site, a
+// child of worldbody) to where it hangs at rest on that paid-out length (scenario key
+// rope.length); applied after every other override.
+inline constexpr char kRopeLengthOverride[] = "rope.length";
 struct PluginOverride {
   std::string plugin;  // e.g. "ahc.vessel"
   std::vector<std::pair<std::string, std::string>> attributes;

@@ -22,6 +22,8 @@ constexpr RoleSpec kRoles[] = {
     {Role::kCtrlMode, "ctrl_mode", false, "controller mode"},
     {Role::kHeaveMeasured, "heave_measured", false, "MRU heave [m]"},
     {Role::kHeavePred, "heave_pred", false, "predicted heave [m]"},
+    {Role::kPayloadTension, "payload_tension", false, "rope tension at the payload [N] (ahc.rope)"},
+    {Role::kPaidOut, "paid_out", false, "paid-out rope length [m] (ahc.rope)"},
 };
 
 const RoleSpec& Spec(Role role) {

@@ -52,6 +52,8 @@ constexpr OverlayLine kOverlay[] = {
     {"valve command", Role::kValveCmd, 1.0, "%+.2f"},
     {"cap pressure", Role::kCapPressure, 1e-6, "%.2f MPa"},
     {"cable tension", Role::kTension, 1e-3, "%.1f kN"},
+    {"payload tension", Role::kPayloadTension, 1e-3, "%.1f kN"},
+    {"paid out", Role::kPaidOut, 1.0, "%.1f m"},
     {"controller mode", Role::kCtrlMode, 1.0, "%.0f"},
 };
 
@@ -157,7 +159,11 @@ void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t) {
 }
 
 std::vector<PluginOverride> ScenarioOverrides(const Scenario& s) {
-  return {{"ahc.vessel", s.sea}, {"ahc.controller", s.controller}, {kPayloadOverride, s.payload}};
+  std::vector<std::pair<std::string, std::string>> rope_attrs, placement;
+  for (const auto& kv : s.rope) (kv.first == "length" ? placement : rope_attrs).push_back(kv);
+  return {{"ahc.vessel", s.sea},         {"ahc.controller", s.controller},
+          {kPayloadOverride, s.payload}, {"ahc.rope", rope_attrs},
+          {"ahc.winch", s.winch},        {kRopeLengthOverride, placement}};
 }
 
 RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOptions& options) {

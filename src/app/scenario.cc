@@ -40,6 +40,14 @@ constexpr ParamSpec kScenarioSpecs[] = {
     Real("payload.mass", "kg", 4000.0, 1.0, 1.0e6,
          "mass of the body the rope ends at (when given; otherwise the model's); the rope's "
          "length, the cylinder's holding pressure and the controller's nominal mass follow"),
+    Real("rope.length", "m", 1000.0, 1.0, 20000.0,
+         "paid-out (unstretched) length of an ahc.rope below the sheave (when given; otherwise "
+         "the model's): the payload is placed where it hangs at rest on that length"),
+    Integer("rope.segments", 50, 1, 1000, "hanging segments of the ahc.rope (when given)"),
+    Real("winch.speed", "m/s", 0.0, -5.0, 5.0, "ahc.winch line speed, + pays out (when given)"),
+    Real("winch.start", "s", 0.0, 0.0, 1.0e6, "when the winch starts"),
+    Real("winch.stop_length", "m", 0.0, 0.0, 20000.0, "paid-out length where the winch stops"),
+    Real("winch.acceleration", "m/s^2", 0.2, 0.001, 10.0, "the winch's acceleration limit"),
     Choice("valve.kind", "none", "none|constant|sine|square",
            "open-loop valve command of the ahc.cylinder actuator (none: centred)"),
     Real("valve.offset", "1", 0.0, -1.0, 1.0, "valve command: constant part"),
@@ -157,6 +165,12 @@ void ReadOverrides(const ParamSet& top, Scenario* s) {
   }
   if (mru) s->controller.emplace_back("heave_source", "mru");
   if (top.IsSet("payload.mass")) s->payload.emplace_back("mass", top.ValueText("payload.mass"));
+  if (top.IsSet("rope.length")) s->rope.emplace_back("length", top.ValueText("rope.length"));
+  if (top.IsSet("rope.segments")) s->rope.emplace_back("segments", top.ValueText("rope.segments"));
+  for (const char* key : {"speed", "start", "stop_length", "acceleration"}) {
+    const std::string name = std::string("winch.") + key;
+    if (top.IsSet(name)) s->winch.emplace_back(key, top.ValueText(name));
+  }
   const std::string& valve = top.Text("valve.kind");
   s->valve.kind = valve == "none"       ? ValveCommand::Kind::kNone
                   : valve == "constant" ? ValveCommand::Kind::kConstant

@@ -37,6 +37,9 @@ struct Scenario {
   std::vector<std::pair<std::string, std::string>> sea;
   // payload.* keys given explicitly (payload.mass), as ("mass", value).
   std::vector<std::pair<std::string, std::string>> payload;
+  // rope.* and winch.* keys given explicitly (ahc.rope "length" is the paid-out length the app
+  // places the payload for; the winch's are its attributes).
+  std::vector<std::pair<std::string, std::string>> rope, winch;
   // controller.* keys given explicitly, as ahc.controller attributes.
   std::vector<std::pair<std::string, std::string>> controller;
 };

@@ -220,6 +220,10 @@ void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
     }
     if (a >= 0 && b < n) ws->upper[a] -= s;
   }
+  SolveAndAdvance(state, n, h, ws);
+}
+
+void WireRope::SolveAndAdvance(double* state, int n, double h, Workspace* ws) {
   // Block Thomas (symmetric): the system is SPD (mass plus PSD stiffness and damping).
   Eigen::Matrix3d denom = ws->diag[0];
   Eigen::Matrix3d inv = denom.inverse();

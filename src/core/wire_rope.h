@@ -78,6 +78,7 @@ class WireRope {
   int nodes() const { return p_.segments - 1; }
   int StateSize() const { return 6 * nodes(); }  // positions, then velocities
   double segment_length() const { return l_; }
+  double length() const { return length_; }  // as built [m]
   double node_mass() const { return mu_ * l_; }
   double damping_time() const { return tau_; }
   const WireRopeParams& params() const { return p_; }
@@ -117,6 +118,9 @@ class WireRope {
             std::span<const Vec3> external, Workspace* ws) const;
 
  private:
+  // Solves the assembled block-tridiagonal system for the velocity change (block Thomas) and
+  // advances velocities and positions.
+  static void SolveAndAdvance(double* state, int n, double h, Workspace* ws);
   // Tension of a segment of unstretched length l0 from its stretched length and rate.
   static double Tension(double ea, double tau, double l0, double length, double rate);
 
