@@ -9,11 +9,13 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <mujoco/mujoco.h>
 
+#include "src/app/lowering_study.h"
 #include "src/app/model.h"
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
@@ -89,6 +91,21 @@ double SimulatedPeriod(const Column& c) {
 // The fundamental of a mass on a rope with distributed mass: (w L / c) tan(w L / c) = mu L / M,
 // c = sqrt(EA / mu). The simulated period is within 3 % at 100, 1000 and 2000 m; the massless
 // spring formula 2 pi sqrt(M L / EA) misses it at 2000 m.
+// The elastic-top frequency equation against its limits: a very stiff top gives the fixed-top
+// root; an almost massless rope gives the payload on the two springs in series.
+TEST(Rope, ElasticTopFundamentalHasTheRightLimits) {
+  const double ea = 4e7, mu = 2.6, l = 1000, m = 4000;
+  const double fixed = RopeFundamental(ea, mu, l, m);
+  const double stiff = RopeFundamentalElasticTop(ea, mu, l, m, 1e15);
+  const double k = ea / 39.0, light = 1e-6;
+  const double series = std::sqrt(1 / (1 / k + l / ea) / m);
+  const double massless = RopeFundamentalElasticTop(ea, light, l, m, k);
+  std::printf("stiff top %.9f vs fixed %.9f rad/s; near-massless %.9f vs series springs %.9f\n",
+              stiff, fixed, massless, series);
+  EXPECT_NEAR(stiff, fixed, 1e-6 * fixed);
+  EXPECT_NEAR(massless, series, 1e-6 * series);
+}
+
 TEST(Rope, AxialPeriodMatchesTheDistributedMassSolution) {
   const double ea = 0.58 * 110e9 * 0.025 * 0.025, mu = 4160 * 0.025 * 0.025;
   for (double length : {100.0, 1000.0, 2000.0}) {
@@ -216,6 +233,42 @@ TEST(Rope, CompensatesAtDepth) {
     EXPECT_NEAR(a["rope_length_final"].get<double>(), std::stod(length), 1e-6);
     fs::remove_all(dir);
   }
+}
+
+// `ahc study lowering`, short: 100 -> 400 m at 2 m/s. The CSV has the columns the study
+// promises; in every bin the kicked payload's period is within 3 % of the analytic one with the
+// in-air part's stiffness at the top, and compensation lowers the payload heave.
+TEST(Rope, LoweringStudyWritesItsTable) {
+  LoweringOptions o;
+  o.start_length = 100;
+  o.end_length = 400;
+  o.speed = 2;
+  o.bin = 100;
+  const fs::path dir = fs::temp_directory_path() / ("ahc_lowering_" + std::to_string(getpid()));
+  const nlohmann::json j = LoweringStudy(dir.string(), o, false);
+  std::ifstream in(dir / "lowering.csv");
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("rope_length,natural_period_sim,natural_period_analytic,tension_max_on,"
+                         "tension_min_on,tension_max_off,tension_min_off,payload_heave_rms_on,"
+                         "payload_heave_rms_off", 0), 0u) << header;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 10u) << line;
+    std::printf("%5.0f m: period sim %.4f s, analytic %.4f s (%+.2f %%), fixed top %.4f s; heave "
+                "rms on %.1f mm, off %.1f mm; top tension on %.1f..%.1f kN, off %.1f..%.1f kN\n",
+                v[0], v[1], v[2], 100 * (v[1] / v[2] - 1), v[9], 1e3 * v[7], 1e3 * v[8],
+                1e-3 * v[4], 1e-3 * v[3], 1e-3 * v[6], 1e-3 * v[5]);
+    EXPECT_NEAR(v[1], v[2], 0.03 * v[2]);
+    EXPECT_LT(v[7], v[8]);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3);
+  EXPECT_GT(j["mbl"].get<double>(), 4e5);
+  fs::remove_all(dir);
 }
 
 std::string ColumnError(const Column& c, const std::string& xml_override = "") {

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "src/app/lowering_study.h"
 #include "src/app/model.h"
 #include "src/app/params_cmd.h"
 #include "src/app/runner.h"
@@ -128,13 +129,15 @@ struct StudyCommand {
   std::string out, name, input;
   bool no_plots = false;
   ahc::app::IdealOptions ideal;
+  ahc::app::LoweringOptions lowering;
   CLI::App* cmd = nullptr;
   void Add(CLI::App& app) {
     cmd = app.add_subcommand(
         "study", "studies: double-integrator (paper section III), prediction (section II-B), "
-                 "ideal (the offline constrained optimum of a heave record)");
+                 "ideal (the offline constrained optimum of a heave record), lowering (the "
+                 "payload lowered through the rope's axial resonance, compensation on and off)");
     cmd->add_option("name", name, "study name")
-        ->required()->check(CLI::IsMember({"double-integrator", "prediction", "ideal"}));
+        ->required()->check(CLI::IsMember({"double-integrator", "prediction", "ideal", "lowering"}));
     cmd->add_option("--out", out, "output folder")->required();
     cmd->add_flag("--no-plots", no_plots, "skip the PNG plots");
     cmd->add_option("--input", input, "ideal: t,z CSV or a run's timeseries.csv");
@@ -147,11 +150,25 @@ struct StudyCommand {
         ->capture_default_str()->check(CLI::PositiveNumber);
     cmd->add_option("--acceleration-bound", ideal.acceleration_bound,
                     "ideal: |a| bound [m/s^2]")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--speed", lowering.speed, "lowering: winch speed [m/s]")
+        ->capture_default_str()->check(CLI::Range(0.01, 5.0));
+    cmd->add_option("--start-length", lowering.start_length, "lowering: first paid-out length [m]")
+        ->capture_default_str()->check(CLI::Range(10.0, 20000.0));
+    cmd->add_option("--end-length", lowering.end_length, "lowering: last paid-out length [m]")
+        ->capture_default_str()->check(CLI::Range(10.0, 20000.0));
+    cmd->add_option("--sea-period", lowering.sea_period, "lowering: regular sea period [s]")
+        ->capture_default_str()->check(CLI::Range(1.0, 30.0));
+    cmd->add_option("--sea-amplitude", lowering.sea_amplitude, "lowering: crane-tip heave [m]")
+        ->capture_default_str()->check(CLI::Range(0.0, 5.0));
+    cmd->add_option("--bin", lowering.bin, "lowering: length bin of the table [m]")
+        ->capture_default_str()->check(CLI::Range(1.0, 10000.0));
   }
   int Exec() const {
     if (name == "ideal") {
       if (input.empty()) throw ahc::ConfigError("ahc study ideal: --input is required");
       std::cout << ahc::app::IdealStudy(input, out, ideal).dump(2) << "\n";
+    } else if (name == "lowering") {
+      std::cout << ahc::app::LoweringStudy(out, lowering, !no_plots).dump(2) << "\n";
     } else if (name == "prediction") {
       std::cout << ahc::app::PredictionStudy(out, !no_plots).dump(2) << "\n";
     } else {

@@ -166,8 +166,25 @@ void PlaceForRopeLength(tinyxml2::XMLDocument& doc, const std::string& value,
   if (!ParseReal(value, &length) || !(length >= 1) || length > 20000) {
     FailConfig("rope.length = \"" + value + "\": out of range; allowed: [1, 20000] m");
   }
+  // Compiled as it is so far (MuJoCo's compiler makes an mjData, so the plugins initialize at
+  // the old placement: the winches hold there, their stop would lie behind them).
+  tinyxml2::XMLDocument copy;
+  doc.DeepCopy(&copy);
+  std::vector<XMLElement*> todo{copy.RootElement()};
+  while (!todo.empty()) {
+    XMLElement* e = todo.back();
+    todo.pop_back();
+    const char* plugin = e->Attribute("plugin");
+    if (std::string(e->Name()) == "plugin" && plugin && std::string(plugin) == "ahc.winch") {
+      for (XMLElement* inst = e->FirstChildElement("instance"); inst;
+           inst = inst->NextSiblingElement("instance")) {
+        SetConfig(inst, "speed", "0");
+      }
+    }
+    for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) todo.push_back(c);
+  }
   tinyxml2::XMLPrinter printer;
-  doc.Print(&printer);
+  copy.Print(&printer);
   const ModelPtr model = CompileXml(printer.CStr(), path);
   const mjModel* m = model.get();
   int rope = -1;

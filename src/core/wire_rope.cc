@@ -60,6 +60,23 @@ double RopeFundamental(double ea, double mu, double length, double payload_mass)
   return 0.5 * (lo + hi) * std::sqrt(ea / mu) / length;
 }
 
+double RopeFundamentalElasticTop(double ea, double mu, double length, double payload_mass,
+                                 double k) {
+  const double r = mu * length / payload_mass, kr = k * length / ea;
+  // f(beta) = sin - b cos + (beta / r)(cos + b sin), b = kr / beta; multiplied by beta:
+  // g = beta sin - kr cos + (beta / r)(beta cos + kr sin), negative at 0 (-kr) and positive at
+  // pi/2 (pi/2 + kr pi / (2 r)): bisection on (0, pi/2) finds the lowest root.
+  auto g = [&](double b) {
+    return b * std::sin(b) - kr * std::cos(b) + (b / r) * (b * std::cos(b) + kr * std::sin(b));
+  };
+  double lo = 1e-12, hi = std::numbers::pi / 2;
+  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (g(mid) < 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi) * std::sqrt(ea / mu) / length;
+}
+
 WireRope::WireRope(const WireRopeParams& p, double length, double payload_mass,
                    const Vec3& gravity)
     : p_(p), length_(length), payload_mass_(payload_mass), g_(gravity) {

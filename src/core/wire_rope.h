@@ -45,6 +45,11 @@ struct WireRopeParams {
 // per length mu [kg/m], top held still: omega solves (omega L / c) tan(omega L / c) = mu L / M,
 // c = sqrt(EA / mu). Returns omega [rad/s].
 double RopeFundamental(double ea, double mu, double length, double payload_mass);
+// The same with the top held by a spring of stiffness k [N/m] (the in-air part over the sheaves,
+// EA / l_air) instead of fixed: with beta = omega L / c, r = mu L / M, b = k L / (EA beta),
+// sin(beta) - b cos(beta) + (beta / r) (cos(beta) + b sin(beta)) = 0, lowest root.
+double RopeFundamentalElasticTop(double ea, double mu, double length, double payload_mass,
+                                 double top_stiffness);
 
 using Vec3 = Eigen::Vector3d;
 
