@@ -65,6 +65,42 @@ TEST(Rope, StaticTensionsAreTheWeightsAtAnyLength) {
   }
 }
 
+// The same in the deep scene with only rope.length set (the app places the payload, the plugin
+// derives the length back): at reset the top tension is (M + mu L) g and the payload tension
+// M g within 0.5 %; a length out of range is refused by name.
+TEST(Rope, DeepSceneWithOnlyTheLengthSetStartsAtRest) {
+  const std::string file = std::string(AHC_SOURCE_DIR) + "/models/scenarios/deep.yaml";
+  for (double length : {100.0, 1000.0, 2000.0}) {
+    const Scenario s = LoadScenario(file, {"rope.length=" + FormatNumber(length)});
+    ModelPtr model = LoadModel(s.model, ScenarioOverrides(s));
+    const mjModel* m = model.get();
+    DataPtr data(mj_makeData(m));
+    mjData* d = data.get();
+    mj_forward(m, d);
+    const double top = d->sensordata[ahc::testing::SignalAdr(m, "cable_tension")];
+    const double bottom = d->sensordata[ahc::testing::SignalAdr(m, "payload_tension")];
+    const double paid = d->sensordata[ahc::testing::SignalAdr(m, "paid_out")];
+    const double w_top = (kPayload + RopeMass(length)) * kG, w_bottom = kPayload * kG;
+    std::printf("deep scene, rope.length %5.0f: paid out %.6f m, top %.1f N (%+.4f %%), payload "
+                "%.1f N (%+.4f %%)\n", length, paid, top, 100 * (top / w_top - 1), bottom,
+                100 * (bottom / w_bottom - 1));
+    EXPECT_NEAR(paid, length, 1e-6 * length);
+    EXPECT_NEAR(top, w_top, 0.005 * w_top);
+    EXPECT_NEAR(bottom, w_bottom, 0.005 * w_bottom);
+  }
+  const std::string e = [&] {
+    try {
+      const Scenario s = LoadScenario(file, {"rope.length=30000"});
+      LoadModel(s.model, ScenarioOverrides(s));
+    } catch (const ConfigError& err) {
+      return std::string(err.what());
+    }
+    return std::string();
+  }();
+  std::printf("rope.length 30000: %s\n", e.c_str());
+  EXPECT_NE(e.find("rope.length = \"30000\": out of range"), std::string::npos) << e;
+}
+
 // Period of the payload's free axial oscillation after a kick, from its upward zero crossings.
 double SimulatedPeriod(const Column& c) {
   ModelPtr model = LoadColumn(c);

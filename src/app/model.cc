@@ -167,7 +167,8 @@ void PlaceForRopeLength(tinyxml2::XMLDocument& doc, const std::string& value,
     FailConfig("rope.length = \"" + value + "\": out of range; allowed: [1, 20000] m");
   }
   // Compiled as it is so far (MuJoCo's compiler makes an mjData, so the plugins initialize at
-  // the old placement: the winches hold there, their stop would lie behind them).
+  // the old placement: there the winches hold, their stop could lie behind them, and the rope's
+  // MBL is not checked, the final model checks it at the new one).
   tinyxml2::XMLDocument copy;
   doc.DeepCopy(&copy);
   std::vector<XMLElement*> todo{copy.RootElement()};
@@ -175,10 +176,12 @@ void PlaceForRopeLength(tinyxml2::XMLDocument& doc, const std::string& value,
     XMLElement* e = todo.back();
     todo.pop_back();
     const char* plugin = e->Attribute("plugin");
-    if (std::string(e->Name()) == "plugin" && plugin && std::string(plugin) == "ahc.winch") {
+    const bool winch = plugin && std::string(plugin) == "ahc.winch";
+    const bool rope = plugin && std::string(plugin) == "ahc.rope";
+    if (std::string(e->Name()) == "plugin" && (winch || rope)) {
       for (XMLElement* inst = e->FirstChildElement("instance"); inst;
            inst = inst->NextSiblingElement("instance")) {
-        SetConfig(inst, "speed", "0");
+        SetConfig(inst, winch ? "speed" : "mbl", winch ? "0" : "1e9");
       }
     }
     for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) todo.push_back(c);

@@ -44,6 +44,14 @@ constexpr ParamSpec kScenarioSpecs[] = {
          "paid-out (unstretched) length of an ahc.rope below the sheave (when given; otherwise "
          "the model's): the payload is placed where it hangs at rest on that length"),
     Integer("rope.segments", 50, 1, 1000, "hanging segments of the ahc.rope (when given)"),
+    Real("rope.diameter", "m", 0.025, 0.004, 0.2, "ahc.rope diameter (when given)"),
+    Real("rope.ea", "N", 0.0, 0.0, 1.0e11, "ahc.rope EA (when given; 0: from the diameter)"),
+    Real("rope.mass_per_length", "kg/m", 0.0, 0.0, 1000.0,
+         "ahc.rope mass per length (when given; 0: from the diameter)"),
+    Real("rope.mbl", "N", 0.0, 0.0, 1.0e9,
+         "ahc.rope minimum breaking load (when given; 0: from the diameter)"),
+    Real("rope.damping_ratio", "1", 0.05, 0.0, 0.5,
+         "ahc.rope damping ratio of the fundamental axial mode (when given)"),
     Real("winch.speed", "m/s", 0.0, -5.0, 5.0, "ahc.winch line speed, + pays out (when given)"),
     Real("winch.start", "s", 0.0, 0.0, 1.0e6, "when the winch starts"),
     Real("winch.stop_length", "m", 0.0, 0.0, 20000.0, "paid-out length where the winch stops"),
@@ -166,7 +174,10 @@ void ReadOverrides(const ParamSet& top, Scenario* s) {
   if (mru) s->controller.emplace_back("heave_source", "mru");
   if (top.IsSet("payload.mass")) s->payload.emplace_back("mass", top.ValueText("payload.mass"));
   if (top.IsSet("rope.length")) s->rope.emplace_back("length", top.ValueText("rope.length"));
-  if (top.IsSet("rope.segments")) s->rope.emplace_back("segments", top.ValueText("rope.segments"));
+  for (const char* key : {"segments", "diameter", "ea", "mass_per_length", "mbl", "damping_ratio"}) {
+    const std::string name = std::string("rope.") + key;
+    if (top.IsSet(name)) s->rope.emplace_back(key, top.ValueText(name));
+  }
   for (const char* key : {"speed", "start", "stop_length", "acceleration"}) {
     const std::string name = std::string("winch.") + key;
     if (top.IsSet(name)) s->winch.emplace_back(key, top.ValueText(name));
