@@ -41,7 +41,9 @@ inline std::string ColumnXml(const Column& c) {
   const bool heave = c.heave_amplitude > 0;
   char buf[4096];
   std::snprintf(buf, sizeof(buf), R"(<mujoco model="rope_column">
-  <option timestep="0.001" integrator="implicitfast" gravity="0 0 -%g"><flag contact="disable"/></option>
+  <option timestep="0.001" integrator="implicitfast" gravity="0 0 -%g">
+    <flag contact="disable"/>
+  </option>
   <size memory="64M"/>
   <extension>
     %s%s
@@ -81,7 +83,8 @@ inline std::string ColumnXml(const Column& c) {
                 -drop - 0.5, kPayload);
   std::string xml = buf;
   if (heave) {
-    const std::string sea = "<config key=\"amplitude\" value=\"" + std::to_string(c.heave_amplitude) +
+    const std::string sea = "<config key=\"amplitude\" value=\"" +
+                            std::to_string(c.heave_amplitude) +
                             "\"/><config key=\"period\" value=\"" +
                             std::to_string(c.heave_period) + "\"/>";
     xml.replace(xml.find("<config key=\"ramp\""), 0, sea);

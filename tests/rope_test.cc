@@ -228,12 +228,14 @@ TEST(Rope, WinchPaysOutSmoothlyAlongItsProfile) {
   p.ea = 0.58 * 110e9 * 0.025 * 0.025;
   p.mass_per_length = 4160 * 0.025 * 0.025;
   p.segments = 50;
-  const double expected = WireRope(p, 130, kPayload, Vec3(0, 0, -kG)).StaticHangingLength(kPayload * kG) -
-                          WireRope(p, 100, kPayload, Vec3(0, 0, -kG)).StaticHangingLength(kPayload * kG);
+  const Vec3 g(0, 0, -kG);
+  const double expected = WireRope(p, 130, kPayload, g).StaticHangingLength(kPayload * kG) -
+                          WireRope(p, 100, kPayload, g).StaticHangingLength(kPayload * kG);
   std::printf("winch: paid out %.4f m (stop 130), worst |L - profile| %.2e m (%.4f %% of 30 m); "
               "payload lowered %.4f m, static stretched %.4f m (%+.3f %%); largest tension step "
               "%.2f N (%.4f %% of static %.0f N)\n", paid, worst_length, 100 * worst_length / 30,
-              drop, expected, 100 * (drop / expected - 1), worst_jump, 100 * worst_jump / static_top,
+              drop, expected, 100 * (drop / expected - 1), worst_jump,
+              100 * worst_jump / static_top,
               static_top);
   EXPECT_NEAR(paid, 130, 1e-9);
   EXPECT_LE(worst_length, 0.005 * 30);
@@ -259,9 +261,11 @@ TEST(Rope, CompensatesAtDepth) {
     std::printf("%s m: reduction %.4f (uncompensated %.4f), payload rms %.2f mm (%.1f mm), hits "
                 "%d, top tension %.1f..%.1f kN (%.1f..%.1f), MBL use %.3f, paid out %.3f m\n",
                 length, a["heave_reduction"].get<double>(), b["heave_reduction"].get<double>(),
-                1e3 * a["payload_heave_rms"].get<double>(), 1e3 * b["payload_heave_rms"].get<double>(),
+                1e3 * a["payload_heave_rms"].get<double>(),
+                1e3 * b["payload_heave_rms"].get<double>(),
                 a["endstop_hits"].get<int>(), 1e-3 * a["cable_tension_min"].get<double>(),
-                1e-3 * a["cable_tension_max"].get<double>(), 1e-3 * b["cable_tension_min"].get<double>(),
+                1e-3 * a["cable_tension_max"].get<double>(),
+                1e-3 * b["cable_tension_min"].get<double>(),
                 1e-3 * b["cable_tension_max"].get<double>(), a["mbl_utilisation"].get<double>(),
                 a["rope_length_final"].get<double>());
     EXPECT_GE(a["heave_reduction"].get<double>(), 0.95);
@@ -338,7 +342,8 @@ TEST(Rope, BadInputIsRefusedByName) {
   std::printf("MBL 30 kN: %s\n", e1.c_str());
   EXPECT_NE(e1.find("MBL"), std::string::npos) << e1;
   std::string side = ColumnXml(Column{});
-  side.replace(side.find("<body name=\"payload\" pos=\"0 0 "), 30, "<body name=\"payload\" pos=\"5 0 ");
+  const std::string at = "<body name=\"payload\" pos=\"0 0 ";
+  side.replace(side.find(at), at.size(), "<body name=\"payload\" pos=\"5 0 ");
   const std::string e2 = ColumnError(Column{}, side);
   std::printf("hook off the vertical: %s\n", e2.c_str());
   EXPECT_NE(e2.find("must hang below the exit point"), std::string::npos) << e2;

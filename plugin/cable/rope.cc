@@ -75,7 +75,8 @@ WireRopeStatics Rope::Statics(const mjModel* m, int instance) {
                FormatNumber(std::round(top_tension)) + " N (payload " +
                FormatNumber(st.payload_mass) + " kg, " +
                FormatNumber(std::round(st.length * 1e3) / 1e3) + " m of rope at " +
-               FormatNumber(std::round(st.mass_per_length * 1e4) / 1e4) + " kg/m) is above the rope's MBL " +
+               FormatNumber(std::round(st.mass_per_length * 1e4) / 1e4) +
+               " kg/m) is above the rope's MBL " +
                FormatNumber(std::round(st.mbl)) + " N");
   }
   return st;

@@ -181,7 +181,8 @@ nlohmann::json LoweringStudy(const std::string& out_dir, const LoweringOptions& 
   s["sea_period"] = o.sea_period;
   s["sea_amplitude"] = o.sea_amplitude;
   s["segments"] = o.segments;
-  s["resonance_length_analytic"] = std::isnan(resonance) ? nlohmann::json() : nlohmann::json(resonance);
+  s["resonance_length_analytic"] =
+      std::isnan(resonance) ? nlohmann::json() : nlohmann::json(resonance);
   s["natural_period_worst_relative_error"] = worst_period;
   s["in_air_length"] = air;
   s["tension_max_on"] = peak_on;

@@ -23,7 +23,8 @@ struct LoweringOptions {
 // payload_heave_rms_off, natural_period_fixed_top: one row per length bin; the simulated period
 // from a kicked payload in still water at the bin's centre with the cylinder held, the analytic
 // one with the top held by the in-air part's stiffness EA / l_air (RopeFundamentalElasticTop),
-// and with a fixed top, (wL/c) tan(wL/c) = mu L / M; the payload heave about its descent), DIR/lowering.json and, with matplotlib, lowering_period.png,
+// and with a fixed top, (wL/c) tan(wL/c) = mu L / M; the payload heave about its descent),
+// DIR/lowering.json and, with matplotlib, lowering_period.png,
 // lowering_tension.png, lowering_heave.png. Returns the summary. Throws ConfigError.
 nlohmann::json LoweringStudy(const std::string& out_dir, const LoweringOptions& options,
                              bool plots);

@@ -23,7 +23,8 @@ constexpr ParamSpec kWireRopeSpecs[] = {
     Real("ea", "N", 0.0, 0.0, 1.0e11,
          "axial stiffness EA; 0: derived, 0.58 d^2 x 110 GPa (6x36 IWRC; 40 MN at 25 mm)"),
     Real("mass_per_length", "kg/m", 0.0, 0.0, 1000.0,
-         "rope mass per length mu; 0: derived, 4160 d^2 (6x36 IWRC, EN 12385-4; 2.6 kg/m at 25 mm)"),
+         "rope mass per length mu; 0: derived, 4160 d^2 (6x36 IWRC, EN 12385-4; 2.6 kg/m at "
+         "25 mm)"),
     Real("mbl", "N", 0.0, 0.0, 1.0e9,
          "minimum breaking load; 0: derived, 0.356 d^2 x 1960 MPa (6x36 IWRC grade 1960; 436 kN "
          "at 25 mm)"),
@@ -169,7 +170,8 @@ RopeForces WireRope::Forces(const double* state, const RopeEnds& e, double air_l
   d = pn - e.hook;
   len = d.norm();
   f.bottom_direction = len > 0 ? Vec3(d / len) : Vec3(0, 0, 1);
-  f.bottom_tension = Tension(p_.ea, now.tau, now.l, len, f.bottom_direction.dot(vn - e.hook_velocity));
+  f.bottom_tension =
+      Tension(p_.ea, now.tau, now.l, len, f.bottom_direction.dot(vn - e.hook_velocity));
   f.hook_tension = f.bottom_tension + half * g_.dot(f.bottom_direction);
   return f;
 }
