@@ -2,11 +2,13 @@
 #ifndef AHC_TESTS_MUJOCO_TEST_UTIL_H_
 #define AHC_TESTS_MUJOCO_TEST_UTIL_H_
 
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include "src/app/model.h"
 #include "src/app/roles.h"
 
 namespace ahc::testing {
@@ -30,6 +32,24 @@ inline int SignalAdr(const mjModel* m, const char* name) {
   const int adr = app::FindColumn(m, name).adr;
   EXPECT_GE(adr, 0) << name;
   return adr < 0 ? 0 : adr;
+}
+
+// Compiles MJCF text and makes its data; returns MuJoCo's error ("" if it loads).
+inline std::string XmlLoadError(const std::string& xml) {
+  app::LoadPlugins();
+  char error[2048] = "";
+  mjSpec* spec = mj_parseXMLString(xml.c_str(), nullptr, error, sizeof(error));
+  if (!spec) return error;
+  mjModel* m = mj_compile(spec, nullptr);
+  std::string msg = m ? "" : mjs_getError(spec);
+  if (m) {
+    mjData* d = mj_makeData(m);
+    if (!d) msg = "mj_makeData failed";
+    mj_deleteData(d);
+  }
+  mj_deleteModel(m);
+  mj_deleteSpec(spec);
+  return msg;
 }
 
 }  // namespace ahc::testing

@@ -38,24 +38,7 @@ std::string ReadScene() {
   return s.str();
 }
 
-// Compiles scene text and makes its data; returns MuJoCo's error ("" if it loads).
-std::string XmlLoadError(const std::string& xml) {
-  LoadPlugins();
-  char error[2048] = "";
-  mjModel* m = nullptr;
-  mjSpec* spec = mj_parseXMLString(xml.c_str(), nullptr, error, sizeof(error));
-  if (!spec) return error;
-  m = mj_compile(spec, nullptr);
-  std::string msg = m ? "" : mjs_getError(spec);
-  if (m) {
-    mjData* d = mj_makeData(m);
-    if (!d) msg = "mj_makeData failed";
-    mj_deleteData(d);
-    mj_deleteModel(m);
-  }
-  mj_deleteSpec(spec);
-  return msg;
-}
+using ahc::testing::XmlLoadError;
 
 // The scene with one config value replaced.
 std::string LoadError(const std::string& key, const std::string& value) {

@@ -312,21 +312,7 @@ TEST(Rope, LoweringStudyWritesItsTable) {
 }
 
 std::string ColumnError(const Column& c, const std::string& xml_override = "") {
-  const std::string xml = xml_override.empty() ? ColumnXml(c) : xml_override;
-  LoadPlugins();
-  char error[2048] = "";
-  mjSpec* spec = mj_parseXMLString(xml.c_str(), nullptr, error, sizeof(error));
-  if (!spec) return error;
-  mjModel* m = mj_compile(spec, nullptr);
-  std::string msg = m ? "" : mjs_getError(spec);
-  if (m) {
-    mjData* d = mj_makeData(m);
-    if (!d) msg = "mj_makeData failed";
-    mj_deleteData(d);
-  }
-  mj_deleteModel(m);
-  mj_deleteSpec(spec);
-  return msg;
+  return ahc::testing::XmlLoadError(xml_override.empty() ? ColumnXml(c) : xml_override);
 }
 
 TEST(Rope, BadInputIsRefusedByName) {

@@ -106,15 +106,7 @@ void Cable::Compute(const mjModel* m, mjData* d, int instance, int capability) c
 }
 
 void Cable::RegisterPlugin() {
-  mjpPlugin plugin;
-  mjp_defaultPlugin(&plugin);
-  plugin.name = kName;
-  plugin.capabilityflags |= mjPLUGIN_PASSIVE | mjPLUGIN_SENSOR;
-  plugin.needstage = mjSTAGE_VEL;
-  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
-  plugin.nattribute = attributes.size();
-  plugin.attributes = attributes.data();
-  BindLifecycle<Cable>(&plugin);
+  mjpPlugin plugin = NewPlugin<Cable>(kName, mjPLUGIN_PASSIVE | mjPLUGIN_SENSOR, mjSTAGE_VEL);
   plugin.nsensordata = +[](const mjModel*, int, int) { return 1; };
   mjp_registerPlugin(&plugin);
 }

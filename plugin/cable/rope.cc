@@ -191,15 +191,7 @@ void Rope::Visualize(const mjModel* m, const mjData* d, mjvScene* scn, int insta
 }
 
 void Rope::RegisterPlugin() {
-  mjpPlugin plugin;
-  mjp_defaultPlugin(&plugin);
-  plugin.name = kName;
-  plugin.capabilityflags |= mjPLUGIN_PASSIVE | mjPLUGIN_SENSOR;
-  plugin.needstage = mjSTAGE_VEL;
-  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
-  plugin.nattribute = attributes.size();
-  plugin.attributes = attributes.data();
-  BindLifecycle<Rope>(&plugin);
+  mjpPlugin plugin = NewPlugin<Rope>(kName, mjPLUGIN_PASSIVE | mjPLUGIN_SENSOR, mjSTAGE_VEL);
   plugin.nstate = +[](const mjModel* m, int instance) {
     try {
       const WireRopeParams p =
@@ -209,15 +201,11 @@ void Rope::RegisterPlugin() {
       return 0;  // init reports the error
     }
   };
-  plugin.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
-    if (data) reinterpret_cast<const Rope*>(data)->Reset(state);  // null: left out (scratch)
-  };
+  BindReset<Rope>(&plugin);
   plugin.nsensordata = +[](const mjModel*, int, int) {
     return static_cast<int>(std::size(kRopeQuantities));
   };
-  plugin.advance = +[](const mjModel* m, mjData* d, int instance) {
-    if (d->plugin_data[instance]) InstanceOf<Rope>(d, instance).Advance(m, d, instance);
-  };
+  BindAdvance<Rope>(&plugin);
   plugin.visualize = +[](const mjModel* m, mjData* d, const mjvOption*, mjvScene* scn,
                          int instance) {
     if (d->plugin_data[instance]) InstanceOf<Rope>(d, instance).Visualize(m, d, scn, instance);

@@ -261,14 +261,7 @@ void ControllerBlock::Advance(const mjModel* m, mjData* d, int instance) const {
 }
 
 void ControllerBlock::RegisterPlugin() {
-  mjpPlugin plugin;
-  mjp_defaultPlugin(&plugin);
-  plugin.name = kName;
-  plugin.capabilityflags = 0;  // runs in advance only: a discrete-time law, once per tick
-  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
-  plugin.nattribute = attributes.size();
-  plugin.attributes = attributes.data();
-  BindLifecycle<ControllerBlock>(&plugin);
+  mjpPlugin plugin = NewPlugin<ControllerBlock>(kName, 0);
   plugin.nstate = +[](const mjModel* m, int instance) {
     try {
       return ControllerLayout::Of(m, instance).size;
@@ -276,12 +269,8 @@ void ControllerBlock::RegisterPlugin() {
       return ControllerLayout::kMru;  // init reports the error
     }
   };
-  plugin.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
-    if (data) reinterpret_cast<const ControllerBlock*>(data)->Reset(state);  // null: left out (scratch)
-  };
-  plugin.advance = +[](const mjModel* m, mjData* d, int instance) {
-    if (d->plugin_data[instance]) InstanceOf<ControllerBlock>(d, instance).Advance(m, d, instance);
-  };
+  BindReset<ControllerBlock>(&plugin);
+  BindAdvance<ControllerBlock>(&plugin);
   mjp_registerPlugin(&plugin);
 }
 

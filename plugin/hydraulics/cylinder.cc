@@ -229,21 +229,10 @@ void CylinderActuator::Advance(const mjModel* m, mjData* d, int instance) const 
 }
 
 void CylinderActuator::RegisterPlugin() {
-  mjpPlugin plugin;
-  mjp_defaultPlugin(&plugin);
-  plugin.name = kName;
-  plugin.capabilityflags |= mjPLUGIN_ACTUATOR;
-  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
-  plugin.nattribute = attributes.size();
-  plugin.attributes = attributes.data();
-  BindLifecycle<CylinderActuator>(&plugin);
+  mjpPlugin plugin = NewPlugin<CylinderActuator>(kName, mjPLUGIN_ACTUATOR);
   plugin.nstate = +[](const mjModel*, int) { return kStateSize; };
-  plugin.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
-    if (data) reinterpret_cast<const CylinderActuator*>(data)->Reset(state);  // null: left out (scratch)
-  };
-  plugin.advance = +[](const mjModel* m, mjData* d, int instance) {
-    InstanceOf<CylinderActuator>(d, instance).Advance(m, d, instance);
-  };
+  BindReset<CylinderActuator>(&plugin);
+  BindAdvance<CylinderActuator>(&plugin);
   mjp_registerPlugin(&plugin);
 }
 

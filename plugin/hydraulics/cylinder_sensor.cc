@@ -67,15 +67,7 @@ void CylinderSensor::Compute(const mjModel* m, mjData* d, int, int) const {
 }
 
 void CylinderSensor::RegisterPlugin() {
-  mjpPlugin plugin;
-  mjp_defaultPlugin(&plugin);
-  plugin.name = kName;
-  plugin.capabilityflags |= mjPLUGIN_SENSOR;
-  plugin.needstage = mjSTAGE_VEL;  // friction_force needs the rod velocity; nothing needs more
-  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
-  plugin.nattribute = attributes.size();
-  plugin.attributes = attributes.data();
-  BindLifecycle<CylinderSensor>(&plugin);
+  mjpPlugin plugin = NewPlugin<CylinderSensor>(kName, mjPLUGIN_SENSOR, mjSTAGE_VEL);
   plugin.nsensordata = +[](const mjModel*, int, int) { return kCylinderQuantityCount; };
   mjp_registerPlugin(&plugin);
 }

@@ -46,14 +46,7 @@ void HeaveSensor::Compute(const mjModel* m, mjData* d, int, int) const {
 }
 
 void HeaveSensor::RegisterPlugin() {
-  mjpPlugin plugin;
-  mjp_defaultPlugin(&plugin);
-  plugin.name = kName;
-  plugin.capabilityflags |= mjPLUGIN_SENSOR;
-  plugin.needstage = mjSTAGE_POS;
-  plugin.nattribute = 0;
-  plugin.attributes = nullptr;
-  BindLifecycle<HeaveSensor>(&plugin);
+  mjpPlugin plugin = NewPlugin<HeaveSensor>(kName, mjPLUGIN_SENSOR, mjSTAGE_POS);
   plugin.nsensordata = +[](const mjModel*, int, int) { return 1; };
   mjp_registerPlugin(&plugin);
 }

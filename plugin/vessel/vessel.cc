@@ -64,15 +64,7 @@ void Vessel::Advance(const mjModel* m, mjData* d) const {
 }
 
 void Vessel::RegisterPlugin() {
-  mjpPlugin plugin;
-  mjp_defaultPlugin(&plugin);
-  plugin.name = kName;
-  plugin.capabilityflags |= mjPLUGIN_PASSIVE | mjPLUGIN_SENSOR;
-  plugin.needstage = mjSTAGE_POS;
-  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
-  plugin.nattribute = attributes.size();
-  plugin.attributes = attributes.data();
-  BindLifecycle<Vessel>(&plugin);
+  mjpPlugin plugin = NewPlugin<Vessel>(kName, mjPLUGIN_PASSIVE | mjPLUGIN_SENSOR, mjSTAGE_POS);
   plugin.nsensordata = +[](const mjModel*, int, int) { return 1; };
   plugin.advance = +[](const mjModel* m, mjData* d, int instance) {
     InstanceOf<Vessel>(d, instance).Advance(m, d);

@@ -64,21 +64,10 @@ void WinchPlugin::Advance(const mjModel* m, mjData* d, int instance) const {
 }
 
 void WinchPlugin::RegisterPlugin() {
-  mjpPlugin plugin;
-  mjp_defaultPlugin(&plugin);
-  plugin.name = kName;
-  plugin.capabilityflags = 0;
-  static const std::vector<const char*> attributes = PluginAttributeNames(kName);
-  plugin.nattribute = attributes.size();
-  plugin.attributes = attributes.data();
-  BindLifecycle<WinchPlugin>(&plugin);
+  mjpPlugin plugin = NewPlugin<WinchPlugin>(kName, 0);
   plugin.nstate = +[](const mjModel*, int) { return WinchState::kSize; };
-  plugin.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
-    if (data) reinterpret_cast<const WinchPlugin*>(data)->Reset(state);
-  };
-  plugin.advance = +[](const mjModel* m, mjData* d, int instance) {
-    if (d->plugin_data[instance]) InstanceOf<WinchPlugin>(d, instance).Advance(m, d, instance);
-  };
+  BindReset<WinchPlugin>(&plugin);
+  BindAdvance<WinchPlugin>(&plugin);
   mjp_registerPlugin(&plugin);
 }
 
