@@ -109,12 +109,55 @@ constexpr ControllerState::Field kStateFields[] = {
     {"shaper_a1", &ControllerState::shaper_a1, 0.0, "m/s^2"},
     {"shaper_a2", &ControllerState::shaper_a2, 0.0, "m/s^2"},
     {"shaper_a3", &ControllerState::shaper_a3, 0.0, "m/s^2"},
+    {"shaper_a4", &ControllerState::shaper_a4, 0.0, "m/s^2"},
+    {"shaper_a5", &ControllerState::shaper_a5, 0.0, "m/s^2"},
+    {"shaper_a6", &ControllerState::shaper_a6, 0.0, "m/s^2"},
+    {"shaper_a7", &ControllerState::shaper_a7, 0.0, "m/s^2"},
+    {"shaper_a8", &ControllerState::shaper_a8, 0.0, "m/s^2"},
+    {"shaper_a9", &ControllerState::shaper_a9, 0.0, "m/s^2"},
+    {"shaper_a10", &ControllerState::shaper_a10, 0.0, "m/s^2"},
+    {"shaper_a11", &ControllerState::shaper_a11, 0.0, "m/s^2"},
+    {"shaper_a12", &ControllerState::shaper_a12, 0.0, "m/s^2"},
+    {"shaper_a13", &ControllerState::shaper_a13, 0.0, "m/s^2"},
+    {"shaper_a14", &ControllerState::shaper_a14, 0.0, "m/s^2"},
+    {"shaper_a15", &ControllerState::shaper_a15, 0.0, "m/s^2"},
     {"shaper_due0", &ControllerState::shaper_due0, 0.0, "1"},
     {"shaper_due1", &ControllerState::shaper_due1, 0.0, "1"},
     {"shaper_due2", &ControllerState::shaper_due2, 0.0, "1"},
     {"shaper_due3", &ControllerState::shaper_due3, 0.0, "1"},
+    {"shaper_due4", &ControllerState::shaper_due4, 0.0, "1"},
+    {"shaper_due5", &ControllerState::shaper_due5, 0.0, "1"},
+    {"shaper_due6", &ControllerState::shaper_due6, 0.0, "1"},
+    {"shaper_due7", &ControllerState::shaper_due7, 0.0, "1"},
+    {"shaper_due8", &ControllerState::shaper_due8, 0.0, "1"},
+    {"shaper_due9", &ControllerState::shaper_due9, 0.0, "1"},
+    {"shaper_due10", &ControllerState::shaper_due10, 0.0, "1"},
+    {"shaper_due11", &ControllerState::shaper_due11, 0.0, "1"},
+    {"shaper_due12", &ControllerState::shaper_due12, 0.0, "1"},
+    {"shaper_due13", &ControllerState::shaper_due13, 0.0, "1"},
+    {"shaper_due14", &ControllerState::shaper_due14, 0.0, "1"},
+    {"shaper_due15", &ControllerState::shaper_due15, 0.0, "1"},
 };
 static_assert(std::size(kStateFields) == ControllerState::kSize);
+// The shaper's queue: the accelerations to come and the ticks until each applies.
+constexpr double ControllerState::*kShaperA[] = {
+    &ControllerState::shaper_a0, &ControllerState::shaper_a1, &ControllerState::shaper_a2,
+    &ControllerState::shaper_a3, &ControllerState::shaper_a4, &ControllerState::shaper_a5,
+    &ControllerState::shaper_a6, &ControllerState::shaper_a7, &ControllerState::shaper_a8,
+    &ControllerState::shaper_a9, &ControllerState::shaper_a10, &ControllerState::shaper_a11,
+    &ControllerState::shaper_a12, &ControllerState::shaper_a13, &ControllerState::shaper_a14,
+    &ControllerState::shaper_a15,
+};
+constexpr double ControllerState::*kShaperDue[] = {
+    &ControllerState::shaper_due0, &ControllerState::shaper_due1, &ControllerState::shaper_due2,
+    &ControllerState::shaper_due3, &ControllerState::shaper_due4, &ControllerState::shaper_due5,
+    &ControllerState::shaper_due6, &ControllerState::shaper_due7, &ControllerState::shaper_due8,
+    &ControllerState::shaper_due9, &ControllerState::shaper_due10, &ControllerState::shaper_due11,
+    &ControllerState::shaper_due12, &ControllerState::shaper_due13, &ControllerState::shaper_due14,
+    &ControllerState::shaper_due15,
+};
+static_assert(std::size(kShaperA) == ControllerState::kShaperSlots);
+static_assert(std::size(kShaperDue) == ControllerState::kShaperSlots);
 
 // C1 fade-in 0 -> 1 over [0, 1] (smoothstep) and its derivative.
 double Smooth(double s) { return s <= 0 ? 0 : s >= 1 ? 1 : s * s * (3 - 2 * s); }
@@ -288,25 +331,20 @@ double VsController::LowerApproach(double x, double* slope) const {
 }
 
 void VsController::AdvanceShaper(ControllerState* n, double a_new) const {
-  static constexpr double ControllerState::*kA[] = {
-      &ControllerState::shaper_a0, &ControllerState::shaper_a1, &ControllerState::shaper_a2,
-      &ControllerState::shaper_a3};
-  static constexpr double ControllerState::*kDue[] = {
-      &ControllerState::shaper_due0, &ControllerState::shaper_due1,
-      &ControllerState::shaper_due2, &ControllerState::shaper_due3};
+
   if (!std::isnan(a_new)) {  // queue it: it applies shaper_delay_ ticks from now
     for (int i = 0; i < ControllerState::kShaperSlots; ++i) {
-      if (n->*kDue[i] > 0) continue;
-      n->*kA[i] = a_new;
-      n->*kDue[i] = static_cast<double>(shaper_delay_ + 1);
+      if (n->*kShaperDue[i] > 0) continue;
+      n->*kShaperA[i] = a_new;
+      n->*kShaperDue[i] = static_cast<double>(shaper_delay_ + 1);
       break;
     }
   }
   // Each queued acceleration counts down and takes over when it is due (in the order queued).
   for (int i = 0; i < ControllerState::kShaperSlots; ++i) {
-    if (n->*kDue[i] <= 0) continue;
-    if (n->*kDue[i] == 1) n->shaper_a = n->*kA[i];
-    n->*kDue[i] -= 1;
+    if (n->*kShaperDue[i] <= 0) continue;
+    if (n->*kShaperDue[i] == 1) n->shaper_a = n->*kShaperA[i];
+    n->*kShaperDue[i] -= 1;
   }
 }
 
@@ -320,7 +358,7 @@ void VsController::StartPlan(const ControlInput& in, ControllerState* next) cons
   next->shaper_x = in.x - in.v * shaper_delay_ * p_.control_period;  // the plan's start, d earlier
   next->shaper_v = in.v;
   next->shaper_a = 0;
-  next->shaper_due0 = next->shaper_due1 = next->shaper_due2 = next->shaper_due3 = 0;
+  for (double ControllerState::*due : kShaperDue) next->*due = 0;
 }
 
 void VsController::ForecastTarget(const ControlInput& in, const Reference& r, double g,

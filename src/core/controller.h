@@ -133,13 +133,18 @@ struct ControllerState {
   // mode's period (x, v now, the acceleration in effect), and the accelerations still to come
   // with the ticks until each applies (0: empty slot).
   double shaper_x = 0, shaper_v = 0, shaper_a = 0;
-  double shaper_a0 = 0, shaper_a1 = 0, shaper_a2 = 0, shaper_a3 = 0;
-  double shaper_due0 = 0, shaper_due1 = 0, shaper_due2 = 0, shaper_due3 = 0;
+  double shaper_a0 = 0, shaper_a1 = 0, shaper_a2 = 0, shaper_a3 = 0, shaper_a4 = 0, shaper_a5 = 0;
+  double shaper_a6 = 0, shaper_a7 = 0, shaper_a8 = 0, shaper_a9 = 0, shaper_a10 = 0;
+  double shaper_a11 = 0, shaper_a12 = 0, shaper_a13 = 0, shaper_a14 = 0, shaper_a15 = 0;
+  double shaper_due0 = 0, shaper_due1 = 0, shaper_due2 = 0, shaper_due3 = 0, shaper_due4 = 0;
+  double shaper_due5 = 0, shaper_due6 = 0, shaper_due7 = 0, shaper_due8 = 0, shaper_due9 = 0;
+  double shaper_due10 = 0, shaper_due11 = 0, shaper_due12 = 0, shaper_due13 = 0, shaper_due14 = 0;
+  double shaper_due15 = 0;
 
   using Field = StateField<ControllerState>;
   static std::span<const Field> Fields();
-  static constexpr int kSize = 31;
-  static constexpr int kShaperSlots = 4;
+  static constexpr int kSize = 23 + 2 * 16;
+  static constexpr int kShaperSlots = 16;
   void Save(double* out) const;
   static ControllerState Load(const double* in);
   static ControllerState Initial();
