@@ -6,6 +6,7 @@ add_library(ahc_core STATIC
   cable.cc
   wire_rope.cc
   winch.cc
+  water.cc
   friction.cc
   hydraulics.cc
   controller.cc
