@@ -1,5 +1,9 @@
 // Runner, scenario and renderer tests: `ahc run` end to end.
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
@@ -378,6 +382,54 @@ TEST(Scenario, MruKeysSwitchTheHeaveSource) {
   EXPECT_NE(k.find("mru.kind"), std::string::npos) << k;
   EXPECT_NE(k.find("gps"), std::string::npos) << k;
   EXPECT_NE(k.find("position|accelerometer"), std::string::npos) << k;
+}
+
+}  // namespace
+}  // namespace ahc::app
+
+namespace ahc::app {
+namespace {
+
+// settle, when not given, is min(20 s, duration / 3): a short `--set duration=5` just works.
+TEST(Scenario, SettleDefaultsToAThirdOfAShortRun) {
+  const std::string base = "model: ../ahc_scene.xml\n";
+  EXPECT_DOUBLE_EQ(Parse(base + "duration: 5\n").settle, 5.0 / 3);
+  EXPECT_DOUBLE_EQ(Parse(base + "duration: 600\n").settle, 20.0);
+  EXPECT_DOUBLE_EQ(Parse(base + "duration: 5\nsettle: 1\n").settle, 1.0);
+  EXPECT_DOUBLE_EQ(Parse(base, {"duration=3"}).settle, 1.0);
+}
+
+// The command line's exit codes, as `ahc --help` documents them, and --version.
+int Shell(const std::string& command, std::string* out = nullptr) {
+  const fs::path log = fs::temp_directory_path() / ("ahc_cli_" + std::to_string(getpid()));
+  const int status = std::system((command + " > " + log.string() + " 2>&1").c_str());
+  if (out) {
+    std::ifstream in(log);
+    std::stringstream s;
+    s << in.rdbuf();
+    *out = s.str();
+  }
+  fs::remove(log);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(Cli, ExitCodesAreTheDocumentedOnes) {
+  const std::string ahc = std::string(AHC_BINARY_DIR) + "/bin/ahc";
+  const std::string scenario = kSource + "/models/scenarios/default.yaml";
+  std::string out;
+  EXPECT_EQ(Shell(ahc + " --version", &out), 0);
+  std::printf("--version: %s", out.c_str());
+  EXPECT_NE(out.find("ahc 0."), std::string::npos) << out;
+  EXPECT_NE(out.find("MuJoCo"), std::string::npos) << out;
+  EXPECT_EQ(Shell(ahc + " run " + scenario + " --out /proc/ahc_cannot --no-render", &out), 4)
+      << out;
+  EXPECT_NE(out.find("error: "), std::string::npos) << out;
+  EXPECT_EQ(Shell(ahc + " run /nonexistent.yaml --out " +
+                  (fs::temp_directory_path() / "ahc_cli_x").string(), &out), 64) << out;
+  EXPECT_EQ(Shell(ahc + " run " + scenario + " --out " +
+                  (fs::temp_directory_path() / "ahc_cli_y").string() +
+                  " --no-render --set duration=abc", &out), 2) << out;
+  EXPECT_NE(out.find("duration = \"abc\""), std::string::npos) << out;
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 # paper, compensated by the state-constrained VS controller (true heave, no MRU delay).
 model: ../ahc_scene.xml
 duration: 60
-settle: 20
 sea:
   kind: regular
   amplitude: 0.2

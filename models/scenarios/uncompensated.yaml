@@ -2,7 +2,6 @@
 # the vessel (heave_reduction ~ 0).
 model: ../ahc_scene.xml
 duration: 60
-settle: 20
 sea:
   kind: regular
   amplitude: 0.2

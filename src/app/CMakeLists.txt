@@ -29,5 +29,13 @@ target_compile_definitions(ahc_app PRIVATE AHC_PYTHON="${AHC_VENV_PYTHON}"
                            AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(ahc main.cc)
 target_link_libraries(ahc PRIVATE ahc_app CLI11::CLI11)
-target_compile_definitions(ahc PRIVATE AHC_PYTHON="${AHC_VENV_PYTHON}")
+# The version `ahc --version` prints: the project's, and git describe at configure time.
+execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE AHC_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE AHC_GIT_RESULT)
+if(NOT AHC_GIT_RESULT EQUAL 0)
+  set(AHC_GIT_DESCRIBE "nogit")
+endif()
+target_compile_definitions(ahc PRIVATE AHC_PYTHON="${AHC_VENV_PYTHON}"
+                           AHC_VERSION="${PROJECT_VERSION}+${AHC_GIT_DESCRIBE}")
 add_dependencies(ahc ahc_plugin)

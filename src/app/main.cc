@@ -3,11 +3,14 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <mujoco/mujoco.h>
 
 #include "src/app/lowering_study.h"
 #include "src/app/model.h"
@@ -20,6 +23,9 @@
 
 #ifndef AHC_PYTHON
 #define AHC_PYTHON "python3"
+#endif
+#ifndef AHC_VERSION
+#define AHC_VERSION "unknown"
 #endif
 
 namespace {
@@ -201,9 +207,29 @@ struct PredictCommand {
 
 }  // namespace
 
+// Exit codes (also in --help).
+enum ExitCode {
+  kOk = 0,
+  kBadInput = 2,   // a model, scenario or argument refused: the message names field, value, range
+  kSimulation = 3, // the run failed: a named quantity went non-finite or MuJoCo reset the state
+  kIo = 4,         // a file or folder could not be read or written
+  kUsage = 64,     // the command line itself (unknown option, missing argument)
+  kInternal = 70,  // anything else: a bug, please report it with the message
+};
+
 int main(int argc, char** argv) {
   CLI::App app{"ahc: active heave compensation in MuJoCo"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("ahc ") + AHC_VERSION + ", MuJoCo " +
+                                        mj_versionString());
+  app.footer(
+      "Examples:\n"
+      "  ahc run models/scenarios/default.yaml --out out/demo\n"
+      "  ahc run models/scenarios/jonswap.yaml --out out/j --set duration=120 --no-render\n"
+      "  ahc study lowering --out out/lowering\n"
+      "  ahc params models/ahc_scene.xml\n"
+      "Exit codes: 0 ok; 2 bad input (the message names the field, the value and the allowed "
+      "range); 3 the simulation failed; 4 file I/O; 64 command-line usage; 70 internal error.");
   RunCommand run;
   ParamsCommand params;
   ViewCommand view;
@@ -214,7 +240,12 @@ int main(int argc, char** argv) {
   view.Add(app);
   study.Add(app);
   predict.Add(app);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help, the version, or the usage error
+    return code == 0 ? kOk : kUsage;
+  }
   try {
     if (*run.cmd) return run.Exec();
     if (*params.cmd) return params.Exec();
@@ -223,10 +254,16 @@ int main(int argc, char** argv) {
     if (*study.cmd) return study.Exec();
   } catch (const ahc::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return kBadInput;
   } catch (const ahc::app::SimulationError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return 3;
+    return kSimulation;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kIo;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error (internal, please report): %s\n", e.what());
+    return kInternal;
   }
-  return 0;
+  return kOk;
 }

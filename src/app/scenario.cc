@@ -1,5 +1,6 @@
 #include "src/app/scenario.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <cmath>
 #include <fstream>
@@ -18,7 +19,9 @@ namespace fs = std::filesystem;
 constexpr ParamSpec kScenarioSpecs[] = {
     Text("model", "", "MJCF scene, relative to the scenario file"),
     Real("duration", "s", 60.0, 0.001, 1.0e6, "simulated time"),
-    Real("settle", "s", 20.0, 0.0, 1.0e6, "metrics ignore t < settle"),
+    Real("settle", "s", 20.0, 0.0, 1.0e6,
+         "residual statistics start at t = settle (not given: min(20 s, duration / 3)); the "
+         "safety figures count from t = 0"),
     Real("log.interval", "s", 0.01, 1.0e-4, 10.0,
          "time-series sample interval (a multiple of the model timestep)"),
     Choice("render.enabled", "true", "true|false", "write PNG frames (and run.mp4)"),
@@ -144,7 +147,8 @@ std::string ModelPath(const ParamSet& top, const std::string& base_dir) {
 
 void ReadRun(const ParamSet& top, Scenario* s) {
   s->duration = top.Real("duration");
-  s->settle = top.Real("settle");
+  // Not given: 20 s, or a third of a short run (so `--set duration=5` just works).
+  s->settle = top.IsSet("settle") ? top.Real("settle") : std::min(20.0, s->duration / 3);
   if (s->settle >= s->duration) {
     FailConfig("settle = " + FormatNumber(s->settle) + ": must be below duration = " +
                FormatNumber(s->duration) + " s");
