@@ -11,6 +11,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -87,6 +88,17 @@ TEST(Rope, DeepSceneWithOnlyTheLengthSetStartsAtRest) {
     EXPECT_NEAR(paid, length, 1e-6 * length);
     EXPECT_NEAR(top, w_top, 0.005 * w_top);
     EXPECT_NEAR(bottom, w_bottom, 0.005 * w_bottom);
+  }
+  {
+    // Another payload, by its one key: the rope, the cylinder and the controller follow it.
+    const Scenario s = LoadScenario(file, {"rope.length=1000", "payload.mass=6000"});
+    ModelPtr model = LoadModel(s.model, ScenarioOverrides(s));
+    DataPtr data(mj_makeData(model.get()));
+    mj_forward(model.get(), data.get());
+    const double top = data->sensordata[ahc::testing::SignalAdr(model.get(), "cable_tension")];
+    const double w_top = (6000 + RopeMass(1000)) * kG;
+    std::printf("deep scene, 6 t on 1000 m: top %.1f N (%+.4f %%)\n", top, 100 * (top / w_top - 1));
+    EXPECT_NEAR(top, w_top, 0.005 * w_top);
   }
   const std::string e = [&] {
     try {
@@ -309,6 +321,36 @@ TEST(Rope, LoweringStudyWritesItsTable) {
   EXPECT_EQ(rows, 3);
   EXPECT_GT(j["mbl"].get<double>(), 4e5);
   fs::remove_all(dir);
+}
+
+// The deep scene paying out (rope nodes, winch, controller, MRU-free): mj_resetData then a rerun
+// is bit-identical, and two mjData on one mjModel stepped in parallel match the sequential run.
+TEST(Rope, ResetAndParallelRunsAreBitIdenticalWhilePayingOut) {
+  const std::string file = std::string(AHC_SOURCE_DIR) + "/models/scenarios/deep.yaml";
+  const Scenario s =
+      LoadScenario(file, {"winch.speed=1", "winch.start=0.5", "winch.stop_length=1002"});
+  ModelPtr model = LoadModel(s.model, ScenarioOverrides(s));
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  const std::vector<double> first = ahc::testing::Trajectory(m, data.get(), 3000, true);
+  mj_resetData(m, data.get());
+  const std::vector<double> again = ahc::testing::Trajectory(m, data.get(), 3000, true);
+  EXPECT_EQ(first, again);
+  std::vector<double> parallel[2];
+  std::thread threads[2];
+  for (int i = 0; i < 2; ++i) {
+    threads[i] = std::thread([&, i] {
+      DataPtr d(mj_makeData(m));
+      parallel[i] = ahc::testing::Trajectory(m, d.get(), 3000, true);
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(parallel[0], first);
+  EXPECT_EQ(parallel[1], first);
+  const double paid = data->sensordata[ahc::testing::SignalAdr(m, "paid_out")];
+  std::printf("3 s paying out (to %.4f m): reset rerun and 2 parallel runs bit-identical over %zu "
+              "values\n", paid, first.size());
+  EXPECT_GT(paid, 1000.5);
 }
 
 std::string ColumnError(const Column& c, const std::string& xml_override = "") {

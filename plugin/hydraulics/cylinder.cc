@@ -60,8 +60,8 @@ RodStatics CylinderActuator::Statics(const mjModel* m, int joint) {
       add(j, rope.tension, hung, hung,
           RopeAxialMode(rope.rope.stiffness(), rope.rope.damping, hung));
     } else if (p && std::string(p->name) == "ahc.rope") {
-      // The rope with mass: the tension at the sheave carries the payload and the rope; a third
-      // of the rope's mass moves with the payload (Rayleigh); its fundamental axial mode.
+      // The rope with mass: the tension at the sheave carries the payload and the rope; the mass
+      // that moves with the payload; its fundamental axial mode.
       const WireRopeStatics rope = Rope::Statics(m, i);
       const double j = rod_ratio(rope.tendon);
       if (j == 0) continue;
@@ -69,7 +69,7 @@ RodStatics CylinderActuator::Statics(const mjModel* m, int joint) {
       const double omega = RopeFundamental(rope.params.ea, rope.mass_per_length, rope.length,
                                            rope.payload_mass);
       add(j, rope.payload_weight + rope_mass * rope.g, rope.payload_mass,
-          rope.payload_mass + rope_mass / 3,
+          RopeCarriedMass(rope.payload_mass, rope_mass),
           AxialMode{2 * std::numbers::pi / omega, rope.params.damping_ratio});
     }
   }

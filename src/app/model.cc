@@ -64,7 +64,8 @@ void AbsolutizePaths(XMLElement* root, const fs::path& dir) {
   }
 }
 
-// payload.mass: the body the rope (the first ahc.cable instance's tendon) ends at gets this mass,
+// payload.mass: the body the rope ends at (the ahc.rope's hook site, or the end of the first
+// ahc.cable instance's tendon) gets this mass,
 // its inertia scaled with it. Everything that follows from it (the rope's unstretched length,
 // the cylinder's holding pressure, the controller's nominal mass) the plugins derive at load.
 void SetPayloadMass(XMLElement* root, const std::string& value, const std::string& path) {
@@ -80,30 +81,42 @@ void SetPayloadMass(XMLElement* root, const std::string& value, const std::strin
     all.push_back(e);
     for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
   }
-  std::string tendon;
-  for (XMLElement* e : all) {
-    const char* plugin = e->Attribute("plugin");
-    if (std::string(e->Name()) != "plugin" || !plugin || std::string(plugin) != "ahc.cable") continue;
-    for (XMLElement* inst = e->FirstChildElement("instance"); inst && tendon.empty();
-         inst = inst->NextSiblingElement("instance")) {
-      for (XMLElement* c = inst->FirstChildElement("config"); c; c = c->NextSiblingElement("config")) {
-        if (c->Attribute("key") && std::string(c->Attribute("key")) == "tendon" && c->Attribute("value")) {
-          tendon = c->Attribute("value");
+  // The first config value `key` of an instance of `plugin` ("" if none; `fallback` when the
+  // instance leaves it out).
+  auto config = [&](const char* plugin, const char* key, const char* fallback) {
+    for (XMLElement* e : all) {
+      const char* name = e->Attribute("plugin");
+      if (std::string(e->Name()) != "plugin" || !name || std::string(name) != plugin) continue;
+      for (XMLElement* inst = e->FirstChildElement("instance"); inst;
+           inst = inst->NextSiblingElement("instance")) {
+        for (XMLElement* c = inst->FirstChildElement("config"); c;
+             c = c->NextSiblingElement("config")) {
+          if (c->Attribute("key") && std::string(c->Attribute("key")) == key &&
+              c->Attribute("value")) {
+            return std::string(c->Attribute("value"));
+          }
         }
+        return std::string(fallback);
       }
     }
-  }
-  std::string site;
+    return std::string();
+  };
+  // The rope with mass names its hook site; the massless rope ends at it.
+  std::string site = config("ahc.rope", "hook", "hook");
+  const std::string tendon = site.empty() ? config("ahc.cable", "tendon", "cable") : "";
   for (XMLElement* e : all) {
-    if (std::string(e->Name()) != "spatial" || !e->Attribute("name") || tendon != e->Attribute("name")) continue;
+    if (tendon.empty() || std::string(e->Name()) != "spatial" || !e->Attribute("name") ||
+        tendon != e->Attribute("name")) {
+      continue;
+    }
     for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
       if (std::string(c->Name()) == "site" && c->Attribute("site")) site = c->Attribute("site");
       else site.clear();  // the path must end at a site (the hook)
     }
   }
   if (site.empty()) {
-    FailConfig("payload.mass: model \"" + path + "\" has no ahc.cable rope ending at a site (the "
-               "hook), so there is no payload to weigh");
+    FailConfig("payload.mass: model \"" + path + "\" has no ahc.rope hook nor an ahc.cable rope "
+               "ending at a site (the hook), so there is no payload to weigh");
   }
   for (XMLElement* e : all) {
     if (std::string(e->Name()) != "site" || !e->Attribute("name") || site != e->Attribute("name")) continue;

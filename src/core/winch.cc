@@ -34,12 +34,14 @@ Winch::Winch(const WinchParams& p, double initial_length) : p_(p), initial_(init
   if (p.speed == 0) return;
   if (p.stop_length == 0) {
     FailConfig("speed = " + FormatNumber(p.speed) + " m/s: needs a stop_length (the paid-out "
-               "length to stop at, now " + FormatNumber(initial_length) + " m)");
+               "length to stop at, now " + FormatNumber(std::round(initial_length * 1e3) / 1e3) +
+               " m)");
   }
   if ((p.stop_length - initial_length) * p.speed <= 0) {
     FailConfig("stop_length = " + FormatNumber(p.stop_length) + " m: must lie " +
                (p.speed > 0 ? "beyond" : "short of") + " the paid-out length at the start, " +
-               FormatNumber(initial_length) + " m, for speed = " + FormatNumber(p.speed) +
+               FormatNumber(std::round(initial_length * 1e3) / 1e3) +
+               " m, for speed = " + FormatNumber(p.speed) +
                " m/s");
   }
 }

@@ -53,12 +53,23 @@ WireRopeParams WireRopeParams::From(const ParamSet& s) {
 double RopeFundamental(double ea, double mu, double length, double payload_mass) {
   const double r = mu * length / payload_mass;
   // beta tan beta = r on (0, pi/2): f = beta sin beta - r cos beta rises from -r to pi/2.
+  // Safeguarded Newton from Rayleigh's beta^2 = r / (1 + r / 3) (a third of the rope's mass moving
+  // with the payload): a few iterations, as it runs every step while a winch changes the length.
   double lo = 0, hi = std::numbers::pi / 2;
-  for (int i = 0; i < 64 && hi - lo > 1e-15; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (mid * std::sin(mid) - r * std::cos(mid) < 0 ? lo : hi) = mid;
+  double beta = std::min(std::sqrt(r / (1 + r / 3)), 0.999 * hi);
+  for (int i = 0; i < 60; ++i) {
+    const double sn = std::sin(beta), cs = std::cos(beta);
+    const double f = beta * sn - r * cs;
+    (f < 0 ? lo : hi) = beta;
+    const double next = beta - f / ((1 + r) * sn + beta * cs);
+    const double step = next > lo && next < hi ? next : 0.5 * (lo + hi);
+    if (std::abs(step - beta) <= 1e-15 * beta) {
+      beta = step;
+      break;
+    }
+    beta = step;
   }
-  return 0.5 * (lo + hi) * std::sqrt(ea / mu) / length;
+  return beta * std::sqrt(ea / mu) / length;
 }
 
 double RopeFundamentalElasticTop(double ea, double mu, double length, double payload_mass,

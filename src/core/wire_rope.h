@@ -51,6 +51,12 @@ double RopeFundamental(double ea, double mu, double length, double payload_mass)
 double RopeFundamentalElasticTop(double ea, double mu, double length, double payload_mass,
                                  double top_stiffness);
 
+// The mass that moves with a payload M [kg] on a rope of mass m_rope [kg] in its fundamental
+// (Rayleigh: a third of the rope's): what the rope reflects to whatever holds its top.
+inline double RopeCarriedMass(double payload_mass, double rope_mass) {
+  return payload_mass + rope_mass / 3;
+}
+
 using Vec3 = Eigen::Vector3d;
 
 // Where the chain's ends are, and how they move, over a step.
