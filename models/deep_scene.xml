@@ -2,8 +2,8 @@
   Deep-water lowering: the rig of ahc_scene.xml with a wire rope that has mass (ahc.rope: lumped
   nodes below the A-frame sheave, the in-air part a tendon), a storage winch (ahc.winch) and the
   4 t payload about 1000 m down. The cylinder is sized for the rope's weight too (1000 m of 25 mm
-  wire is 2.6 t): 140/100 mm bore/rod, 100 L/min valve. No water yet (buoyancy, added mass and
-  drag come with the water plugin). `rope.length` (a scenario key) places the payload for another
+  wire is 2.6 t): 140/100 mm bore/rod, 100 L/min valve. In sea water (ahc.water): the payload's
+  buoyancy, added mass, drag and slamming, the rope's weight in water and drag. `rope.length` (a scenario key) places the payload for another
   paid-out length; the winch's keys pay out or haul in during a run.
 
   Active heave compensator on an 80 m supply vessel (rig scale of Yu et al., IEEE Access 2019).
@@ -52,6 +52,16 @@
         <config key="diameter" value="0.025"/>
         <config key="segments" value="50"/>
         <config key="damping_ratio" value="0.05"/>
+      </instance>
+    </plugin>
+    <plugin plugin="ahc.water">
+      <!-- Sea water (after the rope: the payload's added mass acts on the rope's force): the
+           vessel's waves on the surface, the payload's buoyancy, added mass, drag and slamming
+           (DNV-RP-H103, a 4 t subsea module: the defaults), the rope's weight in water and drag -->
+      <instance name="water">
+        <config key="sea" value="vessel"/>
+        <config key="payload" value="payload"/>
+        <config key="density" value="1025"/>
       </instance>
     </plugin>
     <plugin plugin="ahc.cylinder">
@@ -278,6 +288,8 @@
     <jointpos name="piston_pos" joint="rod"/>
     <jointvel name="piston_vel" joint="rod"/>
     <plugin name="rope" instance="rope"/>
+    <!-- water_elevation, submerged, buoyancy, hydro_force, slam_force, static_tension -->
+    <plugin name="water" instance="water"/>
     <!-- every cylinder and controller quantity, one column each: p_cap, p_rod, valve_cmd, spool,
          cylinder_force, friction_force, ctrl_mode, friction_est, position_ref, velocity_ref,
          heave_input, heave_measured, heave_pred (plugin/hydraulics/cylinder_sensor.h) -->

@@ -17,6 +17,7 @@ add_library(ahc_plugin SHARED
   hydraulics/cylinder_sensor.cc
   control/controller.cc
   winch/winch.cc
+  water/water.cc
 )
 target_include_directories(ahc_plugin PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(ahc_plugin PRIVATE ahc_plugin_config ahc_core ahc::mujoco)

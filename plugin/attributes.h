@@ -12,10 +12,12 @@
 #include "src/core/cable.h"
 #include "src/core/controller.h"
 #include "src/core/friction.h"
+#include "src/core/hydrodynamics.h"
 #include "src/core/hydraulics.h"
 #include "src/core/params.h"
 #include "src/core/predictor.h"
 #include "src/core/sea_state.h"
+#include "src/core/water.h"
 #include "src/core/winch.h"
 #include "src/core/wire_rope.h"
 
@@ -36,6 +38,15 @@ inline constexpr ParamSpec kRopeMapping[] = {
 inline constexpr ParamSpec kWinchMapping[] = {
     Text("rope", "rope", "the ahc.rope instance it pays out"),
 };
+inline constexpr ParamSpec kWaterMapping[] = {
+    Text("sea", "", "the ahc.vessel instance whose sea state is the free surface (its waves, "
+         "same seed and ramp); empty: still water"),
+    Text("payload", "", "the body in the water (a free joint, its centre of mass at its "
+         "frame origin, which is the centre of its height); empty: none"),
+};
+// The ahc.water sensor's values, in order (the app's column names).
+inline constexpr const char* kWaterQuantities[] = {"water_elevation", "submerged", "buoyancy",
+                                                   "hydro_force", "slam_force", "static_tension"};
 // The ahc.rope sensor's values, in order (the app's column names).
 inline constexpr const char* kRopeQuantities[] = {"cable_tension", "payload_tension", "paid_out"};
 
@@ -101,6 +112,9 @@ inline std::vector<PluginAttributes> AllPluginAttributes() {
        {RopeParams::Specs(), kCableMapping}},
       {"ahc.rope", "wire rope with mass: lumped nodes below the sheave, a tendon above it",
        {WireRopeParams::Specs(), kRopeMapping}},
+      {"ahc.water", "sea water on the payload (DNV-RP-H103) and the ropes: buoyancy, added mass, "
+       "drag, slamming, the waves' kinematics",
+       {WaterParams::Specs(), PayloadHydroParams::Specs(), kWaterMapping}},
       {"ahc.winch", "storage winch: pays the rope out or hauls it in, acceleration-limited",
        {WinchParams::Specs(), kWinchMapping}},
       {"ahc.cylinder", "servo valve + differential cylinder + LuGre rod friction (the plant)",

@@ -7,6 +7,7 @@
 #include "plugin/hydraulics/cylinder_sensor.h"
 #include "plugin/sensor/heave.h"
 #include "plugin/vessel/vessel.h"
+#include "plugin/water/water.h"
 #include "plugin/winch/winch.h"
 
 namespace ahc::plugin {
@@ -20,6 +21,7 @@ mjPLUGIN_LIB_INIT(ahc) {
   CylinderActuator::RegisterPlugin();
   CylinderSensor::RegisterPlugin();
   ControllerBlock::RegisterPlugin();
+  Water::RegisterPlugin();
 }
 
 }  // namespace ahc::plugin

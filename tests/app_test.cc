@@ -157,7 +157,9 @@ TEST(Runner, RenamedSceneGivesTheSameMetrics) {
     // A rope with mass's own metrics (ahc.rope): none for the rig's massless ahc.cable.
     const bool rope_only = key == "payload_tension_min" || key == "payload_tension_max" ||
                            key == "rope_length_final" || key == "mbl_utilisation";
-    EXPECT_EQ(value.is_null(), rope_only) << key;
+    // No snap in this run: no snap peak either.
+    const bool no_snap = key == "snap_tension_max" && a["snap_events"] == 0;
+    EXPECT_EQ(value.is_null(), rope_only || no_snap) << key;
     EXPECT_EQ(b[key], value) << key;
     ++compared;
   }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include "src/app/model.h"
@@ -25,6 +26,11 @@ struct Column {
   double heave_amplitude = 0, heave_period = 8;  // prescribed heave of the exit point
   std::string extra;     // more rope config
   std::string winch;     // ahc.winch config (empty: no winch)
+  double top = 0;        // height of the exit point [m] (mean sea level is z = 0)
+  // ahc.water config (empty: no water); its payload is the column's payload body.
+  std::optional<std::string> water;
+  double payload_mass = kPayload;
+  double timestep = 0.001;
 };
 
 // The scene text: the exit point 0.01 m below an anchor (the in-air part), the payload hung at
@@ -36,12 +42,16 @@ inline std::string ColumnXml(const Column& c) {
   p.mass_per_length = 4160 * p.diameter * p.diameter;
   p.mbl = 1e9;
   p.segments = c.segments;
-  const WireRope rope(p, c.length, kPayload, Vec3(0, 0, -kG));
-  const double drop = rope.StaticHangingLength(kPayload * kG);
+  const WireRope rope(p, c.length, c.payload_mass, Vec3(0, 0, -kG));
+  const double drop = rope.StaticHangingLength(c.payload_mass * kG);
   const bool heave = c.heave_amplitude > 0;
-  char buf[4096];
+  const std::string water =
+      c.water ? "\n    <plugin plugin=\"ahc.water\"><instance name=\"water\">" + *c.water +
+                    "</instance></plugin>"
+              : "";
+  char buf[8192];
   std::snprintf(buf, sizeof(buf), R"(<mujoco model="rope_column">
-  <option timestep="0.001" integrator="implicitfast" gravity="0 0 -%g">
+  <option timestep="%g" integrator="implicitfast" gravity="0 0 -%g">
     <flag contact="disable"/>
   </option>
   <size memory="64M"/>
@@ -49,10 +59,10 @@ inline std::string ColumnXml(const Column& c) {
     %s%s
     <plugin plugin="ahc.rope"><instance name="rope">
       <config key="segments" value="%d"/><config key="damping_ratio" value="%g"/>%s
-    </instance></plugin>
+    </instance></plugin>%s
   </extension>
   <worldbody>
-    <body name="crane">
+    <body name="crane" pos="0 0 %.9g">
       %s
       <inertial pos="0 0 0" mass="1e6" diaginertia="1 1 1"/>
       <site name="anchor" pos="0 0 0.01"/>
@@ -60,7 +70,7 @@ inline std::string ColumnXml(const Column& c) {
     </body>
     <body name="payload" pos="0 0 %.9f">
       <freejoint/>
-      <inertial pos="0 0 0" mass="%g" diaginertia="1813 1813 2667"/>
+      <inertial pos="0 0 0" mass="%.9g" diaginertia="1813 1813 2667"/>
       <site name="hook" pos="0 0 0.5"/>
       <site name="cog" pos="0 0 0"/>
     </body>
@@ -69,18 +79,20 @@ inline std::string ColumnXml(const Column& c) {
   <sensor>
     <plugin name="rope" instance="rope"/>
     <framepos name="payload_pos" objtype="site" objname="cog"/>
+    <framelinvel name="payload_vel" objtype="site" objname="cog"/>%s
   </sensor>
 </mujoco>)",
-                kG,
+                c.timestep, kG,
                 heave ? "<plugin plugin=\"ahc.vessel\"><instance name=\"sea\"><config key=\"joint\" "
                         "value=\"heave\"/><config key=\"ramp\" value=\"2\"/></instance></plugin>"
                       : "",
                 c.winch.empty() ? "" : ("<plugin plugin=\"ahc.winch\"><instance name=\"winch\">"
                                         "<config key=\"rope\" value=\"rope\"/>" + c.winch +
                                         "</instance></plugin>").c_str(),
-                c.segments, c.damping_ratio, c.extra.c_str(),
+                c.segments, c.damping_ratio, c.extra.c_str(), water.c_str(), c.top,
                 heave ? "<joint name=\"heave\" type=\"slide\" axis=\"0 0 1\"/>" : "",
-                -drop - 0.5, kPayload);
+                c.top - drop - 0.5, c.payload_mass,
+                c.water ? "\n    <plugin name=\"water\" instance=\"water\"/>" : "");
   std::string xml = buf;
   if (heave) {
     const std::string sea = "<config key=\"amplitude\" value=\"" +
@@ -98,6 +110,11 @@ inline app::ModelPtr LoadColumn(const Column& c) {
   std::filesystem::create_directories(dir);
   const std::filesystem::path file = dir / "column.xml";
   std::ofstream(file) << ColumnXml(c);
+  // In water the app places the payload for the length (the rope's statics in water).
+  if (c.water) {
+    return app::LoadModel(file.string(),
+                          {{app::kRopeLengthOverride, {{"length", std::to_string(c.length)}}}});
+  }
   return app::LoadModel(file.string(), {});
 }
 

@@ -67,8 +67,16 @@ TEST(Rope, StaticTensionsAreTheWeightsAtAnyLength) {
 }
 
 // The same in the deep scene with only rope.length set (the app places the payload, the plugin
-// derives the length back): at reset the top tension is (M + mu L) g and the payload tension
-// M g within 0.5 %; a length out of range is refused by name.
+// derives the length back). The deep scene is in sea water (ahc.water): at reset the top tension
+// is the payload's weight in water, (M - rho V) g, plus the rope's, in air over the 17.9 m from
+// the sheave exit to the surface and in water (mu (1 - rho / rho_steel) g) below; the payload
+// tension (M - rho V) g; both within 0.5 %. A length out of range is refused by name.
+double InWater(double mass) { return (mass - 1025 * 0.6) * kG; }
+double RopeWeightInWater(double length) {
+  const double air = 17.9;
+  return kG * RopeMass(1.0) * (air + (length - air) * (1 - 1025.0 / 7850.0));
+}
+
 TEST(Rope, DeepSceneWithOnlyTheLengthSetStartsAtRest) {
   const std::string file = std::string(AHC_SOURCE_DIR) + "/models/scenarios/deep.yaml";
   for (double length : {100.0, 1000.0, 2000.0}) {
@@ -81,7 +89,8 @@ TEST(Rope, DeepSceneWithOnlyTheLengthSetStartsAtRest) {
     const double top = d->sensordata[ahc::testing::SignalAdr(m, "cable_tension")];
     const double bottom = d->sensordata[ahc::testing::SignalAdr(m, "payload_tension")];
     const double paid = d->sensordata[ahc::testing::SignalAdr(m, "paid_out")];
-    const double w_top = (kPayload + RopeMass(length)) * kG, w_bottom = kPayload * kG;
+    const double w_top = InWater(kPayload) + RopeWeightInWater(length);
+    const double w_bottom = InWater(kPayload);
     std::printf("deep scene, rope.length %5.0f: paid out %.6f m, top %.1f N (%+.4f %%), payload "
                 "%.1f N (%+.4f %%)\n", length, paid, top, 100 * (top / w_top - 1), bottom,
                 100 * (bottom / w_bottom - 1));
@@ -96,7 +105,7 @@ TEST(Rope, DeepSceneWithOnlyTheLengthSetStartsAtRest) {
     DataPtr data(mj_makeData(model.get()));
     mj_forward(model.get(), data.get());
     const double top = data->sensordata[ahc::testing::SignalAdr(model.get(), "cable_tension")];
-    const double w_top = (6000 + RopeMass(1000)) * kG;
+    const double w_top = InWater(6000) + RopeWeightInWater(1000);
     std::printf("deep scene, 6 t on 1000 m: top %.1f N (%+.4f %%)\n", top, 100 * (top / w_top - 1));
     EXPECT_NEAR(top, w_top, 0.005 * w_top);
   }
@@ -255,12 +264,13 @@ TEST(Rope, WinchPaysOutSmoothlyAlongItsProfile) {
   EXPECT_LE(worst_jump, 0.01 * static_top);
 }
 
-// The compensator at depth: the shipped deep scenario (1000 m of rope with mass, regular 0.2 m /
-// 8 s sea, off the rope's 2.2 s resonance): the default controller reduces the payload heave by
-// at least 95 %, with no end-stop hit, at 1000 and 2000 m.
+// The compensator at depth, in water: the shipped deep scenario (rope with mass, the payload's
+// buoyancy, added mass and drag; regular 0.2 m / 8 s sea, off the rope's resonance): the default
+// controller reduces the payload heave by at least 95 %, with no end-stop hit, at 200, 1000 and
+// 2000 m.
 TEST(Rope, CompensatesAtDepth) {
   const std::string file = std::string(AHC_SOURCE_DIR) + "/models/scenarios/deep.yaml";
-  for (const char* length : {"1000", "2000"}) {
+  for (const char* length : {"200", "1000", "2000"}) {
     const std::vector<std::string> sets = {"duration=120", "settle=40",
                                            std::string("rope.length=") + length};
     const Scenario on = LoadScenario(file, sets);

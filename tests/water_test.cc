@@ -3,11 +3,16 @@
 // phi_tt + g phi_z = 0 at z = 0, eta = -phi_t / g, and the dispersion relation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <utility>
 #include <vector>
 
+#include "src/core/fatigue.h"
+#include "src/core/hydrodynamics.h"
+#include "src/core/sea_state.h"
 #include "src/core/water.h"
 
 namespace ahc {
@@ -77,6 +82,168 @@ TEST(Water, FreeSurfaceConditionAndDeepWaterLimit) {
   const double k_deep = c.omega * c.omega / kG;
   EXPECT_NEAR(deep.u, c.omega * c.amplitude * std::exp(-10 * k_deep), 1e-12);
   EXPECT_NEAR(far.u, deep.u, 1e-9);
+}
+
+
+// The fast wave field (sorted components, decayed ones skipped, the ramp) against the plain sum
+// over every component, on a 400-component JONSWAP sea: after the ramp the two agree to within
+// 1e-3 of the surface velocity scale at every depth; at t = 0 the water is at rest.
+TEST(Water, WaveFieldMatchesThePlainSumAfterTheRamp) {
+  SeaStateParams p;
+  p.kind = SeaStateParams::Kind::kIrregular;
+  p.hs = 3;
+  p.tp = 8;
+  p.gamma = 3.3;
+  p.sigma_a = 0.07;
+  p.sigma_b = 0.09;
+  p.seed = 7;
+  p.components = 400;
+  p.band_low = 0.5;
+  p.band_high = 5;
+  p.rao_peak_period = 8;
+  p.rao_peak = 1.5;
+  p.ramp = 10;
+  const SeaState sea(p);
+  const std::vector<WaveComponent> comps = sea.SurfaceComponents();
+  for (double depth : {0.0, 80.0}) {
+    const WaveField field(comps, depth, kG, p.ramp);
+    const WaterKinematics rest = field.At(0, -1, 0);
+    EXPECT_EQ(rest.eta, 0);
+    EXPECT_EQ(rest.w, 0);
+    double scale = 0, worst = 0, worst_eta = 0;
+    for (double t = 20; t < 80; t += 0.37) {
+      for (double z : {0.0, -0.5, -3.0, -10.0, -40.0, -79.0}) {
+        const WaterKinematics a = field.At(2.5, z, t);
+        const WaterKinematics b = AiryKinematics(comps, depth, kG, 2.5, z, t);
+        scale = std::max(scale, std::abs(b.w));
+        worst = std::max({worst, std::abs(a.u - b.u), std::abs(a.w - b.w)});
+        worst_eta = std::max(worst_eta, std::abs(a.eta - b.eta));
+      }
+    }
+    std::printf("depth %g m: largest velocity difference %.2e m/s of %.3f m/s, elevation %.1e m\n",
+                depth, worst, scale, worst_eta);
+    EXPECT_LT(worst, 1e-3 * scale);
+    EXPECT_LT(worst_eta, 1e-12);
+  }
+}
+
+// A regular sea's surface is the wave the vessel rides (a heave RAO of 1): the elevation at the
+// vessel equals the heave, ramp included.
+TEST(Water, RegularSurfaceIsTheHeave) {
+  SeaStateParams p;
+  p.kind = SeaStateParams::Kind::kRegular;
+  p.amplitude = 0.2;
+  p.period = 8;
+  p.ramp = 10;
+  const SeaState sea(p);
+  const WaveField field(sea.SurfaceComponents(), 0, kG, p.ramp);
+  double worst = 0;
+  for (double t = 0; t < 40; t += 0.013) {
+    worst = std::max(worst, std::abs(field.Elevation(0, t) - sea.Heave(t).z));
+  }
+  std::printf("regular sea: largest |eta(0, t) - heave(t)| %.2e m\n", worst);
+  EXPECT_LT(worst, 1e-12);
+}
+
+// ASTM E1049-85 on signals whose count is known: a cosine of N periods is N cycles of range 2A;
+// 0, 10, 2, 8, 0 is one cycle of 6 and one of 10 (two halves).
+TEST(Fatigue, RainflowCountsKnownSignals) {
+  RainflowCounter cosine({3.0}, true);
+  const int n = 7, per = 50;
+  for (int k = 0; k <= n * per; ++k) cosine.Add(1.5 * std::cos(2 * kPi * k / per));
+  cosine.Finish();
+  double cycles = 0;
+  for (const auto& [range, count] : cosine.cycles()) {
+    EXPECT_NEAR(range, 3.0, 1e-12);
+    cycles += count;
+  }
+  EXPECT_DOUBLE_EQ(cycles, n);
+  EXPECT_NEAR(cosine.DamageSum(0), n * 27.0, 1e-9);
+  RainflowCounter nested({1.0, 3.0}, true);
+  for (double x : {0.0, 10.0, 2.0, 8.0, 0.0}) nested.Add(x);
+  nested.Finish();
+  ASSERT_EQ(nested.cycles().size(), 3u);
+  EXPECT_EQ(nested.cycles()[0], std::make_pair(6.0, 1.0));
+  EXPECT_EQ(nested.cycles()[1], std::make_pair(10.0, 0.5));
+  EXPECT_EQ(nested.cycles()[2], std::make_pair(10.0, 0.5));
+  EXPECT_DOUBLE_EQ(nested.DamageSum(1), 216.0 + 1000.0);
+  // The damage-equivalent range of N equal cycles over N is the range.
+  EXPECT_NEAR(cosine.Equivalent(0, n), 3.0, 1e-12);
+}
+
+// Slack below 0.1 of static; each re-tensioning is a snap with its peak.
+TEST(Fatigue, SlackAndSnapEvents) {
+  SnapCounter c;
+  const double st = 1000;
+  // Taut, slack, snap to 2500, back to static, slack again, snap to 1800 at the end.
+  const std::vector<double> tension = {1000, 900, 50, 0, 0, 400, 2500, 1500, 900, 1000, 80, 0,
+                                       1200, 1800};
+  for (double t : tension) c.Add(t, st);
+  c.Finish();
+  EXPECT_EQ(c.slack_events(), 2);
+  ASSERT_EQ(c.snap_peaks().size(), 2u);
+  EXPECT_EQ(c.snap_peaks()[0], 2500);
+  EXPECT_EQ(c.snap_peaks()[1], 1800);
+}
+
+// The payload's loads across the surface: buoyancy rises continuously and monotonically from 0
+// to rho g V; added mass with it; the added-mass force gives (m + m_a) zdd = F_other + F_water.
+TEST(Hydro, CrossingAndAddedMass) {
+  PayloadHydroParams p;
+  p.volume = 0.6;
+  p.height = 1.2;
+  p.area = 4;
+  p.added_mass_coefficient = 0.579;
+  p.drag_coefficient = 2.5;
+  p.slam_coefficient = 5;
+  const WaveField still;
+  const double rho = 1025, full = rho * kG * p.volume;
+  double prev = -1, biggest_step = 0;
+  for (double z = 1.0; z >= -1.0; z -= 0.001) {
+    const PayloadLoads l = PayloadHydrodynamics(p, rho, kG, still, Vec3(0, 0, z), Vec3::Zero(), 0);
+    EXPECT_GE(l.buoyancy, prev);
+    if (prev >= 0) biggest_step = std::max(biggest_step, l.buoyancy - prev);
+    prev = l.buoyancy;
+    EXPECT_NEAR(l.added_mass, l.submerged * p.FullAddedMass(rho), 1e-9);
+  }
+  EXPECT_NEAR(prev, full, 1e-9 * full);
+  // Continuous: no step larger than the share of 1 mm of the height.
+  EXPECT_LE(biggest_step, full * 0.001 / p.height * 1.0001);
+  // Table A-2 square plate: C_A rho (pi / 4) a^3 for a = 2 m.
+  EXPECT_NEAR(p.FullAddedMass(rho), 0.579 * rho * kPi / 4 * 8, 1e-9);
+  PayloadLoads sub;
+  sub.added_mass = 3000;
+  sub.buoyancy = 6000;
+  const double m = 4000;
+  const Vec3 other(0, 0, -m * kG + 20000);
+  const Vec3 f = AddedMassForce(m, sub, other);
+  // MuJoCo integrates m zdd = other + f: the body then moves as m + m_a under other + F.
+  EXPECT_NEAR((other.z() + f.z()) / m, (other.z() + 6000) / (m + 3000), 1e-12);
+}
+
+// The RP-H103 hand calculation in still water with the crane tip held: F_hyd is the drag and
+// slamming of the lowering speed alone.
+TEST(Hydro, DnvSplashZoneLimit) {
+  SplashInputs in;
+  in.mass = 4000;
+  in.rho = 1025;
+  in.g = kG;
+  in.payload.volume = 0.6;
+  in.payload.height = 1.2;
+  in.payload.area = 4;
+  in.payload.added_mass_coefficient = 0.579;
+  in.payload.drag_coefficient = 2.5;
+  in.payload.slam_coefficient = 5;
+  in.zeta_a = 0;
+  in.tz = 7;
+  in.lowering_speed = 0.5;
+  const SplashEstimate e = DnvSplashZone(in);
+  const double expected = 0.5 * 1025 * (2.5 + 5) * 4 * 0.25;
+  EXPECT_NEAR(e.hydro, expected, 1e-9 * expected);
+  EXPECT_NEAR(e.tension_max, 4000 * kG + expected, 1e-6);
+  EXPECT_NEAR(e.tension_min, (4000 - 1025 * 0.6) * kG - expected, 1e-6);
+  EXPECT_FALSE(e.slack);
+  EXPECT_NEAR(JonswapTzOverTp(3.3), 0.7776, 5e-4);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "plugin/cable/cable.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
+#include "plugin/water/water.h"
 #include "plugin/winch/winch.h"
 
 namespace ahc::plugin {
@@ -68,8 +69,20 @@ WireRopeStatics Rope::Statics(const mjModel* m, int instance) {
                "the vertical; it is " + FormatNumber(down) + " m below and " + FormatNumber(off) +
                " m to the side");
   }
-  st.length = WireRope::LengthForDistance(st.params, span.norm(), st.payload_weight, st.g);
-  const double top_tension = st.payload_weight + st.mass_per_length * st.length * st.g;
+  // In water: the payload's weight in water at the reference pose, and its added mass there.
+  const WaterSetup water = Water::Of(m);
+  const int hook_body = m->site_bodyid[st.hook_site];
+  st.water = water.ForRope(st.mass_per_length);
+  if (water.present() && water.payload_body == hook_body) {
+    const double s = water.StillSubmerged(ref.data()->xpos[3 * hook_body + 2]);
+    st.payload_weight -= water.water.density * st.g * water.payload.volume * s;
+    st.added_mass = s * water.payload.FullAddedMass(water.water.density);
+  }
+  st.length =
+      WireRope::LengthForDistance(st.params, st.top, st.hook, st.payload_weight, gravity, st.water);
+  const WireRope rope(st.params, st.length, st.payload_mass + st.added_mass, gravity, st.water);
+  st.sheave_tension = rope.Static(st.top, span.normalized(), st.payload_weight).sheave_tension;
+  const double top_tension = st.payload_mass * st.g + st.mass_per_length * st.length * st.g;
   if (top_tension > st.mbl) {
     FailConfig(std::string(kName) + ": the static top tension " +
                FormatNumber(std::round(top_tension)) + " N (payload " +
@@ -104,8 +117,8 @@ std::unique_ptr<Rope> Rope::Create(const mjModel* m, int instance) {
     w.exit_body = m->site_bodyid[w.exit_site];
     w.hook_body = m->site_bodyid[w.hook_site];
     WireRope rope(p, 1.0, 1.0, Vec3(0, 0, -1));
-    return std::unique_ptr<Rope>(
-        new Rope(std::move(rope), w, 1.0, std::vector<double>(6 * (p.segments - 1), 0.0)));
+    return std::unique_ptr<Rope>(new Rope(std::move(rope), w, 1.0,
+                                          std::vector<double>(6 * (p.segments - 1), 0.0), {}));
   }
   const WireRopeStatics st = Statics(m, instance);
   w.tendon = st.tendon;
@@ -113,16 +126,27 @@ std::unique_ptr<Rope> Rope::Create(const mjModel* m, int instance) {
   w.hook_site = st.hook_site;
   w.exit_body = m->site_bodyid[st.exit_site];
   w.hook_body = m->site_bodyid[st.hook_site];
-  WireRope rope(st.params, st.length, st.payload_mass, ToVec(m->opt.gravity));
+  WireRope rope(st.params, st.length, st.payload_mass + st.added_mass, ToVec(m->opt.gravity),
+                st.water);
   std::vector<double> initial(rope.StateSize());
   const double air_l0 =
       rope.StaticState(st.top, st.hook, st.payload_weight, st.air_length, initial.data());
-  return std::unique_ptr<Rope>(new Rope(std::move(rope), w, air_l0, std::move(initial)));
+  WaveField waves = st.water.buoyancy > 0 ? Water::Of(m).waves : WaveField();
+  return std::unique_ptr<Rope>(
+      new Rope(std::move(rope), w, air_l0, std::move(initial), std::move(waves)));
 }
 
 void Rope::Reset(mjtNum* state) const { std::copy(initial_.begin(), initial_.end(), state); }
 
-RopeEnds Rope::Ends(const mjModel* m, const mjData* d) const {
+double Rope::EndWet(double x, double z, double t) const {
+  if (rope_.water().buoyancy <= 0) return 0.0;
+  const double half = 0.5 * rope_.segment_length();
+  if (z - half > waves_.crest()) return 0.0;
+  if (waves_.Deep(z + half)) return 1.0;
+  return WetFraction(z, waves_.Elevation(x, t), half);
+}
+
+RopeEnds Rope::Ends(const mjModel* m, const mjData* d, double t) const {
   RopeEnds e;
   e.top = ToVec(d->site_xpos + 3 * w_.exit_site);
   e.top_velocity = SiteVelocity(m, d, w_.exit_site);
@@ -130,13 +154,19 @@ RopeEnds Rope::Ends(const mjModel* m, const mjData* d) const {
   e.air_rate = d->ten_velocity[w_.tendon];
   e.hook = ToVec(d->site_xpos + 3 * w_.hook_site);
   e.hook_velocity = SiteVelocity(m, d, w_.hook_site);
-  if (w_.winch >= 0) e.paid_out = WinchPlugin::ReadState(m, d, w_.winch).paid_out;
+  if (w_.winch >= 0) {
+    const WinchState winch = WinchPlugin::ReadState(m, d, w_.winch);
+    e.paid_out = winch.paid_out;
+    e.paid_out_rate = winch.rate;
+  }
+  e.top_wet = EndWet(e.top.x(), e.top.z(), t);
+  e.hook_wet = EndWet(e.hook.x(), e.hook.z(), t);
   return e;
 }
 
 void Rope::Compute(const mjModel* m, mjData* d, int instance, int capability) const {
   const mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
-  const RopeEnds e = Ends(m, d);
+  const RopeEnds e = Ends(m, d, d->time);
   const RopeForces f = rope_.Forces(state, e, air_l0_);
   if (capability & mjPLUGIN_PASSIVE) {
     const int adr = m->ten_J_rowadr[w_.tendon];
@@ -145,15 +175,17 @@ void Rope::Compute(const mjModel* m, mjData* d, int instance, int capability) co
     }
     mjtNum force[3], torque[3] = {0, 0, 0}, point[3];
     // The top segment pulls the exit point toward node 1; its upper half hangs there.
-    const double half = 0.5 * rope_.At(e.paid_out).m;
+    const WireRope::Current now = rope_.At(e.paid_out, e.paid_out_rate);
+    const Vec3 top_half = rope_.EndPieceWeight(now, e.top_wet);
     for (int k = 0; k < 3; ++k) {
-      force[k] = f.top_tension * f.top_direction(k) + half * m->opt.gravity[k];
+      force[k] = f.top_tension * f.top_direction(k) + top_half(k);
       point[k] = e.top(k);
     }
     mj_applyFT(m, d, force, torque, point, w_.exit_body, d->qfrc_passive);
-    // The bottom segment and half its weight on the payload, at the hook.
+    // The bottom segment and the weight of its lower half on the payload, at the hook.
+    const Vec3 hook_half = rope_.EndPieceWeight(now, e.hook_wet);
     for (int k = 0; k < 3; ++k) {
-      force[k] = f.bottom_tension * f.bottom_direction(k) + half * m->opt.gravity[k];
+      force[k] = f.bottom_tension * f.bottom_direction(k) + hook_half(k);
       point[k] = e.hook(k);
     }
     mj_applyFT(m, d, force, torque, point, w_.hook_body, d->qfrc_passive);
@@ -170,8 +202,12 @@ void Rope::Compute(const mjModel* m, mjData* d, int instance, int capability) co
 }
 
 void Rope::Advance(const mjModel* m, mjData* d, int instance) const {
-  rope_.Step(d->plugin_state + m->plugin_stateadr[instance], Ends(m, d), air_l0_,
-             m->opt.timestep, {}, &ws_);
+  // d->time is already t + dt here; the ends (site kinematics) are still those at t.
+  const double t = d->time - m->opt.timestep;
+  double* state = d->plugin_state + m->plugin_stateadr[instance];
+  const RopeEnds e = Ends(m, d, t);
+  if (!external_.empty()) rope_.WaterLoads(state, e, waves_, t, external_, damping_);
+  rope_.Step(state, e, air_l0_, m->opt.timestep, external_, damping_, &ws_);
 }
 
 void Rope::Visualize(const mjModel* m, const mjData* d, mjvScene* scn, int instance) const {

@@ -27,6 +27,9 @@
 //   visualize: the chain drawn as the rope, from the exit point to the hook.
 //   Winch: an ahc.winch naming this instance sets the paid-out length at every step (read from
 //     the winch's state); every segment takes its share of the change.
+//   Water: with an ahc.water in the model the rope hangs in it (src/core/wire_rope.h): its
+//     weight in water and Morison drag on every node, in the water's waves; the payload's weight
+//     in its statics is its weight in water.
 #ifndef AHC_PLUGIN_CABLE_ROPE_H_
 #define AHC_PLUGIN_CABLE_ROPE_H_
 
@@ -35,6 +38,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "src/core/water.h"
 #include "src/core/wire_rope.h"
 
 namespace ahc::plugin {
@@ -47,7 +51,12 @@ struct WireRopeStatics {
   double air_length = 0;    // the in-air part's length [m]
   double length = 0;        // paid-out unstretched length [m]
   double payload_mass = 0;  // [kg]
-  double payload_weight = 0, g = 0, mass_per_length = 0, mbl = 0;
+  // The payload's static weight at the hook (in water: less its buoyancy at the reference pose)
+  // and the heave added mass it has there [N], [kg].
+  double payload_weight = 0, added_mass = 0;
+  double g = 0, mass_per_length = 0, mbl = 0;
+  RopeWater water;            // the ahc.water the rope hangs in (buoyancy 0: in air)
+  double sheave_tension = 0;  // static, at the sheave: the payload and the rope in water [N]
 };
 
 class Rope {
@@ -70,16 +79,23 @@ class Rope {
     int tendon = -1, exit_site = -1, exit_body = -1, hook_site = -1, hook_body = -1;
     int winch = -1;  // the ahc.winch instance that feeds it (-1: fixed length)
   };
-  Rope(WireRope rope, Wiring w, double air_l0, std::vector<double> initial)
+  Rope(WireRope rope, Wiring w, double air_l0, std::vector<double> initial, WaveField waves)
       : rope_(std::move(rope)), w_(w), air_l0_(air_l0), initial_(std::move(initial)),
-        ws_(rope_.MakeWorkspace()) {}
-  RopeEnds Ends(const mjModel* m, const mjData* d) const;
+        waves_(std::move(waves)), ws_(rope_.MakeWorkspace()),
+        external_(rope_.water().buoyancy > 0 ? rope_.nodes() : 0, Vec3::Zero()),
+        damping_(external_.size(), Eigen::Matrix3d::Zero()) {}
+  RopeEnds Ends(const mjModel* m, const mjData* d, double t) const;
+  // Wet fraction of an end's half segment at height z, position x, time t.
+  double EndWet(double x, double z, double t) const;
 
   WireRope rope_;
   Wiring w_;
   double air_l0_;
   std::vector<double> initial_;  // the static chain (reset)
+  WaveField waves_;              // the water's surface (in water)
   mutable WireRope::Workspace ws_;  // scratch owned by this mjData
+  mutable std::vector<Vec3> external_;  // the water's loads on the nodes (scratch)
+  mutable std::vector<Eigen::Matrix3d> damping_;
 };
 
 }  // namespace ahc::plugin

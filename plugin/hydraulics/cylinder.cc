@@ -65,11 +65,12 @@ RodStatics CylinderActuator::Statics(const mjModel* m, int joint) {
       const WireRopeStatics rope = Rope::Statics(m, i);
       const double j = rod_ratio(rope.tendon);
       if (j == 0) continue;
+      // (In water: the weights in water, and the payload's added mass moves with it.)
       const double rope_mass = rope.mass_per_length * rope.length;
-      const double omega = RopeFundamental(rope.params.ea, rope.mass_per_length, rope.length,
-                                           rope.payload_mass);
-      add(j, rope.payload_weight + rope_mass * rope.g, rope.payload_mass,
-          RopeCarriedMass(rope.payload_mass, rope_mass),
+      const double moving = rope.payload_mass + rope.added_mass;
+      const double omega =
+          RopeFundamental(rope.params.ea, rope.mass_per_length, rope.length, moving);
+      add(j, rope.sheave_tension, rope.payload_mass, RopeCarriedMass(moving, rope_mass),
           AxialMode{2 * std::numbers::pi / omega, rope.params.damping_ratio});
     }
   }

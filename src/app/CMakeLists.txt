@@ -18,6 +18,7 @@ add_library(ahc_app STATIC
   predict_cmd.cc
   prediction_study.cc
   lowering_study.cc
+  splash_study.cc
 )
 target_include_directories(ahc_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ahc_app PUBLIC ahc_core ahc_study ahc_plugin_config ahc::mujoco yaml-cpp

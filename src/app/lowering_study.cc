@@ -137,13 +137,20 @@ nlohmann::json LoweringStudy(const std::string& out_dir, const LoweringOptions& 
   }
   const WireRopeParams rp =
       WireRopeParams::From(plugin::ReadConfig(m, rope, WireRopeParams::Specs(), "ahc.rope"));
-  const double mass = m->body_subtreemass[mj_name2id(m, mjOBJ_BODY, "payload")];
+  const int payload = mj_name2id(m, mjOBJ_BODY, "payload");
+  const double mass = m->body_subtreemass[payload];
+  // In water the payload's added mass moves with it, and the weights are in water.
+  const SceneWater water = ReadSceneWater(m);
+  const double moving = mass + water.AddedMassAt(m->body_pos[3 * payload + 2]);
+  const double rope_weight =  // per length [N/m]
+      rp.mass_per_length * 9.81 -
+      (water.present ? RopeWater::In(water.water.density, 9.81, rp.mass_per_length).buoyancy : 0);
   // The in-air part over the sheaves holds the top elastically: EA / its length.
   const ParamSet map = plugin::ReadConfig(m, rope, plugin::kRopeMapping, "ahc.rope");
   DataPtr ref(mj_makeData(m));
   mj_forward(m, ref.get());
   const double air = ref->ten_length[mj_name2id(m, mjOBJ_TENDON, map.Text("tendon").c_str())];
-  const double weight = mass * 9.81;
+  const double weight = water.WeightIn(mass, 9.81, m->body_pos[3 * payload + 2]);
   const std::vector<Bin> on = Lower(o, "vs", bins), off = Lower(o, "off", bins);
 
   fs::create_directories(out_dir);
@@ -160,8 +167,8 @@ nlohmann::json LoweringStudy(const std::string& out_dir, const LoweringOptions& 
     const double l = o.start_length + (b + 0.5) * o.bin;
     const double sim = KickPeriod(o, l);
     const double analytic =
-        2 * kPi / RopeFundamentalElasticTop(rp.ea, rp.mass_per_length, l, mass, rp.ea / air);
-    const double fixed_top = 2 * kPi / RopeFundamental(rp.ea, rp.mass_per_length, l, mass);
+        2 * kPi / RopeFundamentalElasticTop(rp.ea, rp.mass_per_length, l, moving, rp.ea / air);
+    const double fixed_top = 2 * kPi / RopeFundamental(rp.ea, rp.mass_per_length, l, moving);
     worst_period = std::max(worst_period, std::abs(sim / analytic - 1));
     if (std::isnan(resonance) && analytic >= o.sea_period) resonance = l;
     peak_on = std::max(peak_on, on[b].t_max);
@@ -191,12 +198,13 @@ nlohmann::json LoweringStudy(const std::string& out_dir, const LoweringOptions& 
   s["tension_min_off"] = min_off;
   s["mbl"] = rp.mbl;
   s["slack_fraction"] = 0.1;  // the slack line: 0.1 x the static top tension at each length
-  s["static_top_tension_end"] = weight + rp.mass_per_length * o.end_length * 9.81;
+  s["static_top_tension_end"] = weight + rope_weight * o.end_length;
+  s["payload_added_mass"] = moving - mass;
   std::ofstream(fs::path(out_dir) / "lowering.json") << s.dump(2) << "\n";
   if (plots) {
     s["plots"] = RunPlotScript("plot_lowering.py",
                                {csv_path.string(), out_dir, FormatNumber(rp.mbl),
-                                FormatNumber(weight), FormatNumber(rp.mass_per_length * 9.81),
+                                FormatNumber(weight), FormatNumber(rope_weight),
                                 FormatNumber(o.sea_period)});
   }
   return s;

@@ -1,6 +1,7 @@
 // ahc: the command line. `ahc --help` lists the commands.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -13,6 +14,7 @@
 #include <mujoco/mujoco.h>
 
 #include "src/app/lowering_study.h"
+#include "src/app/splash_study.h"
 #include "src/app/model.h"
 #include "src/app/params_cmd.h"
 #include "src/app/runner.h"
@@ -136,14 +138,18 @@ struct StudyCommand {
   bool no_plots = false;
   ahc::app::IdealOptions ideal;
   ahc::app::LoweringOptions lowering;
+  ahc::app::SplashOptions splash;
+  double speed = NAN;
   CLI::App* cmd = nullptr;
   void Add(CLI::App& app) {
     cmd = app.add_subcommand(
         "study", "studies: double-integrator (paper section III), prediction (section II-B), "
                  "ideal (the offline constrained optimum of a heave record), lowering (the "
-                 "payload lowered through the rope's axial resonance, compensation on and off)");
+                 "payload lowered through the rope's axial resonance, compensation on and off), "
+                 "splash-zone (lifts through the surface in irregular seas beside DNV-RP-H103)");
     cmd->add_option("name", name, "study name")
-        ->required()->check(CLI::IsMember({"double-integrator", "prediction", "ideal", "lowering"}));
+        ->required()->check(CLI::IsMember(
+            {"double-integrator", "prediction", "ideal", "lowering", "splash-zone"}));
     cmd->add_option("--out", out, "output folder")->required();
     cmd->add_flag("--no-plots", no_plots, "skip the PNG plots");
     cmd->add_option("--input", input, "ideal: t,z CSV or a run's timeseries.csv");
@@ -156,8 +162,15 @@ struct StudyCommand {
         ->capture_default_str()->check(CLI::PositiveNumber);
     cmd->add_option("--acceleration-bound", ideal.acceleration_bound,
                     "ideal: |a| bound [m/s^2]")->capture_default_str()->check(CLI::PositiveNumber);
-    cmd->add_option("--speed", lowering.speed, "lowering: winch speed [m/s]")
-        ->capture_default_str()->check(CLI::Range(0.01, 5.0));
+    cmd->add_option("--speed", speed,
+                    "lowering, splash-zone: winch speed [m/s] (default 1 and 0.5)")
+        ->check(CLI::Range(0.01, 5.0));
+    cmd->add_option("--hs", splash.hs, "splash-zone: significant wave heights [m]")
+        ->capture_default_str()->delimiter(',')->check(CLI::Range(0.05, 20.0));
+    cmd->add_option("--tp", splash.tp, "splash-zone: JONSWAP peak period [s]")
+        ->capture_default_str()->check(CLI::Range(2.0, 30.0));
+    cmd->add_option("--seeds", splash.seeds, "splash-zone: sea realisations per case")
+        ->capture_default_str()->check(CLI::Range(1, 1000));
     cmd->add_option("--start-length", lowering.start_length, "lowering: first paid-out length [m]")
         ->capture_default_str()->check(CLI::Range(10.0, 20000.0));
     cmd->add_option("--end-length", lowering.end_length, "lowering: last paid-out length [m]")
@@ -174,7 +187,13 @@ struct StudyCommand {
       if (input.empty()) throw ahc::ConfigError("ahc study ideal: --input is required");
       std::cout << ahc::app::IdealStudy(input, out, ideal).dump(2) << "\n";
     } else if (name == "lowering") {
-      std::cout << ahc::app::LoweringStudy(out, lowering, !no_plots).dump(2) << "\n";
+      ahc::app::LoweringOptions o = lowering;
+      if (!std::isnan(speed)) o.speed = speed;
+      std::cout << ahc::app::LoweringStudy(out, o, !no_plots).dump(2) << "\n";
+    } else if (name == "splash-zone") {
+      ahc::app::SplashOptions o = splash;
+      if (!std::isnan(speed)) o.speed = speed;
+      std::cout << ahc::app::SplashZoneStudy(out, o, !no_plots).dump(2) << "\n";
     } else if (name == "prediction") {
       std::cout << ahc::app::PredictionStudy(out, !no_plots).dump(2) << "\n";
     } else {
@@ -227,6 +246,7 @@ int main(int argc, char** argv) {
       "  ahc run models/scenarios/default.yaml --out out/demo\n"
       "  ahc run models/scenarios/jonswap.yaml --out out/j --set duration=120 --no-render\n"
       "  ahc study lowering --out out/lowering\n"
+      "  ahc study splash-zone --out out/splash\n"
       "  ahc params models/ahc_scene.xml\n"
       "Exit codes: 0 ok; 2 bad input (the message names the field, the value and the allowed "
       "range); 3 the simulation failed; 4 file I/O; 64 command-line usage; 70 internal error.");

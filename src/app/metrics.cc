@@ -17,8 +17,6 @@ namespace {
 
 // A rod within this distance of a range end is on the mechanical stop.
 constexpr double kStopTolerance = 0.5e-3;  // [m]
-// DNV's slack criterion: tension below 10% of the static tension.
-constexpr double kSlackFraction = 0.1;
 
 int SensorAdr(const mjModel* m, Role role, int* id = nullptr) {
   const int s = RoleSensor(m, role);
@@ -37,6 +35,14 @@ double Rms(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += (x - mu) * (x - mu);
   return v.empty() ? 0 : std::sqrt(s / v.size());
+}
+
+double StdDev(const std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  const double mu = Mean(v);
+  double sum = 0;
+  for (double x : v) sum += (x - mu) * (x - mu);
+  return std::sqrt(sum / v.size());
 }
 
 nlohmann::json OrNull(bool ok, double v) { return ok ? nlohmann::json(v) : nlohmann::json(); }
@@ -83,6 +89,12 @@ Metrics::Metrics(const mjModel* m, double settle) : settle_(settle), dt_(m->opt.
     }
   }
   if (tension_id >= 0) ReadRope(m, tension_id);
+  snap_adr_ = tension_.adr;
+  const Column water_static = FindColumn(m, "static_tension");
+  if (water_static.sensor >= 0 && payload_tension_.adr >= 0) {
+    snap_adr_ = payload_tension_.adr;
+    snap_static_adr_ = water_static.adr;
+  }
 }
 
 // A rope with mass starts in static equilibrium: its tension at reset is the static one; its MBL
@@ -193,11 +205,16 @@ void Metrics::Add(double t, const mjtNum* sensordata) {
     slot = v;
   }
   ++samples_;
+  if (residual && tension_.adr >= 0) {
+    rainflow_.Add(sensordata[tension_.adr]);
+    residual_time_ += dt_;
+  }
+  if (snap_adr_ >= 0 && static_tension_ > 0) {
+    snaps_.Add(sensordata[snap_adr_],
+               snap_static_adr_ >= 0 ? sensordata[snap_static_adr_] : static_tension_);
+  }
   if (tension_.adr >= 0 && static_tension_ > 0) {
     const double tension = sensordata[tension_.adr];
-    const bool slack = tension < kSlackFraction * static_tension_;
-    if (slack && !slack_) ++slack_events_;
-    slack_ = slack;
     if (capacity_ > 0) {
       // The rope pulls the rod down with 2T (two falls) plus its weight.
       const bool over = 2 * tension + rod_weight_ > capacity_;
@@ -255,8 +272,22 @@ nlohmann::json Metrics::Finish() const {
   j["mbl_utilisation"] = OrNull(mbl_ > 0 && tension_.seen, tension_.max / mbl_);
   j["dynamic_amplification"] =
       OrNull(tension_.seen && static_tension_ > 0, tension_.max / static_tension_);
-  j["slack_events"] = tension_.seen && static_tension_ > 0 ? nlohmann::json(slack_events_)
-                                                          : nlohmann::json();
+  const bool snaps = tension_.seen && static_tension_ > 0;
+  SnapCounter counted = snaps_;
+  counted.Finish();
+  j["slack_events"] = snaps ? nlohmann::json(counted.slack_events()) : nlohmann::json();
+  j["snap_events"] = snaps ? nlohmann::json(counted.snap_peaks().size()) : nlohmann::json();
+  j["snap_peak_tensions"] = counted.snap_peaks();
+  double snap_max = 0;
+  for (double p : counted.snap_peaks()) snap_max = std::max(snap_max, p);
+  j["snap_tension_max"] = OrNull(!counted.snap_peaks().empty(), snap_max);
+  j["tension_std"] = OrNull(tension, tension ? StdDev(tension_.values) : 0.0);
+  // Damage-equivalent ranges over N_eq = 1 cycle per second of the residual window.
+  RainflowCounter rf = rainflow_;
+  rf.Finish();
+  const bool fatigue = tension && residual_time_ > 0;
+  j["tension_del_m3"] = OrNull(fatigue, rf.Equivalent(0, residual_time_));
+  j["tension_del_m5"] = OrNull(fatigue, rf.Equivalent(1, residual_time_));
   j["cylinder_capacity"] = OrNull(capacity_ > 0, capacity_);
   j["cylinder_relief_capacity"] = OrNull(relief_capacity_ > 0, relief_capacity_);
   const bool overload = tension_.seen && static_tension_ > 0 && capacity_ > 0;

@@ -11,6 +11,8 @@
 #include <mujoco/mujoco.h>
 #include <nlohmann/json.hpp>
 
+#include "src/core/fatigue.h"
+
 namespace ahc::app {
 
 
@@ -53,8 +55,15 @@ class Metrics {
   double position_min_ = 0, position_max_ = 0, velocity_min_ = 0, velocity_max_ = 0;
   double capacity_ = -1, relief_capacity_ = -1;  // A_cap p_s (p_relief) - A_rod p_t [N]
   double rod_weight_ = 0;                          // m_rod g [N]
-  int endstop_hits_ = 0, slack_events_ = 0, overload_events_ = 0, hits_after_overload_ = 0;
-  bool on_stop_ = false, slack_ = false, overload_ = false;
+  int endstop_hits_ = 0, overload_events_ = 0, hits_after_overload_ = 0;
+  bool on_stop_ = false, overload_ = false;
+  // Slack and snap (DNV): on the payload tension against its static tension now where the
+  // model has water (its static_tension column), else on the rope tension against its static.
+  SnapCounter snaps_;
+  int snap_adr_ = -1, snap_static_adr_ = -1;
+  // Fatigue of the rope tension (t >= settle): rainflow, S-N slopes 3 and 5.
+  RainflowCounter rainflow_;
+  double residual_time_ = 0;
   double last_overload_end_ = -1;  // time the last overload ended (-1: none yet)
   double time_beyond_position_ = 0, time_beyond_velocity_ = 0, time_beyond_acceleration_ = 0;
   std::vector<double> velocity_ring_;  // the last window of piston velocities

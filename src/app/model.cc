@@ -14,6 +14,8 @@
 #include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "src/core/params.h"
+#include "src/core/hydrodynamics.h"
+#include "src/core/water.h"
 #include "src/core/wire_rope.h"
 
 namespace ahc::app {
@@ -227,7 +229,23 @@ void PlaceForRopeLength(tinyxml2::XMLDocument& doc, const std::string& value,
   ReferenceSitePos(m, hook, at);
   const Vec3 g(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
   const double mass = m->body_subtreemass[body];
-  const double drop = WireRope(p, length, mass, g).StaticHangingLength(mass * g.norm());
+  double drop = WireRope(p, length, mass, g).StaticHangingLength(mass * g.norm());
+  // In water (the model's ahc.water): the rope and, where it is the water's payload, the
+  // payload weigh less; the same statics as the rope's own (rope.cc), a few passes on the
+  // payload's submergence at the new place.
+  const SceneWater water = ReadSceneWater(m);
+  if (water.present) {
+    const RopeWater rope_water = RopeWater::In(water.water.density, g.norm(), p.mass_per_length);
+    const Vec3 top_v(top[0], top[1], top[2]), down = g.normalized();
+    const double centre_below_hook = at[2] - m->body_pos[3 * body + 2];
+    const bool wet_payload = water.payload_body == body;
+    for (int pass = 0; pass < 6; ++pass) {
+      const double centre = (top_v + drop * down).z() - centre_below_hook;
+      const double w = wet_payload ? water.WeightIn(mass, g.norm(), centre) : mass * g.norm();
+      const WireRope rope(p, length, mass, g, rope_water);
+      drop = rope.Static(top_v, down, w).hanging_length;
+    }
+  }
   const Vec3 target = Vec3(top[0], top[1], top[2]) + drop * g.normalized();
   const Vec3 shift = target - Vec3(at[0], at[1], at[2]);
   const char* name = mj_id2name(m, mjOBJ_BODY, body);
@@ -250,6 +268,32 @@ void PlaceForRopeLength(tinyxml2::XMLDocument& doc, const std::string& value,
 }
 
 }  // namespace
+
+double SceneWater::WeightIn(double mass, double g, double centre_z) const {
+  if (!present) return mass * g;
+  return (mass - water.density * payload.volume * StillSubmerged(payload, centre_z)) * g;
+}
+
+double SceneWater::AddedMassAt(double centre_z) const {
+  if (!present) return 0.0;
+  return StillSubmerged(payload, centre_z) * payload.FullAddedMass(water.density);
+}
+
+SceneWater ReadSceneWater(const mjModel* m) {
+  SceneWater w;
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* wp = mjp_getPluginAtSlot(m->plugin[i]);
+    if (!wp || std::string(wp->name) != "ahc.water") continue;
+    w.present = true;
+    w.water = WaterParams::From(plugin::ReadConfig(m, i, WaterParams::Specs(), "ahc.water"));
+    w.payload = PayloadHydroParams::From(
+        plugin::ReadConfig(m, i, PayloadHydroParams::Specs(), "ahc.water"));
+    const ParamSet map = plugin::ReadConfig(m, i, plugin::kWaterMapping, "ahc.water");
+    w.payload_body = mj_name2id(m, mjOBJ_BODY, map.Text("payload").c_str());
+    break;
+  }
+  return w;
+}
 
 std::string PluginLibraryPath() {
   if (const char* env = std::getenv("AHC_PLUGIN_LIB"); env && *env) return env;

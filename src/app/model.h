@@ -10,6 +10,9 @@
 
 #include <mujoco/mujoco.h>
 
+#include "src/core/hydrodynamics.h"
+#include "src/core/water.h"
+
 namespace ahc::app {
 
 struct ModelDeleter {
@@ -44,6 +47,19 @@ struct PluginOverride {
 // MJCF (the exact model that ran). Throws ConfigError with MuJoCo's message.
 ModelPtr LoadModel(const std::string& path, const std::vector<PluginOverride>& overrides = {},
                    std::string* resolved_xml = nullptr);
+
+// The model's ahc.water, read from its config (as the plugins read it).
+struct SceneWater {
+  bool present = false;
+  WaterParams water;
+  PayloadHydroParams payload;
+  int payload_body = -1;
+  // The payload's weight in water [N] and heave added mass [kg] with its centre at z (still
+  // water), for a payload of `mass`; in air without water.
+  double WeightIn(double mass, double g, double centre_z) const;
+  double AddedMassAt(double centre_z) const;
+};
+SceneWater ReadSceneWater(const mjModel* m);
 
 }  // namespace ahc::app
 

@@ -6,7 +6,9 @@
 #include "plugin/attributes.h"
 #include "src/app/model.h"
 #include "src/app/scenario.h"
+#include "src/core/hydrodynamics.h"
 #include "src/core/params.h"
+#include "src/core/water.h"
 
 namespace ahc::app {
 namespace {
@@ -91,6 +93,10 @@ std::string ScenarioTableMarkdown() {
   md << "| key | unit | default | range | meaning |\n|---|---|---|---|---|\n";
   for (const ParamSpec& s : ScenarioSpecs()) Row(md, std::string(s.name), s);
   for (const ParamSpec& s : SeaStateParams::Specs()) Row(md, "sea." + std::string(s.name), s);
+  for (const ParamSpec& s : WaterParams::Specs()) Row(md, "sea." + std::string(s.name), s);
+  for (const ParamSpec& s : PayloadHydroParams::Specs()) {
+    Row(md, "payload." + std::string(s.name), s);
+  }
   return md.str();
 }
 

@@ -48,6 +48,8 @@ std::vector<std::string> QuantityNames(const mjModel* m, int sensor) {
     for (const plugin::QuantitySpec& q : plugin::kCylinderQuantities) names.push_back(q.name);
   } else if (p && std::strcmp(p->name, "ahc.rope") == 0) {
     for (const char* q : plugin::kRopeQuantities) names.push_back(q);
+  } else if (p && std::strcmp(p->name, "ahc.water") == 0) {
+    for (const char* q : plugin::kWaterQuantities) names.push_back(q);
   }
   if (static_cast<int>(names.size()) != m->sensor_dim[sensor]) names.clear();
   return names;

@@ -163,7 +163,8 @@ std::vector<PluginOverride> ScenarioOverrides(const Scenario& s) {
   for (const auto& kv : s.rope) (kv.first == "length" ? placement : rope_attrs).push_back(kv);
   return {{"ahc.vessel", s.sea},         {"ahc.controller", s.controller},
           {kPayloadOverride, s.payload}, {"ahc.rope", rope_attrs},
-          {"ahc.winch", s.winch},        {kRopeLengthOverride, placement}};
+          {"ahc.winch", s.winch},        {"ahc.water", s.water},
+          {kRopeLengthOverride, placement}};
 }
 
 RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOptions& options) {

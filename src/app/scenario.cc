@@ -9,7 +9,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "src/core/hydrodynamics.h"
 #include "src/core/sea_state.h"
+#include "src/core/water.h"
 
 namespace ahc::app {
 namespace {
@@ -91,6 +93,10 @@ std::string KnownKeys() {
   std::string known;
   for (const ParamSpec& s : kScenarioSpecs) known += (known.empty() ? "" : ", ") + std::string(s.name);
   for (const ParamSpec& s : SeaStateParams::Specs()) known += ", sea." + std::string(s.name);
+  for (const ParamSpec& s : WaterParams::Specs()) known += ", sea." + std::string(s.name);
+  for (const ParamSpec& s : PayloadHydroParams::Specs()) {
+    known += ", payload." + std::string(s.name);
+  }
   return known;
 }
 
@@ -232,9 +238,17 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
                        const std::vector<std::string>& overrides) {
   ParamSet top(kScenarioSpecs, "");
   ParamSet sea(SeaStateParams::Specs(), "sea.");
+  // The ahc.water's attributes: the water under sea.*, the payload's hydrodynamics under
+  // payload.* (the core's declarations, checked here as in the plugin).
+  ParamSet water(WaterParams::Specs(), "sea.");
+  ParamSet hydro(PayloadHydroParams::Specs(), "payload.");
   for (const auto& [key, value] : CollectEntries(yaml_text, overrides)) {
     if (key.rfind("sea.", 0) == 0 && sea.Has(key.substr(4))) {
       sea.Set(key.substr(4), value);
+    } else if (key.rfind("sea.", 0) == 0 && water.Has(key.substr(4))) {
+      water.Set(key.substr(4), value);
+    } else if (key.rfind("payload.", 0) == 0 && hydro.Has(key.substr(8))) {
+      hydro.Set(key.substr(8), value);
     } else if (top.Has(key)) {
       top.Set(key, value);
     } else {
@@ -246,6 +260,12 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   ReadRun(top, &s);
   ReadOverrides(top, &s);
   ReadSea(sea, base_dir, &s);
+  for (const ParamSet* set : {&water, &hydro}) {
+    for (const ParamSpec& spec : set == &water ? WaterParams::Specs()
+                                               : PayloadHydroParams::Specs()) {
+      if (set->IsSet(spec.name)) s.water.emplace_back(std::string(spec.name), set->ValueText(spec.name));
+    }
+  }
   return s;
 }
 

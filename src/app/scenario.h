@@ -40,6 +40,9 @@ struct Scenario {
   // rope.* and winch.* keys given explicitly (ahc.rope "length" is the paid-out length the app
   // places the payload for; the winch's are its attributes).
   std::vector<std::pair<std::string, std::string>> rope, winch;
+  // sea.density, sea.water_depth and the payload's hydrodynamic keys (payload.volume, ...)
+  // given explicitly, as ahc.water attributes.
+  std::vector<std::pair<std::string, std::string>> water;
   // controller.* keys given explicitly, as ahc.controller attributes.
   std::vector<std::pair<std::string, std::string>> controller;
 };

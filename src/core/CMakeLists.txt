@@ -7,6 +7,8 @@ add_library(ahc_core STATIC
   wire_rope.cc
   winch.cc
   water.cc
+  hydrodynamics.cc
+  fatigue.cc
   friction.cc
   hydraulics.cc
   controller.cc

@@ -38,8 +38,11 @@ constexpr ParamSpec kSeaSpecs[] = {
     Text("file", "", "file: path of a t,z CSV of crane-tip heave [s, m]"),
 };
 
-// C2 smootherstep ramp r(t) with r(0)=r'(0)=r''(0)=0 and r=1 for t >= T.
-void Ramp(double t, double duration, double* r, double* rd, double* rdd) {
+}  // namespace
+
+std::span<const ParamSpec> SeaStateParams::Specs() { return kSeaSpecs; }
+
+void SeaRamp(double t, double duration, double* r, double* rd, double* rdd) {
   if (duration <= 0.0 || t >= duration) {
     *r = 1.0;
     *rd = *rdd = 0.0;
@@ -55,9 +58,6 @@ void Ramp(double t, double duration, double* r, double* rd, double* rdd) {
   *rdd = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (duration * duration);
 }
 
-}  // namespace
-
-std::span<const ParamSpec> SeaStateParams::Specs() { return kSeaSpecs; }
 
 SeaStateParams SeaStateParams::From(const ParamSet& set) {
   SeaStateParams p;
@@ -239,8 +239,23 @@ HeaveSample SeaState::Raw(double t) const {
 HeaveSample SeaState::Heave(double t) const {
   const HeaveSample raw = Raw(t);
   double r, rd, rdd;
-  Ramp(t, params_.ramp, &r, &rd, &rdd);
+  SeaRamp(t, params_.ramp, &r, &rd, &rdd);
   return {r * raw.z, rd * raw.z + r * raw.zd, rdd * raw.z + 2.0 * rd * raw.zd + r * raw.zdd};
+}
+
+std::vector<WaveComponent> SeaState::SurfaceComponents() const {
+  switch (params_.kind) {
+    case SeaStateParams::Kind::kRegular: {
+      // amplitude sin(omega t) = amplitude cos(omega t - pi / 2)
+      const double w = 2.0 * kPi / params_.period;
+      return {{w, params_.amplitude, -0.5 * kPi, params_.amplitude, -0.5 * kPi}};
+    }
+    case SeaStateParams::Kind::kIrregular:
+      return components_;
+    case SeaStateParams::Kind::kFile:
+      break;
+  }
+  return {};
 }
 
 double SeaState::WaveElevation(double t) const {

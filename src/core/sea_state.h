@@ -72,6 +72,10 @@ class SeaState {
 
   HeaveSample Heave(double t) const;  // crane-tip heave, ramp included
   double WaveElevation(double t) const;  // irregular only: elevation at the vessel, no ramp
+  // The wave components of the free surface at the vessel (x = 0), before the ramp: irregular,
+  // the sea's own; regular, one wave whose elevation is the heave (a heave RAO of 1, the vessel
+  // riding the wave); file, none (no elevation is known: still water).
+  std::vector<WaveComponent> SurfaceComponents() const;
 
   const SeaStateParams& params() const { return params_; }
   const std::vector<WaveComponent>& components() const { return components_; }
@@ -87,6 +91,10 @@ class SeaState {
   HeaveRecord record_;
   std::vector<double> second_derivative_;  // spline moments at the knots
 };
+
+// The C2 smootherstep start-up ramp r(t) of duration T (r(0) = r'(0) = r''(0) = 0, r = 1 for
+// t >= T) and its derivatives: the heave and the waves start from rest with it.
+void SeaRamp(double t, double duration, double* r, double* rd, double* rdd);
 
 // Uniform double in [0, 1) from a 64-bit draw, the same on every platform (std's distributions
 // are implementation-defined).

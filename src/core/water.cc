@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/sea_state.h"
+
 namespace ahc {
 namespace {
 
@@ -62,6 +64,56 @@ WaterKinematics AiryKinematics(std::span<const WaveComponent> components, double
     out.u_dot += -wa * c.omega * horizontal * sn;
     out.w_dot += -wa * c.omega * vertical * cs;
   }
+  return out;
+}
+
+WaveField::WaveField(std::span<const WaveComponent> components, double depth, double g,
+                     double ramp)
+    : depth_(depth), ramp_(ramp) {
+  waves_.reserve(components.size());
+  for (const WaveComponent& c : components) {
+    if (c.amplitude == 0) continue;
+    waves_.push_back({WaveNumber(c.omega, depth, g), c.omega, c.amplitude, c.phase});
+    amplitude_sum_ += std::abs(c.amplitude);
+  }
+  std::stable_sort(waves_.begin(), waves_.end(),
+                   [](const Wave& a, const Wave& b) { return a.k < b.k; });
+}
+
+WaterKinematics WaveField::At(double x, double z, double t) const {
+  WaterKinematics out;
+  if (waves_.empty()) return out;
+  double r, rd, rdd;
+  SeaRamp(t, ramp_, &r, &rd, &rdd);
+  if (r == 0 && rd == 0) return out;
+  const double zc = std::min(z, 0.0);
+  const double k_max = zc < 0 ? 7.6 / -zc : INFINITY;
+  double eta = 0, u = 0, w = 0, ud = 0, wd = 0;
+  for (const Wave& c : waves_) {
+    const double theta = c.omega * t - c.k * x + c.phase;
+    const double cs = std::cos(theta), sn = std::sin(theta);
+    eta += c.amplitude * cs;
+    if (c.k > k_max) continue;  // decayed below 1e-3 here (the elevation still counts)
+    double horizontal, vertical;
+    if (depth_ <= 0) {
+      horizontal = vertical = std::exp(c.k * zc);
+    } else {
+      const double e = std::exp(c.k * zc), f = std::exp(-c.k * (zc + 2 * depth_));
+      const double denom = 1 - std::exp(-2 * c.k * depth_);
+      horizontal = (e + f) / denom;
+      vertical = (e - f) / denom;
+    }
+    const double wa = c.omega * c.amplitude;
+    u += wa * horizontal * cs;
+    w += -wa * vertical * sn;
+    ud += -wa * c.omega * horizontal * sn;
+    wd += -wa * c.omega * vertical * cs;
+  }
+  out.eta = r * eta;
+  out.u = r * u;
+  out.w = r * w;
+  out.u_dot = r * ud + rd * u;
+  out.w_dot = r * wd + rd * w;
   return out;
 }
 

@@ -11,6 +11,7 @@
 #define AHC_CORE_WATER_H_
 
 #include <span>
+#include <vector>
 
 #include "core/params.h"
 #include "core/sea_state.h"
@@ -37,6 +38,35 @@ struct WaterKinematics {
 // x [m] along the travel, height z [m] and time t [s]. Allocates nothing.
 WaterKinematics AiryKinematics(std::span<const WaveComponent> components, double depth, double g,
                                double x, double z, double t);
+
+// The wave field of a sea state's surface components, for many evaluations per step: the wave
+// numbers are solved once, the components sorted by them, and components whose depth factor has
+// fallen below 1e-3 of its surface value (k |z| > 7.6: both terms of cosh(k(z + h)) / sinh(kh)
+// are below e^(-k|z|)) are skipped. The sea's start-up ramp r(t) multiplies the field, so the
+// water starts at rest with the vessel (the rates include r'). Immutable: shared by threads.
+class WaveField {
+ public:
+  WaveField() = default;  // still water
+  WaveField(std::span<const WaveComponent> components, double depth, double g, double ramp);
+
+  bool still() const { return waves_.empty(); }
+  // Below every trough and below the reach of every component: water at rest, surely wet.
+  bool Deep(double z) const {
+    return waves_.empty() || (z < -amplitude_sum_ && waves_.front().k * -z > 7.6);
+  }
+  // Elevation at x (z ignored) and kinematics at (x, z), time t.
+  WaterKinematics At(double x, double z, double t) const;
+  double Elevation(double x, double t) const { return At(x, 0.0, t).eta; }
+  double depth() const { return depth_; }
+  double crest() const { return amplitude_sum_; }  // no elevation exceeds it [m]
+
+ private:
+  struct Wave {
+    double k, omega, amplitude, phase;
+  };
+  std::vector<Wave> waves_;  // by k, ascending
+  double depth_ = 0, ramp_ = 0, amplitude_sum_ = 0;
+};
 
 }  // namespace ahc
 

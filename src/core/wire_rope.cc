@@ -7,6 +7,8 @@
 
 #include <Eigen/Dense>
 
+#include "core/hydrodynamics.h"
+
 namespace ahc {
 namespace {
 
@@ -32,6 +34,10 @@ constexpr ParamSpec kWireRopeSpecs[] = {
          "damping ratio of the fundamental axial mode (the payload on the rope), the same at "
          "every length (stiffness-proportional internal damping)"),
     Integer("segments", 20, 1, 1000, "hanging segments S (S - 1 lumped nodes)"),
+    Real("normal_drag", "1", 1.2, 0.0, 10.0,
+         "in water: Morison drag coefficient across the rope, on its diameter (stranded wire)"),
+    Real("tangential_drag", "1", 0.01, 0.0, 1.0,
+         "in water: skin-friction drag coefficient along the rope, on its circumference pi d"),
 };
 
 }  // namespace
@@ -47,6 +53,8 @@ WireRopeParams WireRopeParams::From(const ParamSet& s) {
   p.mbl = s.Real("mbl") > 0 ? s.Real("mbl") : kMblFactor * d2;
   p.damping_ratio = s.Real("damping_ratio");
   p.segments = static_cast<int>(s.Integer("segments"));
+  p.normal_drag = s.Real("normal_drag");
+  p.tangential_drag = s.Real("tangential_drag");
   return p;
 }
 
@@ -90,8 +98,8 @@ double RopeFundamentalElasticTop(double ea, double mu, double length, double pay
 }
 
 WireRope::WireRope(const WireRopeParams& p, double length, double payload_mass,
-                   const Vec3& gravity)
-    : p_(p), length_(length), payload_mass_(payload_mass), g_(gravity) {
+                   const Vec3& gravity, RopeWater water)
+    : p_(p), length_(length), payload_mass_(payload_mass), g_(gravity), water_(water) {
   if (!(length > 0)) FailConfig("rope length = " + FormatNumber(length) + " m: must be > 0");
   if (p.segments < 1) {
     FailConfig("segments = " + std::to_string(p.segments) + ": must be at least 1");
@@ -116,64 +124,110 @@ double WireRope::StaticHangingLength(double w) const {
   return sum;
 }
 
-double WireRope::LengthForDistance(const WireRopeParams& p, double distance, double w, double g) {
-  // S l + (l / EA) (S W + mu g l S^2 / 2) = distance: a l^2 + b l - distance = 0.
+double WireRope::PieceWeight(double length, double wet) const {
+  return (mu_ * g_.norm() - water_.buoyancy * wet) * length;
+}
+
+StaticChain WireRope::Static(const Vec3& top, const Vec3& down, double w) const {
+  const int segs = p_.segments, n = segs - 1;
+  auto wet = [&](double z, double piece) {
+    return water_.buoyancy > 0 ? WetFraction(z, water_.surface, piece) : 0.0;
+  };
+  StaticChain c;
+  c.nodes.resize(n);
+  c.tension.resize(segs);
+  for (int i = 1; i <= n; ++i) c.nodes[i - 1] = top + down * (l_ * i);
+  Vec3 hook = top + down * length_;
+  // The wet fractions depend on the heights, the heights on the stretch: a few passes (the
+  // stretch moves a node by T / EA of its depth, so this converges at once).
+  for (int pass = 0; pass < 4; ++pass) {
+    // Segment j carries the payload, the half piece at the hook and the nodes below it.
+    double t = w + PieceWeight(0.5 * l_, wet(hook.z(), 0.5 * l_));
+    c.tension[segs - 1] = t;
+    for (int i = n; i >= 1; --i) {
+      t += PieceWeight(l_, wet(c.nodes[i - 1].z(), l_));
+      c.tension[i - 1] = t;
+    }
+    Vec3 p = top;
+    for (int j = 1; j <= segs; ++j) {
+      p += down * (l_ * (1 + c.tension[j - 1] / p_.ea));
+      if (j <= n) c.nodes[j - 1] = p;
+    }
+    hook = p;
+  }
+  c.hanging_length = (hook - top).norm();
+  c.sheave_tension = c.tension[0] + PieceWeight(0.5 * l_, wet(top.z(), 0.5 * l_));
+  return c;
+}
+
+double WireRope::LengthForDistance(const WireRopeParams& p, const Vec3& top, const Vec3& hook,
+                                   double w, const Vec3& gravity, RopeWater water) {
+  const double distance = (hook - top).norm(), g = gravity.norm();
+  const Vec3 down = (hook - top) / distance;
+  // In air: S l + (l / EA) (S W + mu g l S^2 / 2) = distance, a l^2 + b l - distance = 0.
   const double s = p.segments;
   const double a = p.mass_per_length * g * s * s / (2 * p.ea);
   const double b = s * (1 + w / p.ea);
-  const double l = a > 0 ? (-b + std::sqrt(b * b + 4 * a * distance)) / (2 * a) : distance / b;
-  return s * l;
+  double length = s * (a > 0 ? (-b + std::sqrt(b * b + 4 * a * distance)) / (2 * a) : distance / b);
+  if (water.buoyancy <= 0) return length;
+  // In water: the hanging length grows with L nearly in proportion; a few secant-like steps.
+  for (int i = 0; i < 20; ++i) {
+    const WireRope rope(p, length, 1.0, gravity, water);
+    const double h = rope.Static(top, down, w).hanging_length;
+    const double step = (distance - h) * length / h;
+    length += step;
+    if (std::abs(step) <= 1e-13 * length) break;
+  }
+  return length;
 }
 
 double WireRope::StaticState(const Vec3& top, const Vec3& hook, double w, double air_length,
                              double* state) const {
-  const Vec3 u = (hook - top).normalized();
-  const double g = g_.norm(), s = p_.segments;
-  // Segment i carries W + mu g l (S - i + 1/2): the nodes below it and the half segment at the
-  // hook.
-  Vec3 p = top;
+  const StaticChain c = Static(top, (hook - top).normalized(), w);
   const int n = nodes();
-  for (int i = 1; i <= n; ++i) {
-    const double t = w + mu_ * g * l_ * (0.5 + s - i);
-    p += u * l_ * (1 + t / p_.ea);
-    state[3 * (i - 1)] = p.x();
-    state[3 * (i - 1) + 1] = p.y();
-    state[3 * (i - 1) + 2] = p.z();
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) state[3 * i + k] = c.nodes[i](k);
   }
   std::fill(state + 3 * n, state + 6 * n, 0.0);
-  return air_length * p_.ea / (p_.ea + StaticTopTension(w));
+  return air_length * p_.ea / (p_.ea + c.tension[0]);
 }
 
-double WireRope::Tension(double ea, double tau, double l0, double length, double rate) {
+double WireRope::Tension(double ea, double tau, double l0, double l0_rate, double length,
+                         double rate) {
   if (length <= l0) return 0.0;
   const double k = ea / l0;
-  return std::max(0.0, k * (length - l0) + tau * k * rate);
+  // d(strain)/dt l0 = rate - length l0_rate / l0.
+  return std::max(0.0, k * (length - l0) + tau * k * (rate - length * l0_rate / l0));
 }
 
-WireRope::Current WireRope::At(double paid_out) const {
-  if (paid_out <= 0 || paid_out == length_) return {l_, mu_ * l_, tau_};
+WireRope::Current WireRope::At(double paid_out, double rate) const {
+  const double l_rate = rate / p_.segments;
+  if (paid_out <= 0 || paid_out == length_) return {l_, mu_ * l_, tau_, l_rate};
   const double l = paid_out / p_.segments;
   const double omega = RopeFundamental(p_.ea, mu_, paid_out, payload_mass_);
-  return {l, mu_ * l, 2 * p_.damping_ratio / omega};
+  return {l, mu_ * l, 2 * p_.damping_ratio / omega, l_rate};
+}
+
+Vec3 WireRope::EndPieceWeight(const Current& now, double wet) const {
+  return g_.normalized() * PieceWeight(0.5 * now.l, water_.buoyancy > 0 ? wet : 0.0);
 }
 
 RopeForces WireRope::Forces(const double* state, const RopeEnds& e, double air_l0) const {
   const int n = nodes();
-  const Current now = At(e.paid_out);
+  const Current now = At(e.paid_out, e.paid_out_rate);
   RopeForces f;
   const Vec3 p1 = n > 0 ? Vec3(state[0], state[1], state[2]) : e.hook;
   const Vec3 v1 = n > 0 ? Vec3(state[3 * n], state[3 * n + 1], state[3 * n + 2]) : e.hook_velocity;
   Vec3 d = p1 - e.top;
   double len = d.norm();
   f.top_direction = len > 0 ? Vec3(d / len) : Vec3(0, 0, -1);
-  f.top_tension = Tension(p_.ea, now.tau, air_l0 + now.l, e.air_length + len,
+  f.top_tension = Tension(p_.ea, now.tau, air_l0 + now.l, now.l_rate, e.air_length + len,
                           e.air_rate + f.top_direction.dot(v1 - e.top_velocity));
-  const double half = 0.5 * now.m;
-  f.sheave_tension = f.top_tension + half * g_.dot(f.top_direction);
+  f.sheave_tension = f.top_tension + EndPieceWeight(now, e.top_wet).dot(f.top_direction);
   if (n == 0) {
     f.bottom_tension = f.top_tension;
     f.bottom_direction = -f.top_direction;
-    f.hook_tension = f.bottom_tension + half * g_.dot(f.bottom_direction);
+    f.hook_tension = f.bottom_tension + EndPieceWeight(now, e.hook_wet).dot(f.bottom_direction);
     return f;
   }
   const Vec3 pn(state[3 * (n - 1)], state[3 * (n - 1) + 1], state[3 * (n - 1) + 2]);
@@ -181,9 +235,9 @@ RopeForces WireRope::Forces(const double* state, const RopeEnds& e, double air_l
   d = pn - e.hook;
   len = d.norm();
   f.bottom_direction = len > 0 ? Vec3(d / len) : Vec3(0, 0, 1);
-  f.bottom_tension =
-      Tension(p_.ea, now.tau, now.l, len, f.bottom_direction.dot(vn - e.hook_velocity));
-  f.hook_tension = f.bottom_tension + half * g_.dot(f.bottom_direction);
+  f.bottom_tension = Tension(p_.ea, now.tau, now.l, now.l_rate, len,
+                             f.bottom_direction.dot(vn - e.hook_velocity));
+  f.hook_tension = f.bottom_tension + EndPieceWeight(now, e.hook_wet).dot(f.bottom_direction);
   return f;
 }
 
@@ -199,10 +253,11 @@ WireRope::Workspace WireRope::MakeWorkspace() const {
 }
 
 void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
-                    std::span<const Vec3> external, Workspace* ws) const {
+                    std::span<const Vec3> external, std::span<const Eigen::Matrix3d> damping,
+                    Workspace* ws) const {
   const int n = nodes();
   if (n == 0) return;
-  const Current now = At(e.paid_out);
+  const Current now = At(e.paid_out, e.paid_out_rate);
   const double m = now.m;
   auto pos = [&](int i) -> Vec3 {  // i = 0 top, 1..n nodes, n + 1 hook
     if (i == 0) return e.top;
@@ -219,6 +274,7 @@ void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
     ws->diag[i] = m * Eigen::Matrix3d::Identity();
     ws->upper[i].setZero();
     ws->rhs[i] = h * (m * g_ + (external.empty() ? Vec3::Zero() : external[i]));
+    if (!damping.empty()) ws->diag[i] += h * damping[i];
   }
   // Segment j joins point j - 1 (upper) and point j (lower), j = 1 .. n + 1.
   for (int j = 1; j <= n + 1; ++j) {
@@ -231,7 +287,7 @@ void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
     const double l0 = top ? air_l0 + now.l : now.l;
     const double stretched = top ? e.air_length + len : len;
     const double rate = u.dot(vu - vl) + (top ? e.air_rate : 0.0);
-    const double t = Tension(p_.ea, now.tau, l0, stretched, rate);
+    const double t = Tension(p_.ea, now.tau, l0, now.l_rate, stretched, rate);
     if (t <= 0) continue;
     const double k = p_.ea / l0, c = now.tau * k;
     const Eigen::Matrix3d nn = u * u.transpose();
@@ -251,6 +307,43 @@ void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
     if (a >= 0 && b < n) ws->upper[a] -= s;
   }
   SolveAndAdvance(state, n, h, ws);
+}
+
+void WireRope::WaterLoads(const double* state, const RopeEnds& e, const WaveField& waves,
+                          double t, std::span<Vec3> force,
+                          std::span<Eigen::Matrix3d> damping) const {
+  const int n = nodes();
+  const Current now = At(e.paid_out, e.paid_out_rate);
+  const Vec3 up = -g_.normalized();
+  auto pos = [&](int i) -> Vec3 {  // i = 0 top, 1..n nodes, n + 1 hook
+    if (i == 0) return e.top;
+    if (i == n + 1) return e.hook;
+    return Vec3(state[3 * (i - 1)], state[3 * (i - 1) + 1], state[3 * (i - 1) + 2]);
+  };
+  for (int i = 1; i <= n; ++i) {
+    const Vec3 p = pos(i);
+    const double* vp = state + 3 * n + 3 * (i - 1);
+    const Vec3 v(vp[0], vp[1], vp[2]);
+    WaterKinematics k;
+    double wet = 1;
+    if (p.z() - 0.5 * now.l > waves.crest() + water_.surface) {
+      wet = 0;  // above every crest: dry
+    } else if (!waves.Deep(p.z())) {
+      k = waves.At(p.x(), p.z(), t);
+      wet = WetFraction(p.z(), k.eta + water_.surface, now.l);
+    }
+    force[i - 1] = up * (water_.buoyancy * now.l * wet);
+    damping[i - 1].setZero();
+    if (wet <= 0 || water_.density <= 0) continue;
+    const Vec3 along = (pos(i + 1) - pos(i - 1)).normalized();
+    // The material at node i slides down through it at the paid-out rate less the node's share.
+    const Vec3 material = v + e.paid_out_rate * (1.0 - double(i) / p_.segments) * along;
+    const RopePieceLoad load =
+        RopeMorison(water_.density, p_.diameter, p_.normal_drag, p_.tangential_drag, now.l, wet,
+                    along, Vec3(k.u, 0, k.w) - material);
+    force[i - 1] += load.force;
+    damping[i - 1] = load.damping;
+  }
 }
 
 void WireRope::SolveAndAdvance(double* state, int n, double h, Workspace* ws) {

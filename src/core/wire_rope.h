@@ -14,8 +14,17 @@
 // fundamental axial mode of the payload on the rope: the damping ratio of that mode is zeta at
 // every length (the material's own damping, not a dashpot of fixed size).
 //
+// Damping acts on the strain rate: while a winch pays out, the segments grow without stretching.
+//
+// In water (RopeWater): each piece of rope weighs mu g l less its steel's buoyancy b l times its
+// wet fraction (src/core/hydrodynamics.h); the statics iterate the wet fractions on the node
+// heights so a chain that crosses the still surface also starts at rest. WaterLoads gives the
+// nodes' buoyancy and Morison drag (on the rope material's velocity: while paying out, material
+// slides through the nodes) with its velocity Jacobian for the implicit step.
+//
 // Time stepping: linearly implicit (backward) Euler on the nodes with the ends' motion given,
-// a block-tridiagonal solve, O(S) and allocation-free. Stable at any segment stiffness.
+// a block-tridiagonal solve, O(S) and allocation-free. Stable at any segment stiffness and
+// drag.
 #ifndef AHC_CORE_WIRE_ROPE_H_
 #define AHC_CORE_WIRE_ROPE_H_
 
@@ -24,7 +33,9 @@
 
 #include <Eigen/Core>
 
+#include "core/hydrodynamics.h"
 #include "core/params.h"
+#include "core/water.h"
 
 namespace ahc {
 
@@ -35,6 +46,8 @@ struct WireRopeParams {
   double mbl = 0;              // minimum breaking load [N]; 0: derived from the diameter
   double damping_ratio = 0;    // of the fundamental axial mode [1]
   int segments = 0;            // S, hanging segments
+  double normal_drag = 0;      // Morison C_Dn on the diameter [1]
+  double tangential_drag = 0;  // Morison C_Dt on the circumference [1]
 
   static std::span<const ParamSpec> Specs();
   // Parses and fills the derived values (steel wire rope, 6x36 class with steel core).
@@ -57,8 +70,6 @@ inline double RopeCarriedMass(double payload_mass, double rope_mass) {
   return payload_mass + rope_mass / 3;
 }
 
-using Vec3 = Eigen::Vector3d;
-
 // Where the chain's ends are, and how they move, over a step.
 struct RopeEnds {
   Vec3 top = Vec3::Zero(), top_velocity = Vec3::Zero();  // the exit point
@@ -67,6 +78,30 @@ struct RopeEnds {
   // The paid-out unstretched length now [m] (a winch changes it; every segment takes its share,
   // so no segment boundary moves through the rope); 0: the length the rope was built with.
   double paid_out = 0;
+  double paid_out_rate = 0;  // [m/s]
+  // Wet fractions of the half segments at the ends (their weight acts there).
+  double top_wet = 0, hook_wet = 0;
+};
+
+// The water a rope hangs in: its steel's buoyancy per length (0: in air) below the still
+// surface at height `surface` (the statics; the dynamics take the wave surface).
+struct RopeWater {
+  double buoyancy = 0;  // rho g mu / rho_steel [N/m]
+  double surface = 0;   // [m]
+  double density = 0;   // rho [kg/m^3] (drag)
+  // A steel rope of mass mu per length in water of density rho: the steel's volume is mu / 7850
+  // per length (the water fills the strands' voids).
+  static RopeWater In(double rho, double g, double mu) {
+    return {rho * g * mu / kSteelDensity, 0.0, rho};
+  }
+};
+
+// The static chain: node positions, segment tensions (1..S, top first) and what they give.
+struct StaticChain {
+  std::vector<Vec3> nodes;
+  std::vector<double> tension;
+  double hanging_length = 0;   // exit point to hook, stretched [m]
+  double sheave_tension = 0;   // the top segment's with its upper half piece [N]
 };
 
 struct RopeForces {
@@ -84,7 +119,8 @@ class WireRope {
  public:
   // length: unstretched paid-out length L [m]; gravity [m/s^2] (a vector); payload_mass for the
   // damping's mode. Throws ConfigError on inconsistent values.
-  WireRope(const WireRopeParams& p, double length, double payload_mass, const Vec3& gravity);
+  WireRope(const WireRopeParams& p, double length, double payload_mass, const Vec3& gravity,
+           RopeWater water = {});
 
   int nodes() const { return p_.segments - 1; }
   int StateSize() const { return 6 * nodes(); }  // positions, then velocities
@@ -94,26 +130,34 @@ class WireRope {
   double damping_time() const { return tau_; }
   const WireRopeParams& params() const { return p_; }
 
-  // The static chain from `top` toward `hook` (straight, at rest) for payload weight w [N],
-  // written to state; returns the in-air part's unstretched length that makes `air_length`
-  // carry the static top tension.
+  // The static chain from `top` toward `hook` (straight, at rest) for payload weight w [N] (in
+  // water: its weight in water), written to state; returns the in-air part's unstretched length
+  // that makes `air_length` carry the static top tension.
   double StaticState(const Vec3& top, const Vec3& hook, double w, double air_length,
                      double* state) const;
-  // Static tensions: payload weight W at the hook -> top (W + mu g (L - l/2)) and hook (W + mu g
-  // l/2), and the stretched hanging length they give.
+  // The static chain hung from `top` along the unit `down` for payload weight W at the hook.
+  StaticChain Static(const Vec3& top, const Vec3& down, double payload_weight) const;
+  // In air: the top segment's tension (W + mu g (L - l/2)) and the stretched hanging length.
   double StaticTopTension(double payload_weight) const;
   double StaticHangingLength(double payload_weight) const;
   double payload_mass() const { return payload_mass_; }
-  // The unstretched length for which the chain, hung from a point `distance` [m] above the hook,
-  // holds `payload_weight` [N] at rest.
-  static double LengthForDistance(const WireRopeParams& p, double distance, double payload_weight,
-                                  double g);
+  const RopeWater& water() const { return water_; }
+  // The unstretched length for which the chain hung from `top` holds `payload_weight` [N] at rest
+  // with its end at `hook`.
+  static double LengthForDistance(const WireRopeParams& p, const Vec3& top, const Vec3& hook,
+                                  double payload_weight, const Vec3& gravity,
+                                  RopeWater water = {});
+  // The weight (in water: less the buoyancy of its wet fraction) of a piece of length l [N].
+  double PieceWeight(double length, double wet) const;
 
   // Segment length, node mass and damping time at paid-out length `paid_out` (0: built length).
   struct Current {
     double l, m, tau;
+    double l_rate;  // dl/dt [m/s]
   };
-  Current At(double paid_out) const;
+  Current At(double paid_out, double rate = 0) const;
+  // The weight vector of the half segment at an end, wet fraction `wet` [N].
+  Vec3 EndPieceWeight(const Current& now, double wet) const;
 
   RopeForces Forces(const double* state, const RopeEnds& ends, double air_unstretched) const;
 
@@ -124,20 +168,29 @@ class WireRope {
   };
   Workspace MakeWorkspace() const;
   // Advances the nodes over dt with the ends moving as given; `external` (nodes() forces, or
-  // empty) is the per-node hook for water loads. Linearly implicit Euler.
+  // empty) is the per-node hook for water loads, `damping` (nodes() matrices -dF/dv, or empty)
+  // their velocity Jacobian, taken implicitly. Linearly implicit Euler.
   void Step(double* state, const RopeEnds& ends, double air_unstretched, double dt,
-            std::span<const Vec3> external, Workspace* ws) const;
+            std::span<const Vec3> external, std::span<const Eigen::Matrix3d> damping,
+            Workspace* ws) const;
+  // The water's loads on the nodes at time t (buoyancy and Morison drag, src/core/hydrodynamics.h)
+  // in the wave field `waves`, written to force and damping (nodes() each).
+  void WaterLoads(const double* state, const RopeEnds& ends, const WaveField& waves, double t,
+                  std::span<Vec3> force, std::span<Eigen::Matrix3d> damping) const;
 
  private:
   // Solves the assembled block-tridiagonal system for the velocity change (block Thomas) and
   // advances velocities and positions.
   static void SolveAndAdvance(double* state, int n, double h, Workspace* ws);
-  // Tension of a segment of unstretched length l0 from its stretched length and rate.
-  static double Tension(double ea, double tau, double l0, double length, double rate);
+  // Tension of a segment of unstretched length l0 (growing at l0_rate) from its stretched length
+  // and its rate: damping on the strain rate.
+  static double Tension(double ea, double tau, double l0, double l0_rate, double length,
+                        double rate);
 
   WireRopeParams p_;
   double length_, payload_mass_, l_, mu_, tau_;
   Vec3 g_;
+  RopeWater water_;
 };
 
 }  // namespace ahc

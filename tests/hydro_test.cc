@@ -1,0 +1,361 @@
+// ahc.water: the payload and the rope in sea water, checked in MuJoCo against the hand formulas
+// they must reduce to (statics, natural period with added mass, steady drag, slamming), for
+// stability and convergence, and bad input. A plain column (tests/rope_column.h): the rope hangs
+// from a fixed exit point with the 4 t payload on a free joint.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "src/app/model.h"
+#include "src/core/fatigue.h"
+#include "src/core/wire_rope.h"
+#include "tests/mujoco_test_util.h"
+#include "tests/rope_column.h"
+
+namespace ahc::app {
+namespace {
+
+namespace fs = std::filesystem;
+using ahc::testing::Column;
+using ahc::testing::kG;
+using ahc::testing::kPayload;
+using ahc::testing::LoadColumn;
+using ahc::testing::SignalAdr;
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kRho = 1025, kVolume = 0.6, kArea = 4, kCd = 2.5, kCs = 5, kHeight = 1.2;
+const double kMu = 4160 * 0.025 * 0.025;  // the column rope's mass per length
+const double kEa = 0.58 * 110e9 * 0.025 * 0.025;
+
+// Still water around the column's payload, with extra ahc.water config.
+std::string StillWater(const std::string& extra = "") {
+  return "<config key=\"payload\" value=\"payload\"/>" + extra;
+}
+
+WireRopeParams ColumnRope(int segments) {
+  WireRopeParams p;
+  p.diameter = 0.025;
+  p.ea = kEa;
+  p.mass_per_length = kMu;
+  p.mbl = 1e9;
+  p.segments = segments;
+  p.normal_drag = 1.2;
+  p.tangential_drag = 0.01;
+  return p;
+}
+
+// Still water, fully submerged at 200 m: the top tension is (m - rho V) g plus the rope's
+// weight in water, within 0.5 %; the chain starts at rest.
+TEST(Hydro, StillWaterTopTensionIsTheWeightsInWater) {
+  Column c;
+  c.length = 200;
+  c.segments = 50;
+  c.water = StillWater();
+  ModelPtr model = LoadColumn(c);
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  mj_forward(m, d);
+  const double top = d->sensordata[SignalAdr(m, "cable_tension")];
+  const double z0 = d->sensordata[SignalAdr(m, "payload_pos_2")];
+  const double expected =
+      (kPayload - kRho * kVolume) * kG + kMu * (1 - kRho / kSteelDensity) * kG * c.length;
+  const double in_air = (kPayload + kMu * c.length) * kG;
+  while (d->time < 2) mj_step(m, d);
+  const double moved = d->sensordata[SignalAdr(m, "payload_pos_2")] - z0;
+  std::printf("200 m submerged: top %.1f N, (m - rho V) g + rope in water %.1f N (%+.4f %%), in "
+              "air it would be %.1f N; submerged %.3f, payload moved %.2e m in 2 s\n",
+              top, expected, 100 * (top / expected - 1), in_air,
+              d->sensordata[SignalAdr(m, "submerged")], moved);
+  EXPECT_NEAR(top, expected, 0.005 * expected);
+  EXPECT_EQ(d->sensordata[SignalAdr(m, "submerged")], 1.0);
+  EXPECT_LT(std::abs(moved), 1e-3);
+}
+
+// The payload's axial period on a short rope, submerged: 2 pi sqrt((m + m_a) / k), k = EA / L.
+double KickedPeriod(const Column& c) {
+  ModelPtr model = LoadColumn(c);
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  mj_forward(m, d);
+  const int z = SignalAdr(m, "payload_pos_2");
+  const double z0 = d->sensordata[z];
+  d->qvel[2] = 0.002;
+  std::vector<double> up;
+  double prev = 0;
+  while (d->time < 20 && up.size() < 10) {
+    mj_step(m, d);
+    const double dz = d->sensordata[z] - z0;
+    if (prev < 0 && dz >= 0) up.push_back(d->time - m->opt.timestep * dz / (dz - prev));
+    prev = dz;
+  }
+  return up.size() < 3 ? NAN : (up.back() - up.front()) / (up.size() - 1);
+}
+
+TEST(Hydro, AddedMassGivesTheAxialPeriod) {
+  for (double added : {0.0, 4000.0, 20000.0}) {
+    Column c;
+    c.length = 30;
+    c.segments = 10;
+    c.top = -20;  // the whole rope under water
+    c.water = StillWater("<config key=\"added_mass\" value=\"" + std::to_string(added) + "\"/>");
+    PayloadHydroParams p;
+    p.area = kArea;
+    p.added_mass = added;
+    p.added_mass_coefficient = 0.579;
+    const double m_a = p.FullAddedMass(kRho);
+    const double k = kEa / (c.length + 0.01);  // the rope and the 1 cm in-air part in series
+    const double expected = 2 * kPi * std::sqrt((kPayload + m_a) / k);
+    const double dry = 2 * kPi * std::sqrt(kPayload / k);
+    const double sim = KickedPeriod(c);
+    std::printf("m_a %7.0f kg: period %.5f s, 2 pi sqrt((m + m_a) / k) %.5f s (%+.3f %%), dry "
+                "%.5f s\n", m_a, sim, expected, 100 * (sim / expected - 1), dry);
+    EXPECT_NEAR(sim, expected, 0.02 * expected);
+  }
+}
+
+// Steady lowering at 0.5 m/s in still water: the top tension falls short of the static tension
+// at the same paid-out length by 1/2 rho C_D A U^2 (the payload) plus the rope's skin drag
+// 1/2 rho C_Dt pi d U^2 L, within 2 %.
+TEST(Hydro, SteadyLoweringAddsTheDrag) {
+  Column c;
+  c.length = 200;
+  c.segments = 50;
+  c.water = StillWater();
+  c.winch = "<config key=\"speed\" value=\"0.5\"/><config key=\"start\" value=\"1\"/>"
+            "<config key=\"stop_length\" value=\"240\"/>"
+            "<config key=\"acceleration\" value=\"0.2\"/>";
+  ModelPtr model = LoadColumn(c);
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  const int top = SignalAdr(m, "cable_tension"), paid = SignalAdr(m, "paid_out");
+  const int vz = SignalAdr(m, "payload_vel_2");
+  const WireRopeParams rp = ColumnRope(c.segments);
+  const RopeWater water = RopeWater::In(kRho, kG, kMu);
+  const double w = (kPayload - kRho * kVolume) * kG;
+  double shortfall = 0, expected = 0;
+  int n = 0;
+  while (d->time < 60) {
+    mj_step(m, d);
+    if (d->time < 20 || (++n % 200) != 0) continue;
+    const double length = d->sensordata[paid];
+    const WireRope rope(rp, length, kPayload, Vec3(0, 0, -kG), water);
+    const double static_top = rope.Static(Vec3::Zero(), Vec3(0, 0, -1), w).sheave_tension;
+    const double u = -d->sensordata[vz], v = 0.5;
+    shortfall += static_top - d->sensordata[top];
+    expected += 0.5 * kRho * kCd * kArea * u * u + 0.5 * kRho * 0.01 * kPi * 0.025 * v * v * length;
+  }
+  std::printf("steady lowering at 0.5 m/s: top tension %.1f N below static, expected %.1f N "
+              "(%+.2f %%; the rope's skin drag %.1f N of it)\n", shortfall / (n / 200),
+              expected / (n / 200), 100 * (shortfall / expected - 1),
+              0.5 * kRho * 0.01 * kPi * 0.025 * 0.25 * 220);
+  EXPECT_NEAR(shortfall, expected, 0.02 * expected);
+}
+
+// A splash-zone crossing: the payload lowered from 1 m above still water at `speed`.
+struct Crossing {
+  std::vector<double> t, buoyancy, slam, vz, tension, submerged;
+  bool finite = true;
+};
+Crossing Cross(double added_mass, double timestep, double speed = 1.0, double until = 8) {
+  Column c;
+  c.top = 8;
+  c.length = 5.9;  // the payload's bottom about 1 m above the water
+  c.segments = 10;
+  c.timestep = timestep;
+  c.water = StillWater(added_mass > 0 ? "<config key=\"added_mass\" value=\"" +
+                                            std::to_string(added_mass) + "\"/>"
+                                      : "");
+  c.winch = "<config key=\"speed\" value=\"" + std::to_string(speed) +
+            "\"/><config key=\"start\" value=\"0.5\"/><config key=\"stop_length\" "
+            "value=\"10.4\"/><config key=\"acceleration\" value=\"2\"/>";
+  ModelPtr model = LoadColumn(c);
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  const int b = SignalAdr(m, "buoyancy"), s = SignalAdr(m, "slam_force");
+  const int v = SignalAdr(m, "payload_vel_2"), t = SignalAdr(m, "payload_tension");
+  const int sub = SignalAdr(m, "submerged");
+  Crossing out;
+  const long every = std::lround(0.01 / timestep);
+  long k = 0;
+  mj_forward(m, d);
+  while (d->time < until - 1e-9) {
+    mj_step(m, d);
+    for (int i = 0; i < m->nsensordata; ++i) out.finite = out.finite && std::isfinite(d->sensordata[i]);
+    if (!out.finite) break;
+    // Every step for the peaks, every 10 ms for the convergence comparison.
+    out.t.push_back(d->time);
+    out.buoyancy.push_back(d->sensordata[b]);
+    out.slam.push_back(d->sensordata[s]);
+    out.vz.push_back(d->sensordata[v]);
+    out.submerged.push_back(d->sensordata[sub]);
+    out.tension.push_back(++k % every == 0 ? d->sensordata[t] : NAN);
+  }
+  return out;
+}
+
+// Water entry at a known velocity: the slamming peak is 1/2 rho C_s A_p v^2 within 5 % (v the
+// entry velocity as the slam peaks); the buoyancy rises smoothly and monotonically from 0 to
+// rho g V.
+TEST(Hydro, SlammingPeakAndSmoothBuoyancy) {
+  const Crossing c = Cross(0, 0.001);
+  ASSERT_TRUE(c.finite);
+  size_t peak = 0;
+  for (size_t i = 0; i < c.slam.size(); ++i) {
+    if (c.slam[i] > c.slam[peak]) peak = i;
+  }
+  const double v = -c.vz[peak];
+  const double expected = 0.5 * kRho * kCs * kArea * v * v;
+  double biggest_step = 0, lowest = c.buoyancy.front(), drop = 0;
+  for (size_t i = 1; i < c.buoyancy.size(); ++i) {
+    biggest_step = std::max(biggest_step, std::abs(c.buoyancy[i] - c.buoyancy[i - 1]));
+    drop = std::max(drop, c.buoyancy[i - 1] - c.buoyancy[i]);
+    lowest = std::min(lowest, c.buoyancy[i]);
+  }
+  const double full = kRho * kG * kVolume;
+  std::printf("slam peak %.1f N at t = %.3f s, v = %.4f m/s: 1/2 rho C_s A v^2 %.1f N (%+.2f %%; "
+              "at the winch's 1 m/s %.1f N); buoyancy %.1f -> %.1f N (rho g V %.1f), largest step "
+              "%.2f N, largest fall %.3f N\n", c.slam[peak], c.t[peak], v, expected,
+              100 * (c.slam[peak] / expected - 1), 0.5 * kRho * kCs * kArea, lowest,
+              c.buoyancy.back(), full, biggest_step, drop);
+  EXPECT_NEAR(c.slam[peak], expected, 0.05 * expected);
+  EXPECT_NEAR(v, 1.0, 0.1);
+  EXPECT_EQ(lowest, 0.0);
+  EXPECT_NEAR(c.buoyancy.back(), full, 1e-9 * full);
+  // Smooth: no step bigger than the share of what 1 ms at 1.2 m/s wets; monotone within 0.1 %.
+  EXPECT_LE(biggest_step, full * 1.2e-3 / kHeight);
+  EXPECT_LE(drop, 1e-3 * full);
+}
+
+// Added mass from 0.1 to 5 times the payload's: no NaN through the crossing at the scene's
+// 1 ms; the payload tension converges as the timestep halves (first order: the error halves,
+// the largest difference over the crossing, slam included, is within 2 % of the peak at 0.5 ms).
+TEST(Hydro, AddedMassFromATenthToFiveTimesIsStableAndConverges) {
+  for (double ratio : {0.1, 1.0, 5.0}) {
+    const double added = ratio * kPayload;
+    const Crossing a = Cross(added, 0.001), b = Cross(added, 0.0005), c = Cross(added, 0.00025);
+    ASSERT_TRUE(a.finite && b.finite && c.finite) << ratio;
+    auto sampled = [](const Crossing& x) {
+      std::vector<double> v;
+      for (double t : x.tension) {
+        if (!std::isnan(t)) v.push_back(t);
+      }
+      return v;
+    };
+    const std::vector<double> ta = sampled(a), tb = sampled(b), tc = sampled(c);
+    ASSERT_EQ(ta.size(), tb.size());
+    ASSERT_EQ(tb.size(), tc.size());
+    double e1 = 0, e2 = 0, range = 0;
+    for (size_t i = 0; i < ta.size(); ++i) {
+      e1 = std::max(e1, std::abs(ta[i] - tb[i]));
+      e2 = std::max(e2, std::abs(tb[i] - tc[i]));
+      range = std::max(range, std::abs(tc[i]));
+    }
+    std::printf("m_a = %.1f m: |T(1 ms) - T(0.5 ms)| %.2f N, |T(0.5) - T(0.25)| %.2f N (ratio "
+                "%.2f), of %.0f N\n", ratio, e1, e2, e1 / e2, range);
+    EXPECT_LT(e2, e1);
+    EXPECT_GT(e1 / e2, 1.5);
+    EXPECT_LT(e2, 0.02 * range);
+  }
+}
+
+// The core's rainflow count against the `rainflow` package (PyPI, ASTM E1049-85) on a generated
+// signal: the same sums n S^m for m = 3 and 5 and the same cycle count.
+TEST(Hydro, RainflowMatchesThePypiPackage) {
+  const fs::path dir = fs::temp_directory_path() / ("ahc_rainflow_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / "signal.txt";
+  RainflowCounter ours({3.0, 5.0}, true);
+  {
+    std::ofstream out(file);
+    uint64_t state = 12345;
+    for (int k = 0; k < 20000; ++k) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      const double noise = static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
+      const double t = 0.01 * k;
+      const double x = 40000 + 3000 * std::sin(0.8 * t) + 1200 * std::sin(3.1 * t + 0.4) +
+                       400 * noise;
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "%.17g\n", x);
+      out << buf;
+      ours.Add(std::strtod(buf, nullptr));
+    }
+  }
+  ours.Finish();
+  double count = 0;
+  for (const auto& c : ours.cycles()) count += c.second;
+  const std::string py = std::string(AHC_SOURCE_DIR) + "/.venv/bin/python";
+  const std::string cmd =
+      py + " -c \"import sys, rainflow; x = [float(l) for l in open(sys.argv[1])]; "
+           "c = rainflow.count_cycles(x); "
+           "print(repr(sum(n * r ** 3 for r, n in c)), repr(sum(n * r ** 5 for r, n in c)), "
+           "repr(sum(n for r, n in c)))\" " + file.string();
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  double s3 = 0, s5 = 0, n = 0;
+  const int read = std::fscanf(pipe, "%lf %lf %lf", &s3, &s5, &n);
+  const int rc = pclose(pipe);
+  ASSERT_EQ(read, 3) << "the rainflow package did not answer (" << cmd << ")";
+  ASSERT_EQ(rc, 0);
+  std::printf("rainflow: ours sum nS^3 %.10e, nS^5 %.10e, %g cycles; package %.10e, %.10e, %g\n",
+              ours.DamageSum(0), ours.DamageSum(1), count, s3, s5, n);
+  EXPECT_NEAR(ours.DamageSum(0), s3, 1e-9 * s3);
+  EXPECT_NEAR(ours.DamageSum(1), s5, 1e-9 * s5);
+  EXPECT_DOUBLE_EQ(count, n);
+  fs::remove_all(dir);
+}
+
+// Bad ahc.water input is refused by name, with the value and the range or the rule.
+TEST(Hydro, BadInputIsRefusedByName) {
+  auto error = [](const std::string& water, const std::string& edit_from = "",
+                  const std::string& edit_to = "") {
+    Column c;
+    c.length = 50;
+    c.water = water;
+    std::string xml = ahc::testing::ColumnXml(c);
+    if (!edit_from.empty()) xml.replace(xml.find(edit_from), edit_from.size(), edit_to);
+    return ahc::testing::XmlLoadError(xml);
+  };
+  const std::string density = error(StillWater("<config key=\"density\" value=\"2000\"/>"));
+  const std::string trailing = error(StillWater("<config key=\"volume\" value=\"0.6m\"/>"));
+  const std::string body = error("<config key=\"payload\" value=\"crane\"/>");
+  const std::string sea = error("<config key=\"sea\" value=\"rope\"/>");
+  const std::string offset = error(StillWater(), "<inertial pos=\"0 0 0\" mass=\"4000\"",
+                                   "<inertial pos=\"0 0 0.3\" mass=\"4000\"");
+  // Declared before the rope.
+  Column c;
+  c.length = 50;
+  c.water = StillWater();
+  std::string xml = ahc::testing::ColumnXml(c);
+  const size_t w0 = xml.find("<plugin plugin=\"ahc.water\">");
+  const size_t w1 = xml.find("</plugin>", w0) + 9;
+  const std::string water = xml.substr(w0, w1 - w0);
+  xml.erase(w0, w1 - w0);
+  xml.insert(xml.find("<plugin plugin=\"ahc.rope\">"), water);
+  const std::string order = ahc::testing::XmlLoadError(xml);
+  for (const auto& [e, want] : std::vector<std::pair<std::string, std::string>>{
+           {density, "ahc.water attribute density = \"2000\": out of range; allowed: [900, 1100]"},
+           {trailing, "ahc.water attribute volume = \"0.6m\": not a number"},
+           {body, "must be a body on one free joint"},
+           {sea, "not an ahc.vessel instance"},
+           {offset, "its centre of mass must be at its frame origin"},
+           {order, "must be declared after the ahc.rope instance \"rope\""}}) {
+    std::printf("%s\n", e.c_str());
+    EXPECT_NE(e.find(want), std::string::npos) << e;
+  }
+}
+
+}  // namespace
+}  // namespace ahc::app
