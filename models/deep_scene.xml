@@ -154,8 +154,10 @@
   <worldbody>
     <light name="sun" directional="true" pos="-30 40 60" dir="0.4 -0.5 -1" castshadow="true"
            diffuse="0.75 0.72 0.66" specular="0.2 0.2 0.2"/>
-    <geom name="sea" type="plane" size="400 400 1" material="sea"/>
+    <!-- no sea plane: ahc.water draws the wave surface (translucent) -->
     <camera name="overview" pos="-27 24 12.5" xyaxes="-0.5652 -0.8249 0.0000 0.0252 -0.0173 0.9995"/>
+    <!-- just above the mean surface, at the splash zone under the A-frame -->
+    <camera name="splash" pos="-9 24 1.2" xyaxes="-0.7849 -0.6196 0 0.0637 -0.0806 0.9947"/>
     <camera name="payload" pos="-8 24 8" xyaxes="-0.8186 -0.5744 0 0.0817 -0.1164 0.9898"/>
 
     <body name="vessel">

@@ -15,7 +15,9 @@
 
 #include <mujoco/mujoco.h>
 
+#include "src/app/metrics.h"
 #include "src/app/model.h"
+#include "src/app/splash_study.h"
 #include "src/core/fatigue.h"
 #include "src/core/wire_rope.h"
 #include "tests/mujoco_test_util.h"
@@ -271,6 +273,22 @@ TEST(Hydro, AddedMassFromATenthToFiveTimesIsStableAndConverges) {
   }
 }
 
+// Sums n S^m (m = 3, 5) and the cycle count of a signal file, by the PyPI rainflow package.
+std::vector<double> PypiRainflow(const fs::path& file) {
+  const std::string py = std::string(AHC_SOURCE_DIR) + "/.venv/bin/python";
+  const std::string cmd =
+      py + " -c \"import sys, rainflow; x = [float(l) for l in open(sys.argv[1])]; "
+           "c = rainflow.count_cycles(x); "
+           "print(repr(sum(n * r ** 3 for r, n in c)), repr(sum(n * r ** 5 for r, n in c)), "
+           "repr(sum(n for r, n in c)))\" " + file.string();
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::vector<double> v(3, NAN);
+  if (!pipe) return v;
+  const int read = std::fscanf(pipe, "%lf %lf %lf", &v[0], &v[1], &v[2]);
+  if (pclose(pipe) != 0 || read != 3) v.assign(3, NAN);
+  return v;
+}
+
 // The core's rainflow count against the `rainflow` package (PyPI, ASTM E1049-85) on a generated
 // signal: the same sums n S^m for m = 3 and 5 and the same cycle count.
 TEST(Hydro, RainflowMatchesThePypiPackage) {
@@ -296,24 +314,125 @@ TEST(Hydro, RainflowMatchesThePypiPackage) {
   ours.Finish();
   double count = 0;
   for (const auto& c : ours.cycles()) count += c.second;
-  const std::string py = std::string(AHC_SOURCE_DIR) + "/.venv/bin/python";
-  const std::string cmd =
-      py + " -c \"import sys, rainflow; x = [float(l) for l in open(sys.argv[1])]; "
-           "c = rainflow.count_cycles(x); "
-           "print(repr(sum(n * r ** 3 for r, n in c)), repr(sum(n * r ** 5 for r, n in c)), "
-           "repr(sum(n for r, n in c)))\" " + file.string();
-  FILE* pipe = popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  double s3 = 0, s5 = 0, n = 0;
-  const int read = std::fscanf(pipe, "%lf %lf %lf", &s3, &s5, &n);
-  const int rc = pclose(pipe);
-  ASSERT_EQ(read, 3) << "the rainflow package did not answer (" << cmd << ")";
-  ASSERT_EQ(rc, 0);
+  const std::vector<double> py = PypiRainflow(file);
+  ASSERT_FALSE(std::isnan(py[0])) << "the rainflow package did not answer";
+  const double s3 = py[0], s5 = py[1], n = py[2];
   std::printf("rainflow: ours sum nS^3 %.10e, nS^5 %.10e, %g cycles; package %.10e, %.10e, %g\n",
               ours.DamageSum(0), ours.DamageSum(1), count, s3, s5, n);
   EXPECT_NEAR(ours.DamageSum(0), s3, 1e-9 * s3);
   EXPECT_NEAR(ours.DamageSum(1), s5, 1e-9 * s5);
   EXPECT_DOUBLE_EQ(count, n);
+  fs::remove_all(dir);
+}
+
+// The run metrics on a rope driven at its axial resonance until it goes slack: slack_events and
+// the snap peaks match a recount of the tension series (runs below 0.1 of static; the largest
+// tension after each until it falls back below static), and the damage-equivalent ranges match
+// the PyPI rainflow count of the same series over t >= settle.
+TEST(Hydro, SlackSnapAndFatigueMetricsMatchARecount) {
+  Column c;
+  c.length = 1000;
+  c.segments = 20;
+  c.damping_ratio = 0.02;
+  c.heave_amplitude = 0.3;
+  c.heave_period = 2 * kPi / RopeFundamental(kEa, kMu, c.length, kPayload);
+  ModelPtr model = LoadColumn(c);
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  mj_forward(m, d);
+  const int top = SignalAdr(m, "cable_tension");
+  const double settle = 5;
+  Metrics metrics(m, settle);
+  const double st = d->sensordata[top];
+  std::vector<double> tension, residual;
+  while (d->time < 40) {
+    mj_step(m, d);
+    metrics.Add(d->time, d->sensordata);
+    tension.push_back(d->sensordata[top]);
+    if (d->time >= settle) residual.push_back(d->sensordata[top]);
+  }
+  const nlohmann::json j = metrics.Finish();
+  // The recount.
+  int slack = 0;
+  std::vector<double> peaks;
+  size_t i = 0;
+  while (i < tension.size()) {
+    if (tension[i] >= 0.1 * st) {
+      ++i;
+      continue;
+    }
+    ++slack;
+    while (i < tension.size() && tension[i] < 0.1 * st) ++i;
+    if (i == tension.size()) break;
+    double peak = 0;
+    bool above = false;
+    size_t k = i;
+    for (; k < tension.size() && tension[k] >= 0.1 * st; ++k) {
+      peak = std::max(peak, tension[k]);
+      above = above || tension[k] >= st;
+      if (above && tension[k] < st) break;
+    }
+    peaks.push_back(peak);
+    i = k;
+  }
+  const fs::path file = fs::temp_directory_path() / ("ahc_del_" + std::to_string(getpid()));
+  {
+    std::ofstream out(file);
+    char buf[64];
+    for (double t : residual) {
+      std::snprintf(buf, sizeof(buf), "%.17g\n", t);
+      out << buf;
+    }
+  }
+  const std::vector<double> py = PypiRainflow(file);
+  fs::remove(file);
+  const double n_eq = residual.size() * m->opt.timestep;
+  const double del3 = std::cbrt(py[0] / n_eq), del5 = std::pow(py[1] / n_eq, 0.2);
+  std::printf("resonant rope: slack %d (recount %d), snaps %zu (recount %zu), largest snap %.0f N "
+              "(static %.0f N); DEL m=3 %.1f N (PyPI %.1f N), m=5 %.1f N (PyPI %.1f N), std %.1f N\n",
+              j["slack_events"].get<int>(), slack, j["snap_peak_tensions"].size(), peaks.size(),
+              j["snap_tension_max"].is_null() ? 0.0 : j["snap_tension_max"].get<double>(), st,
+              j["tension_del_m3"].get<double>(), del3, j["tension_del_m5"].get<double>(), del5,
+              j["tension_std"].get<double>());
+  EXPECT_GT(slack, 0);
+  EXPECT_EQ(j["slack_events"].get<int>(), slack);
+  ASSERT_EQ(j["snap_peak_tensions"].size(), peaks.size());
+  for (size_t k = 0; k < peaks.size(); ++k) EXPECT_EQ(j["snap_peak_tensions"][k], peaks[k]);
+  EXPECT_NEAR(j["tension_del_m3"].get<double>(), del3, 1e-9 * del3);
+  EXPECT_NEAR(j["tension_del_m5"].get<double>(), del5, 1e-9 * del5);
+}
+
+// `ahc study splash-zone`, short (Hs 2, one seed, 1 m/s): the table has its columns and a row
+// for each compensation; the DNV estimates bracket the static weights; the time series exist.
+TEST(Hydro, SplashZoneStudyWritesItsTable) {
+  SplashOptions o;
+  o.hs = {2};
+  o.seeds = 1;
+  o.speed = 1;
+  const fs::path dir = fs::temp_directory_path() / ("ahc_splash_" + std::to_string(getpid()));
+  const nlohmann::json s = SplashZoneStudy(dir.string(), o, false);
+  std::ifstream in(dir / "splash_zone.csv");
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header, "hs,compensation,seeds,tension_max,tension_min,slack_events,snap_events,"
+                    "snap_tension_max,dnv_tension_max,dnv_tension_min,dnv_slack");
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 2);
+  for (const auto& r : s["rows"]) {
+    std::printf("Hs %.0f %s: hook tension %.1f..%.1f kN (DNV %.1f..%.1f kN), slack %d, snaps %d\n",
+                r["hs"].get<double>(), r["compensation"].get<std::string>().c_str(),
+                1e-3 * r["tension_min"].get<double>(), 1e-3 * r["tension_max"].get<double>(),
+                1e-3 * r["dnv_tension_min"].get<double>(), 1e-3 * r["dnv_tension_max"].get<double>(),
+                r["slack_events"].get<int>(), r["snap_events"].get<int>());
+    EXPECT_GT(r["dnv_tension_max"].get<double>(), s["static_air"].get<double>());
+    EXPECT_LT(r["dnv_tension_min"].get<double>(), s["static_water"].get<double>());
+    EXPECT_GT(r["tension_max"].get<double>(), s["static_water"].get<double>());
+    EXPECT_LT(r["tension_min"].get<double>(), s["static_air"].get<double>());
+  }
+  EXPECT_TRUE(fs::exists(dir / "splash_hs2_on.csv"));
+  EXPECT_TRUE(fs::exists(dir / "splash_hs2_off.csv"));
   fs::remove_all(dir);
 }
 

@@ -145,8 +145,38 @@ void Water::Compute(const mjModel* m, mjData* d, int instance, int capability) c
   }
 }
 
+void Water::Visualize(const mjModel* m, const mjData* d, mjvScene* scn) const {
+  static constexpr float kRgba[4] = {0.08f, 0.30f, 0.40f, 0.55f};
+  const double cx = setup_.payload_body >= 0 ? d->xpos[3 * setup_.payload_body] : 0.0;
+  const double cy = setup_.payload_body >= 0 ? d->xpos[3 * setup_.payload_body + 1] : 0.0;
+  const double thickness = 0.02, reach = 400, span = 400;
+  // Strips from edge to edge, each tilted to join its neighbours: a piecewise-linear surface.
+  double x = cx - reach, eta0 = setup_.waves.Elevation(x, d->time);
+  while (x < cx + reach && scn->ngeom < scn->maxgeom) {
+    const double off = std::abs(x - cx);
+    const double w = off < 25 ? 0.5 : off < 100 ? 5.0 : 20.0;
+    const double eta1 = setup_.waves.Elevation(x + w, d->time);
+    const double len = std::hypot(w, eta1 - eta0), c = w / len, sn = (eta1 - eta0) / len;
+    mjvGeom* g = scn->geoms + scn->ngeom;
+    const mjtNum size[3] = {0.5 * len, span, thickness};
+    // The box's top face on the line between the edges.
+    const mjtNum pos[3] = {x + 0.5 * w + sn * thickness, cy, 0.5 * (eta0 + eta1) - c * thickness};
+    const mjtNum mat[9] = {c, 0, -sn, 0, 1, 0, sn, 0, c};
+    mjv_initGeom(g, mjGEOM_BOX, size, pos, mat, kRgba);
+    g->category = mjCAT_DECOR;
+    ++scn->ngeom;
+    x += w;
+    eta0 = eta1;
+  }
+  (void)m;
+}
+
 void Water::RegisterPlugin() {
   mjpPlugin plugin = NewPlugin<Water>(kName, mjPLUGIN_PASSIVE | mjPLUGIN_SENSOR, mjSTAGE_VEL);
+  plugin.visualize = +[](const mjModel* m, mjData* d, const mjvOption*, mjvScene* scn,
+                         int instance) {
+    if (d->plugin_data[instance]) InstanceOf<Water>(d, instance).Visualize(m, d, scn);
+  };
   plugin.nsensordata = +[](const mjModel*, int, int) {
     return static_cast<int>(std::size(kWaterQuantities));
   };

@@ -24,6 +24,9 @@
 //     above the payload, its submerged fraction, the buoyancy, the vertical force the water
 //     applies (added-mass reaction included), the slamming force, the payload's static hook
 //     tension now ((m - rho V s) g).
+//   visualize: the sea surface as strips across the waves' travel (0.5 m wide within 25 m of
+//     the payload, 5 m to 100 m, 20 m out to 400 m), translucent, at the elevation of their centre
+//     line: the vessel's waves seen in simulate and in frames, the payload seen through them.
 //   State: none.
 #ifndef AHC_PLUGIN_WATER_WATER_H_
 #define AHC_PLUGIN_WATER_WATER_H_
@@ -60,6 +63,7 @@ class Water {
   static WaterSetup Of(const mjModel* m);
 
   void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
+  void Visualize(const mjModel* m, const mjData* d, mjvScene* scn) const;
 
  private:
   explicit Water(WaterSetup setup, int dof, double mass)

@@ -163,9 +163,17 @@ void Metrics::Add(double t, const mjtNum* sensordata) {
     if (residual) c.values.push_back(v);
   };
   sample(crane_);
-  sample(payload_);
+  if (paid_out_adr_ >= 0) {
+    paid_out_ = sensordata[paid_out_adr_];
+    if (samples_ == 0) paid_out_start_ = paid_out_;
+  }
+  if (payload_.adr >= 0) {
+    // About its descent: a winch's pay-out is not heave.
+    const double z = sensordata[payload_.adr] + (paid_out_adr_ >= 0 ? paid_out_ - paid_out_start_ : 0);
+    payload_.Extremes(z);
+    if (residual) payload_.values.push_back(z);
+  }
   sample(payload_tension_);
-  if (paid_out_adr_ >= 0) paid_out_ = sensordata[paid_out_adr_];
   sample(piston_pos_);
   sample(piston_vel_);
   sample(tension_);

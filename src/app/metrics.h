@@ -1,7 +1,8 @@
 // Run metrics (design note section 6). Safety figures (end-stop hits, the rod's extremes, time
 // beyond each bound, the 100 ms acceleration, tension extremes, slack and overload events) count
 // over the whole run from t = 0; the residual statistics (*_rms, heave_reduction,
-// payload_heave_peak) over t >= settle.
+// payload_heave_peak) over t >= settle. With a winch (ahc.rope's paid_out) the payload heave is
+// taken about its descent: its height plus the rope paid out since t = 0.
 #ifndef AHC_APP_METRICS_H_
 #define AHC_APP_METRICS_H_
 
@@ -49,7 +50,7 @@ class Metrics {
   // The rope with mass (ahc.rope): tension at the payload, paid-out length, breaking load.
   Channel payload_tension_;
   int paid_out_adr_ = -1;
-  double paid_out_ = 0, mbl_ = -1;
+  double paid_out_ = 0, paid_out_start_ = 0, mbl_ = -1;
   void ReadRope(const mjModel* m, int tension_sensor);
   double position_bound_ = -1, velocity_bound_ = -1, acceleration_bound_ = -1;
   double position_min_ = 0, position_max_ = 0, velocity_min_ = 0, velocity_max_ = 0;
