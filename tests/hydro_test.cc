@@ -11,12 +11,15 @@
 #include <fstream>
 #include <numbers>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <mujoco/mujoco.h>
 
 #include "src/app/metrics.h"
 #include "src/app/model.h"
+#include "src/app/runner.h"
+#include "src/app/scenario.h"
 #include "src/app/splash_study.h"
 #include "src/core/fatigue.h"
 #include "src/core/wire_rope.h"
@@ -434,6 +437,37 @@ TEST(Hydro, SplashZoneStudyWritesItsTable) {
   EXPECT_TRUE(fs::exists(dir / "splash_hs2_on.csv"));
   EXPECT_TRUE(fs::exists(dir / "splash_hs2_off.csv"));
   fs::remove_all(dir);
+}
+
+// A lift through the splash zone in a JONSWAP sea (the shipped splash scenario, lowered fast so
+// the crossing falls in 3 s, the waves fully in): a reset rerun and two parallel runs on one
+// mjModel are bit-identical (the water's and the rope's wave caches are pure functions of x, t).
+TEST(Hydro, SplashLiftResetAndParallelRunsAreBitIdentical) {
+  const std::string file = std::string(AHC_SOURCE_DIR) + "/models/scenarios/splash.yaml";
+  const Scenario s = LoadScenario(file, {"winch.speed=2", "winch.start=0.2", "sea.ramp=0.5",
+                                         "winch.acceleration=4"});
+  ModelPtr model = LoadModel(s.model, ScenarioOverrides(s));
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  const std::vector<double> first = ahc::testing::Trajectory(m, data.get(), 3000, true);
+  const double wet = data->sensordata[SignalAdr(m, "submerged")];
+  mj_resetData(m, data.get());
+  const std::vector<double> again = ahc::testing::Trajectory(m, data.get(), 3000, true);
+  EXPECT_EQ(first, again);
+  std::vector<double> parallel[2];
+  std::thread threads[2];
+  for (int i = 0; i < 2; ++i) {
+    threads[i] = std::thread([&, i] {
+      DataPtr d(mj_makeData(m));
+      parallel[i] = ahc::testing::Trajectory(m, d.get(), 3000, true);
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(parallel[0], first);
+  EXPECT_EQ(parallel[1], first);
+  std::printf("splash lift, 3 s (submerged %.2f at the end): reset rerun and 2 parallel runs "
+              "bit-identical over %zu values\n", wet, first.size());
+  EXPECT_GT(wet, 0.5);
 }
 
 // Bad ahc.water input is refused by name, with the value and the range or the rule.

@@ -85,9 +85,10 @@ TEST(Water, FreeSurfaceConditionAndDeepWaterLimit) {
 }
 
 
-// The fast wave field (sorted components, decayed ones skipped, the ramp) against the plain sum
-// over every component, on a 400-component JONSWAP sea: after the ramp the two agree to within
-// 1e-3 of the surface velocity scale at every depth; at t = 0 the water is at rest.
+// The fast wave field (sorted components, decayed ones skipped, phases prepared at a nearby x, the
+// ramp) against the plain sum over every component, on a 400-component JONSWAP sea: after the
+// ramp the two agree to within 1e-3 of the surface velocity scale at every depth, the elevation
+// to 1e-9 m; at t = 0 the water is at rest.
 TEST(Water, WaveFieldMatchesThePlainSumAfterTheRamp) {
   SeaStateParams p;
   p.kind = SeaStateParams::Kind::kIrregular;
@@ -113,17 +114,21 @@ TEST(Water, WaveFieldMatchesThePlainSumAfterTheRamp) {
     double scale = 0, worst = 0, worst_eta = 0;
     for (double t = 20; t < 80; t += 0.37) {
       for (double z : {0.0, -0.5, -3.0, -10.0, -40.0, -79.0}) {
-        const WaterKinematics a = field.At(2.5, z, t);
         const WaterKinematics b = AiryKinematics(comps, depth, kG, 2.5, z, t);
         scale = std::max(scale, std::abs(b.w));
-        worst = std::max({worst, std::abs(a.u - b.u), std::abs(a.w - b.w)});
-        worst_eta = std::max(worst_eta, std::abs(a.eta - b.eta));
+        // At the place the phases were prepared, 3 cm and 4 m from it (series and exact shifts).
+        for (double x0 : {2.5, 2.47, -1.5}) {
+          WaveField::Phases phases;
+          const WaterKinematics a = field.At(field.Prepare(x0, t, &phases), 2.5, z);
+          worst = std::max({worst, std::abs(a.u - b.u), std::abs(a.w - b.w)});
+          worst_eta = std::max(worst_eta, std::abs(a.eta - b.eta));
+        }
       }
     }
     std::printf("depth %g m: largest velocity difference %.2e m/s of %.3f m/s, elevation %.1e m\n",
                 depth, worst, scale, worst_eta);
     EXPECT_LT(worst, 1e-3 * scale);
-    EXPECT_LT(worst_eta, 1e-12);
+    EXPECT_LT(worst_eta, 1e-9);
   }
 }
 
@@ -197,10 +202,13 @@ TEST(Hydro, CrossingAndAddedMass) {
   p.drag_coefficient = 2.5;
   p.slam_coefficient = 5;
   const WaveField still;
+  WaveField::Phases phases;
+  still.Prepare(0, 0, &phases);
   const double rho = 1025, full = rho * kG * p.volume;
   double prev = -1, biggest_step = 0;
   for (double z = 1.0; z >= -1.0; z -= 0.001) {
-    const PayloadLoads l = PayloadHydrodynamics(p, rho, kG, still, Vec3(0, 0, z), Vec3::Zero(), 0);
+    const PayloadLoads l =
+        PayloadHydrodynamics(p, rho, kG, still, phases, Vec3(0, 0, z), Vec3::Zero());
     EXPECT_GE(l.buoyancy, prev);
     if (prev >= 0) biggest_step = std::max(biggest_step, l.buoyancy - prev);
     prev = l.buoyancy;

@@ -138,12 +138,12 @@ std::unique_ptr<Rope> Rope::Create(const mjModel* m, int instance) {
 
 void Rope::Reset(mjtNum* state) const { std::copy(initial_.begin(), initial_.end(), state); }
 
-double Rope::EndWet(double x, double z, double t) const {
+double Rope::EndWet(double x, double z, const WaveField::Phases& phases) const {
   if (rope_.water().buoyancy <= 0) return 0.0;
   const double half = 0.5 * rope_.segment_length();
   if (z - half > waves_.crest()) return 0.0;
   if (waves_.Deep(z + half)) return 1.0;
-  return WetFraction(z, waves_.Elevation(x, t), half);
+  return WetFraction(z, waves_.Elevation(phases, x), half);
 }
 
 RopeEnds Rope::Ends(const mjModel* m, const mjData* d, double t) const {
@@ -159,8 +159,11 @@ RopeEnds Rope::Ends(const mjModel* m, const mjData* d, double t) const {
     e.paid_out = winch.paid_out;
     e.paid_out_rate = winch.rate;
   }
-  e.top_wet = EndWet(e.top.x(), e.top.z(), t);
-  e.hook_wet = EndWet(e.hook.x(), e.hook.z(), t);
+  if (rope_.water().buoyancy > 0) {
+    const WaveField::Phases& phases = waves_.Prepare(e.top.x(), t, &phases_);
+    e.top_wet = EndWet(e.top.x(), e.top.z(), phases);
+    e.hook_wet = EndWet(e.hook.x(), e.hook.z(), phases);
+  }
   return e;
 }
 
@@ -206,7 +209,9 @@ void Rope::Advance(const mjModel* m, mjData* d, int instance) const {
   const double t = d->time - m->opt.timestep;
   double* state = d->plugin_state + m->plugin_stateadr[instance];
   const RopeEnds e = Ends(m, d, t);
-  if (!external_.empty()) rope_.WaterLoads(state, e, waves_, t, external_, damping_);
+  if (!external_.empty()) {
+    rope_.WaterLoads(state, e, waves_, waves_.Prepare(e.top.x(), t, &phases_), external_, damping_);
+  }
   rope_.Step(state, e, air_l0_, m->opt.timestep, external_, damping_, &ws_);
 }
 

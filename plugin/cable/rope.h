@@ -86,7 +86,7 @@ class Rope {
         damping_(external_.size(), Eigen::Matrix3d::Zero()) {}
   RopeEnds Ends(const mjModel* m, const mjData* d, double t) const;
   // Wet fraction of an end's half segment at height z, position x, time t.
-  double EndWet(double x, double z, double t) const;
+  double EndWet(double x, double z, const WaveField::Phases& phases) const;
 
   WireRope rope_;
   Wiring w_;
@@ -96,6 +96,7 @@ class Rope {
   mutable WireRope::Workspace ws_;  // scratch owned by this mjData
   mutable std::vector<Vec3> external_;  // the water's loads on the nodes (scratch)
   mutable std::vector<Eigen::Matrix3d> damping_;
+  mutable WaveField::Phases phases_;  // the waves at the exit point's x, this step's time
 };
 
 }  // namespace ahc::plugin

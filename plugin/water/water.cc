@@ -111,9 +111,9 @@ void Water::Compute(const mjModel* m, mjData* d, int instance, int capability) c
       const int b = setup_.payload_body;
       const Vec3 centre(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
       const Vec3 velocity(d->qvel[dof_], d->qvel[dof_ + 1], d->qvel[dof_ + 2]);
-      const PayloadLoads loads =
-          PayloadHydrodynamics(setup_.payload, setup_.water.density, setup_.g, setup_.waves,
-                               centre, velocity, d->time);
+      const PayloadLoads loads = PayloadHydrodynamics(
+          setup_.payload, setup_.water.density, setup_.g, setup_.waves,
+          setup_.waves.Prepare(centre.x(), d->time, &phases_), centre, velocity);
       // Every other force on the payload's translation (a free joint's first three dofs are
       // world-frame forces at the frame origin, the centre of mass here).
       Vec3 other;
@@ -151,11 +151,12 @@ void Water::Visualize(const mjModel* m, const mjData* d, mjvScene* scn) const {
   const double cy = setup_.payload_body >= 0 ? d->xpos[3 * setup_.payload_body + 1] : 0.0;
   const double thickness = 0.02, reach = 400, span = 400;
   // Strips from edge to edge, each tilted to join its neighbours: a piecewise-linear surface.
-  double x = cx - reach, eta0 = setup_.waves.Elevation(x, d->time);
+  const WaveField::Phases& phases = setup_.waves.Prepare(cx, d->time, &drawn_);
+  double x = cx - reach, eta0 = setup_.waves.Elevation(phases, x);
   while (x < cx + reach && scn->ngeom < scn->maxgeom) {
     const double off = std::abs(x - cx);
     const double w = off < 25 ? 0.5 : off < 100 ? 5.0 : 20.0;
-    const double eta1 = setup_.waves.Elevation(x + w, d->time);
+    const double eta1 = setup_.waves.Elevation(phases, x + w);
     const double len = std::hypot(w, eta1 - eta0), c = w / len, sn = (eta1 - eta0) / len;
     mjvGeom* g = scn->geoms + scn->ngeom;
     const mjtNum size[3] = {0.5 * len, span, thickness};

@@ -75,6 +75,7 @@ class Water {
   int dof_ = -1;       // the payload's free joint's first dof (-1: no payload)
   double mass_ = 0;    // the payload's mass
   mutable Report last_;  // the passive pass's loads, for the sensor of the same forward pass
+  mutable WaveField::Phases phases_, drawn_;  // the waves at the payload (physics, drawing)
 };
 
 }  // namespace ahc::plugin

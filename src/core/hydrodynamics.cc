@@ -54,16 +54,16 @@ double PayloadHydroParams::FullAddedMass(double rho) const {
 double PayloadHydroParams::SideArea() const { return height * std::sqrt(area); }
 
 PayloadLoads PayloadHydrodynamics(const PayloadHydroParams& p, double rho, double g,
-                                  const WaveField& waves, const Vec3& centre,
-                                  const Vec3& velocity, double t) {
+                                  const WaveField& waves, const WaveField::Phases& phases,
+                                  const Vec3& centre, const Vec3& velocity) {
   PayloadLoads out;
   const double bottom = centre.z() - 0.5 * p.height;
-  out.eta = waves.Elevation(centre.x(), t);
+  out.eta = waves.Elevation(phases, centre.x());
   const double zeta = std::clamp(out.eta - bottom, 0.0, p.height);
   out.submerged = zeta / p.height;
   if (zeta <= 0) return out;
   // The kinematics at the centre of the wetted part.
-  const WaterKinematics k = waves.At(centre.x(), bottom + 0.5 * zeta, t);
+  const WaterKinematics k = waves.At(phases, centre.x(), bottom + 0.5 * zeta);
   const double s = out.submerged;
   const double m_a = p.FullAddedMass(rho);
   out.added_mass = m_a * s;

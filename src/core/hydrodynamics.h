@@ -63,9 +63,10 @@ struct PayloadLoads {
   Vec3 Force() const { return drag + Vec3(0, 0, buoyancy + inertia + slam); }
 };
 
+// `phases`: the waves prepared near the payload at the time of the loads (WaveField::Prepare).
 PayloadLoads PayloadHydrodynamics(const PayloadHydroParams& p, double rho, double g,
-                                  const WaveField& waves, const Vec3& centre,
-                                  const Vec3& velocity, double t);
+                                  const WaveField& waves, const WaveField::Phases& phases,
+                                  const Vec3& centre, const Vec3& velocity);
 
 // The submerged fraction of a payload with its centre at height z in still water [1].
 double StillSubmerged(const PayloadHydroParams& p, double centre_z);

@@ -80,18 +80,65 @@ WaveField::WaveField(std::span<const WaveComponent> components, double depth, do
                    [](const Wave& a, const Wave& b) { return a.k < b.k; });
 }
 
-WaterKinematics WaveField::At(double x, double z, double t) const {
+const WaveField::Phases& WaveField::Prepare(double x0, double t, Phases* out) const {
+  if (out->ready && out->x0 == x0 && out->t == t && out->c.size() == waves_.size()) return *out;
+  out->x0 = x0;
+  out->t = t;
+  out->ready = true;
+  out->c.resize(waves_.size());
+  out->s.resize(waves_.size());
+  double rdd;
+  SeaRamp(t, ramp_, &out->r, &out->rd, &rdd);
+  for (size_t i = 0; i < waves_.size(); ++i) {
+    const Wave& c = waves_[i];
+    const double theta = c.omega * t - c.k * x0 + c.phase;
+    out->c[i] = std::cos(theta);
+    out->s[i] = std::sin(theta);
+  }
+  return *out;
+}
+
+namespace {
+
+// cos and sin of a = k (x - x0): by their series where |a| < 0.05 (error below 1e-12).
+inline void Shift(double a, double* ca, double* sa) {
+  if (std::abs(a) < 0.05) {
+    const double a2 = a * a;
+    *ca = 1 - a2 * (0.5 - a2 / 24);
+    *sa = a * (1 - a2 * (1.0 / 6 - a2 / 120));
+  } else {
+    *ca = std::cos(a);
+    *sa = std::sin(a);
+  }
+}
+
+}  // namespace
+
+double WaveField::Elevation(const Phases& ph, double x) const {
+  if (waves_.empty() || (ph.r == 0 && ph.rd == 0)) return 0.0;
+  const double dx = x - ph.x0;
+  double eta = 0;
+  for (size_t i = 0; i < waves_.size(); ++i) {
+    double ca, sa;
+    Shift(waves_[i].k * dx, &ca, &sa);
+    eta += waves_[i].amplitude * (ph.c[i] * ca + ph.s[i] * sa);
+  }
+  return ph.r * eta;
+}
+
+WaterKinematics WaveField::At(const Phases& ph, double x, double z) const {
   WaterKinematics out;
-  if (waves_.empty()) return out;
-  double r, rd, rdd;
-  SeaRamp(t, ramp_, &r, &rd, &rdd);
-  if (r == 0 && rd == 0) return out;
+  if (waves_.empty() || (ph.r == 0 && ph.rd == 0)) return out;
   const double zc = std::min(z, 0.0);
   const double k_max = zc < 0 ? 7.6 / -zc : INFINITY;
+  const double dx = x - ph.x0;
   double eta = 0, u = 0, w = 0, ud = 0, wd = 0;
-  for (const Wave& c : waves_) {
-    const double theta = c.omega * t - c.k * x + c.phase;
-    const double cs = std::cos(theta), sn = std::sin(theta);
+  for (size_t i = 0; i < waves_.size(); ++i) {
+    const Wave& c = waves_[i];
+    double ca, sa;
+    Shift(c.k * dx, &ca, &sa);
+    // theta = theta0 - k dx
+    const double cs = ph.c[i] * ca + ph.s[i] * sa, sn = ph.s[i] * ca - ph.c[i] * sa;
     eta += c.amplitude * cs;
     if (c.k > k_max) continue;  // decayed below 1e-3 here (the elevation still counts)
     double horizontal, vertical;
@@ -109,12 +156,23 @@ WaterKinematics WaveField::At(double x, double z, double t) const {
     ud += -wa * c.omega * horizontal * sn;
     wd += -wa * c.omega * vertical * cs;
   }
+  const double r = ph.r, rd = ph.rd;
   out.eta = r * eta;
   out.u = r * u;
   out.w = r * w;
   out.u_dot = r * ud + rd * u;
   out.w_dot = r * wd + rd * w;
   return out;
+}
+
+WaterKinematics WaveField::At(double x, double z, double t) const {
+  Phases ph;
+  return At(Prepare(x, t, &ph), x, z);
+}
+
+double WaveField::Elevation(double x, double t) const {
+  Phases ph;
+  return Elevation(Prepare(x, t, &ph), x);
 }
 
 }  // namespace ahc

@@ -49,14 +49,28 @@ class WaveField {
   WaveField() = default;  // still water
   WaveField(std::span<const WaveComponent> components, double depth, double g, double ramp);
 
+  // The components' phases theta_i = omega_i t - k_i x0 + phase_i at one place and time (their
+  // cosines and sines, and the ramp): evaluations near x0 then need no trigonometry but that of
+  // k_i (x - x0), by its series where small. A pure function of (x0, t): Prepare reuses `out`
+  // when it already holds them, so a per-data cache stays deterministic.
+  struct Phases {
+    double x0 = 0, t = -1;
+    bool ready = false;
+    double r = 0, rd = 0;  // the ramp and its rate
+    std::vector<double> c, s;
+  };
+  const Phases& Prepare(double x0, double t, Phases* out) const;
+
   bool still() const { return waves_.empty(); }
   // Below every trough and below the reach of every component: water at rest, surely wet.
   bool Deep(double z) const {
     return waves_.empty() || (z < -amplitude_sum_ && waves_.front().k * -z > 7.6);
   }
-  // Elevation at x (z ignored) and kinematics at (x, z), time t.
+  // Elevation at x (z ignored) and kinematics at (x, z), from prepared phases or at time t.
+  WaterKinematics At(const Phases& phases, double x, double z) const;
   WaterKinematics At(double x, double z, double t) const;
-  double Elevation(double x, double t) const { return At(x, 0.0, t).eta; }
+  double Elevation(const Phases& phases, double x) const;
+  double Elevation(double x, double t) const;
   double depth() const { return depth_; }
   double crest() const { return amplitude_sum_; }  // no elevation exceeds it [m]
 

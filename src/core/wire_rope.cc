@@ -310,7 +310,7 @@ void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
 }
 
 void WireRope::WaterLoads(const double* state, const RopeEnds& e, const WaveField& waves,
-                          double t, std::span<Vec3> force,
+                          const WaveField::Phases& phases, std::span<Vec3> force,
                           std::span<Eigen::Matrix3d> damping) const {
   const int n = nodes();
   const Current now = At(e.paid_out, e.paid_out_rate);
@@ -329,7 +329,7 @@ void WireRope::WaterLoads(const double* state, const RopeEnds& e, const WaveFiel
     if (p.z() - 0.5 * now.l > waves.crest() + water_.surface) {
       wet = 0;  // above every crest: dry
     } else if (!waves.Deep(p.z())) {
-      k = waves.At(p.x(), p.z(), t);
+      k = waves.At(phases, p.x(), p.z());
       wet = WetFraction(p.z(), k.eta + water_.surface, now.l);
     }
     force[i - 1] = up * (water_.buoyancy * now.l * wet);

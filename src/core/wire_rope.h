@@ -173,10 +173,12 @@ class WireRope {
   void Step(double* state, const RopeEnds& ends, double air_unstretched, double dt,
             std::span<const Vec3> external, std::span<const Eigen::Matrix3d> damping,
             Workspace* ws) const;
-  // The water's loads on the nodes at time t (buoyancy and Morison drag, src/core/hydrodynamics.h)
-  // in the wave field `waves`, written to force and damping (nodes() each).
-  void WaterLoads(const double* state, const RopeEnds& ends, const WaveField& waves, double t,
-                  std::span<Vec3> force, std::span<Eigen::Matrix3d> damping) const;
+  // The water's loads on the nodes (buoyancy and Morison drag, src/core/hydrodynamics.h) in the
+  // wave field `waves`, written to force and damping (nodes() each).
+  // `phases`: the waves prepared near the rope at that time (WaveField::Prepare).
+  void WaterLoads(const double* state, const RopeEnds& ends, const WaveField& waves,
+                  const WaveField::Phases& phases, std::span<Vec3> force,
+                  std::span<Eigen::Matrix3d> damping) const;
 
  private:
   // Solves the assembled block-tridiagonal system for the velocity change (block Thomas) and
