@@ -87,26 +87,6 @@ TEST(Hydro, StillWaterTopTensionIsTheWeightsInWater) {
 }
 
 // The payload's axial period on a short rope, submerged: 2 pi sqrt((m + m_a) / k), k = EA / L.
-double KickedPeriod(const Column& c) {
-  ModelPtr model = LoadColumn(c);
-  const mjModel* m = model.get();
-  DataPtr data(mj_makeData(m));
-  mjData* d = data.get();
-  mj_forward(m, d);
-  const int z = SignalAdr(m, "payload_pos_2");
-  const double z0 = d->sensordata[z];
-  d->qvel[2] = 0.002;
-  std::vector<double> up;
-  double prev = 0;
-  while (d->time < 20 && up.size() < 10) {
-    mj_step(m, d);
-    const double dz = d->sensordata[z] - z0;
-    if (prev < 0 && dz >= 0) up.push_back(d->time - m->opt.timestep * dz / (dz - prev));
-    prev = dz;
-  }
-  return up.size() < 3 ? NAN : (up.back() - up.front()) / (up.size() - 1);
-}
-
 TEST(Hydro, AddedMassGivesTheAxialPeriod) {
   for (double added : {0.0, 4000.0, 20000.0}) {
     Column c;
@@ -122,7 +102,7 @@ TEST(Hydro, AddedMassGivesTheAxialPeriod) {
     const double k = kEa / (c.length + 0.01);  // the rope and the 1 cm in-air part in series
     const double expected = 2 * kPi * std::sqrt((kPayload + m_a) / k);
     const double dry = 2 * kPi * std::sqrt(kPayload / k);
-    const double sim = KickedPeriod(c);
+    const double sim = ahc::testing::KickedPeriod(c, 0.002, 10, 20);
     std::printf("m_a %7.0f kg: period %.5f s, 2 pi sqrt((m + m_a) / k) %.5f s (%+.3f %%), dry "
                 "%.5f s\n", m_a, sim, expected, 100 * (sim / expected - 1), dry);
     EXPECT_NEAR(sim, expected, 0.02 * expected);
@@ -448,23 +428,11 @@ TEST(Hydro, SplashLiftResetAndParallelRunsAreBitIdentical) {
                                          "winch.acceleration=4"});
   ModelPtr model = LoadModel(s.model, ScenarioOverrides(s));
   const mjModel* m = model.get();
-  DataPtr data(mj_makeData(m));
-  const std::vector<double> first = ahc::testing::Trajectory(m, data.get(), 3000, true);
-  const double wet = data->sensordata[SignalAdr(m, "submerged")];
-  mj_resetData(m, data.get());
-  const std::vector<double> again = ahc::testing::Trajectory(m, data.get(), 3000, true);
-  EXPECT_EQ(first, again);
-  std::vector<double> parallel[2];
-  std::thread threads[2];
-  for (int i = 0; i < 2; ++i) {
-    threads[i] = std::thread([&, i] {
-      DataPtr d(mj_makeData(m));
-      parallel[i] = ahc::testing::Trajectory(m, d.get(), 3000, true);
-    });
-  }
-  for (std::thread& t : threads) t.join();
-  EXPECT_EQ(parallel[0], first);
-  EXPECT_EQ(parallel[1], first);
+  bool identical = false;
+  std::vector<double> last;
+  const std::vector<double> first = ahc::testing::ResetAndParallel(m, 3000, &identical, &last);
+  const double wet = last[SignalAdr(m, "submerged")];
+  EXPECT_TRUE(identical);
   std::printf("splash lift, 3 s (submerged %.2f at the end): reset rerun and 2 parallel runs "
               "bit-identical over %zu values\n", wet, first.size());
   EXPECT_GT(wet, 0.5);

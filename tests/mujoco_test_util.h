@@ -3,6 +3,7 @@
 #define AHC_TESTS_MUJOCO_TEST_UTIL_H_
 
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -25,6 +26,32 @@ inline std::vector<double> Trajectory(const mjModel* m, mjData* d, int steps,
     if (plugin_state) out.insert(out.end(), d->plugin_state, d->plugin_state + m->npluginstate);
   }
   return out;
+}
+
+// Runs `steps` steps from a fresh mjData, again after mj_resetData, and in two threads at once on
+// fresh mjData of the same model; *identical says whether all four trajectories (qpos,
+// sensordata, plugin_state) are bit-identical. Returns the first and leaves the data's state in
+// *last_sensor (its sensordata at the end) if given.
+inline std::vector<double> ResetAndParallel(const mjModel* m, int steps, bool* identical,
+                                            std::vector<double>* last_sensor = nullptr) {
+  mjData* d = mj_makeData(m);
+  const std::vector<double> first = Trajectory(m, d, steps, true);
+  if (last_sensor) last_sensor->assign(d->sensordata, d->sensordata + m->nsensordata);
+  mj_resetData(m, d);
+  const std::vector<double> again = Trajectory(m, d, steps, true);
+  mj_deleteData(d);
+  std::vector<double> parallel[2];
+  std::thread threads[2];
+  for (int i = 0; i < 2; ++i) {
+    threads[i] = std::thread([&, i] {
+      mjData* di = mj_makeData(m);
+      parallel[i] = Trajectory(m, di, steps, true);
+      mj_deleteData(di);
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  *identical = first == again && parallel[0] == first && parallel[1] == first;
+  return first;
 }
 
 // The sensordata address of a logged column (a sensor's name, or a cylinder quantity's).

@@ -6,13 +6,18 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
 
 #include "src/app/model.h"
+#include "src/app/roles.h"
 #include "src/core/wire_rope.h"
 
 namespace ahc::testing {
@@ -116,6 +121,28 @@ inline app::ModelPtr LoadColumn(const Column& c) {
                           {{app::kRopeLengthOverride, {{"length", std::to_string(c.length)}}}});
   }
   return app::LoadModel(file.string(), {});
+}
+
+// Period of the payload's free axial oscillation after a vertical kick [m/s], from its upward
+// crossings of the start height, interpolated (NaN with fewer than 3).
+inline double KickedPeriod(const Column& c, double kick, size_t crossings, double until) {
+  app::ModelPtr model = LoadColumn(c);
+  const mjModel* m = model.get();
+  app::DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  mj_forward(m, d);
+  const int z = app::FindColumn(m, "payload_pos_2").adr;
+  const double z0 = d->sensordata[z];
+  d->qvel[2] = kick;  // the payload's free joint: vertical velocity
+  std::vector<double> up;
+  double prev = 0;
+  while (d->time < until && up.size() < crossings) {
+    mj_step(m, d);
+    const double dz = d->sensordata[z] - z0;
+    if (prev < 0 && dz >= 0) up.push_back(d->time - m->opt.timestep * dz / (dz - prev));
+    prev = dz;
+  }
+  return up.size() < 3 ? NAN : (up.back() - up.front()) / (up.size() - 1);
 }
 
 }  // namespace ahc::testing

@@ -122,29 +122,6 @@ TEST(Rope, DeepSceneWithOnlyTheLengthSetStartsAtRest) {
   EXPECT_NE(e.find("rope.length = \"30000\": out of range"), std::string::npos) << e;
 }
 
-// Period of the payload's free axial oscillation after a kick, from its upward zero crossings.
-double SimulatedPeriod(const Column& c) {
-  ModelPtr model = LoadColumn(c);
-  const mjModel* m = model.get();
-  DataPtr data(mj_makeData(m));
-  mjData* d = data.get();
-  mj_forward(m, d);
-  const int z = ahc::testing::SignalAdr(m, "payload_pos_2");
-  const double z0 = d->sensordata[z];
-  d->qvel[2] = 0.05;  // the payload's free joint: vertical velocity
-  std::vector<double> up;
-  double prev = 0;
-  while (d->time < 40 && up.size() < 8) {
-    mj_step(m, d);
-    const double dz = d->sensordata[z] - z0;
-    // Interpolated upward crossings of the (slowly settling) mean.
-    if (prev < 0 && dz >= 0) up.push_back(d->time - m->opt.timestep * dz / (dz - prev));
-    prev = dz;
-  }
-  if (up.size() < 3) return NAN;
-  return (up.back() - up.front()) / (up.size() - 1);
-}
-
 // The fundamental of a mass on a rope with distributed mass: (w L / c) tan(w L / c) = mu L / M,
 // c = sqrt(EA / mu). The simulated period is within 3 % at 100, 1000 and 2000 m; the massless
 // spring formula 2 pi sqrt(M L / EA) misses it at 2000 m.
@@ -170,7 +147,7 @@ TEST(Rope, AxialPeriodMatchesTheDistributedMassSolution) {
     c.length = length;
     c.segments = 50;
     c.damping_ratio = 0.02;
-    const double sim = SimulatedPeriod(c);
+    const double sim = ahc::testing::KickedPeriod(c, 0.05, 8, 40);
     const double analytic = 2 * kPi / RopeFundamental(ea, mu, length, kPayload);
     const double massless = 2 * kPi * std::sqrt(kPayload * length / ea);
     std::printf("%5.0f m: simulated %.4f s, analytic %.4f s (%+.2f %%), massless spring %.4f s "
@@ -341,23 +318,11 @@ TEST(Rope, ResetAndParallelRunsAreBitIdenticalWhilePayingOut) {
       LoadScenario(file, {"winch.speed=1", "winch.start=0.5", "winch.stop_length=1002"});
   ModelPtr model = LoadModel(s.model, ScenarioOverrides(s));
   const mjModel* m = model.get();
-  DataPtr data(mj_makeData(m));
-  const std::vector<double> first = ahc::testing::Trajectory(m, data.get(), 3000, true);
-  mj_resetData(m, data.get());
-  const std::vector<double> again = ahc::testing::Trajectory(m, data.get(), 3000, true);
-  EXPECT_EQ(first, again);
-  std::vector<double> parallel[2];
-  std::thread threads[2];
-  for (int i = 0; i < 2; ++i) {
-    threads[i] = std::thread([&, i] {
-      DataPtr d(mj_makeData(m));
-      parallel[i] = ahc::testing::Trajectory(m, d.get(), 3000, true);
-    });
-  }
-  for (std::thread& t : threads) t.join();
-  EXPECT_EQ(parallel[0], first);
-  EXPECT_EQ(parallel[1], first);
-  const double paid = data->sensordata[ahc::testing::SignalAdr(m, "paid_out")];
+  bool identical = false;
+  std::vector<double> last;
+  const std::vector<double> first = ahc::testing::ResetAndParallel(m, 3000, &identical, &last);
+  EXPECT_TRUE(identical);
+  const double paid = last[ahc::testing::SignalAdr(m, "paid_out")];
   std::printf("3 s paying out (to %.4f m): reset rerun and 2 parallel runs bit-identical over %zu "
               "values\n", paid, first.size());
   EXPECT_GT(paid, 1000.5);

@@ -191,9 +191,8 @@ TEST(Fatigue, SlackAndSnapEvents) {
   EXPECT_EQ(c.snap_peaks()[1], 1800);
 }
 
-// The payload's loads across the surface: buoyancy rises continuously and monotonically from 0
-// to rho g V; added mass with it; the added-mass force gives (m + m_a) zdd = F_other + F_water.
-TEST(Hydro, CrossingAndAddedMass) {
+// The default 4 t subsea module (src/core/hydrodynamics.cc's defaults).
+PayloadHydroParams Module() {
   PayloadHydroParams p;
   p.volume = 0.6;
   p.height = 1.2;
@@ -201,6 +200,13 @@ TEST(Hydro, CrossingAndAddedMass) {
   p.added_mass_coefficient = 0.579;
   p.drag_coefficient = 2.5;
   p.slam_coefficient = 5;
+  return p;
+}
+
+// The payload's loads across the surface: buoyancy rises continuously and monotonically from 0
+// to rho g V; added mass with it; the added-mass force gives (m + m_a) zdd = F_other + F_water.
+TEST(Hydro, CrossingAndAddedMass) {
+  const PayloadHydroParams p = Module();
   const WaveField still;
   WaveField::Phases phases;
   still.Prepare(0, 0, &phases);
@@ -236,12 +242,7 @@ TEST(Hydro, DnvSplashZoneLimit) {
   in.mass = 4000;
   in.rho = 1025;
   in.g = kG;
-  in.payload.volume = 0.6;
-  in.payload.height = 1.2;
-  in.payload.area = 4;
-  in.payload.added_mass_coefficient = 0.579;
-  in.payload.drag_coefficient = 2.5;
-  in.payload.slam_coefficient = 5;
+  in.payload = Module();
   in.zeta_a = 0;
   in.tz = 7;
   in.lowering_speed = 0.5;

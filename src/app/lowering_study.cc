@@ -19,10 +19,6 @@
 #include "src/core/params.h"
 #include "src/core/wire_rope.h"
 
-#ifndef AHC_SOURCE_DIR
-#define AHC_SOURCE_DIR "."
-#endif
-
 namespace ahc::app {
 namespace {
 
@@ -30,7 +26,7 @@ namespace fs = std::filesystem;
 constexpr double kPi = std::numbers::pi;
 constexpr double kEngage = 20;  // the sea ramps in and the controller engages before the winch
 
-std::string Deep() { return std::string(AHC_SOURCE_DIR) + "/models/deep_scene.xml"; }
+std::string Deep() { return ModelFile("deep_scene.xml"); }
 
 std::vector<PluginOverride> Overrides(const LoweringOptions& o, double length, const char* kind,
                                       double amplitude, bool winch) {

@@ -22,10 +22,6 @@
 #include "src/core/params.h"
 #include "src/core/sea_state.h"
 
-#ifndef AHC_SOURCE_DIR
-#define AHC_SOURCE_DIR "."
-#endif
-
 namespace ahc::app {
 namespace {
 
@@ -33,7 +29,7 @@ namespace fs = std::filesystem;
 constexpr double kEngage = 20;  // the sea ramps in (10 s) and the controller settles first
 constexpr double kAfter = 10;   // held at the stop this long
 
-std::string Deep() { return std::string(AHC_SOURCE_DIR) + "/models/deep_scene.xml"; }
+std::string Deep() { return ModelFile("deep_scene.xml"); }
 
 struct Case {
   double hs;

@@ -25,6 +25,10 @@ extern char** environ;
 
 namespace ahc::app {
 
+std::string ModelFile(const std::string& name) {
+  return std::string(AHC_SOURCE_DIR) + "/models/" + name;
+}
+
 bool RunPlotScript(const std::string& script, std::vector<std::string> args) {
   const char* env = std::getenv("AHC_PYTHON");
   std::string python = env && *env ? env : AHC_PYTHON;
