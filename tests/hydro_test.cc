@@ -455,6 +455,8 @@ TEST(Hydro, BadInputIsRefusedByName) {
   const std::string sea = error("<config key=\"sea\" value=\"rope\"/>");
   const std::string offset = error(StillWater(), "<inertial pos=\"0 0 0\" mass=\"4000\"",
                                    "<inertial pos=\"0 0 0.3\" mass=\"4000\"");
+  const std::string floats = error(StillWater("<config key=\"volume\" value=\"5\"/>"));
+  const std::string seabed = error(StillWater("<config key=\"water_depth\" value=\"20\"/>"));
   // Declared before the rope.
   Column c;
   c.length = 50;
@@ -472,6 +474,9 @@ TEST(Hydro, BadInputIsRefusedByName) {
            {body, "must be a body on one free joint"},
            {sea, "not an ahc.vessel instance"},
            {offset, "its centre of mass must be at its frame origin"},
+           {floats, "ahc.water attribute volume = 5 m^3: the payload (4000 kg) floats"},
+           {seabed, "ahc.water attribute water_depth = 20 m: the payload \"payload\" hangs with "
+                    "its bottom 51"},
            {order, "must be declared after the ahc.rope instance \"rope\""}}) {
     std::printf("%s\n", e.c_str());
     EXPECT_NE(e.find(want), std::string::npos) << e;

@@ -77,10 +77,19 @@ WireRopeStatics Rope::Statics(const mjModel* m, int instance) {
     const double s = water.StillSubmerged(ref.data()->xpos[3 * hook_body + 2]);
     st.payload_weight -= water.water.density * st.g * water.payload.volume * s;
     st.added_mass = s * water.payload.FullAddedMass(water.water.density);
+    if (!(st.payload_weight > 0)) {
+      FailConfig("ahc.water attribute volume = " + FormatNumber(water.payload.volume) +
+                 " m^3: the payload (" + FormatNumber(st.payload_mass) + " kg) floats: it "
+                 "displaces " + FormatNumber(std::round(water.water.density *
+                                                        water.payload.volume * s)) +
+                 " kg of water where it hangs, so no rope holds it; the volume must be below " +
+                 FormatNumber(std::floor(1e3 * st.payload_mass / water.water.density) / 1e3) +
+                 " m^3");
+    }
   }
   st.length =
       WireRope::LengthForDistance(st.params, st.top, st.hook, st.payload_weight, gravity, st.water);
-  const WireRope rope(st.params, st.length, st.payload_mass + st.added_mass, gravity, st.water);
+  const WireRope rope(st.params, st.length, st.payload_mass, gravity, st.water);
   st.sheave_tension = rope.Static(st.top, span.normalized(), st.payload_weight).sheave_tension;
   const double top_tension = st.payload_mass * st.g + st.mass_per_length * st.length * st.g;
   if (top_tension > st.mbl) {
@@ -126,7 +135,7 @@ std::unique_ptr<Rope> Rope::Create(const mjModel* m, int instance) {
   w.hook_site = st.hook_site;
   w.exit_body = m->site_bodyid[st.exit_site];
   w.hook_body = m->site_bodyid[st.hook_site];
-  WireRope rope(st.params, st.length, st.payload_mass + st.added_mass, ToVec(m->opt.gravity),
+  WireRope rope(st.params, st.length, st.payload_mass, ToVec(m->opt.gravity),
                 st.water);
   std::vector<double> initial(rope.StateSize());
   const double air_l0 =

@@ -29,7 +29,9 @@
 //     the winch's state); every segment takes its share of the change.
 //   Water: with an ahc.water in the model the rope hangs in it (src/core/wire_rope.h): its
 //     weight in water and Morison drag on every node, in the water's waves; the payload's weight
-//     in its statics is its weight in water.
+//     in its statics is its weight in water. The internal damping stays the rope's own: its time
+//     constant comes from the dry payload's fundamental (water adds its drag, not material
+//     damping).
 #ifndef AHC_PLUGIN_CABLE_ROPE_H_
 #define AHC_PLUGIN_CABLE_ROPE_H_
 

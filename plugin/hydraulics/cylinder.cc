@@ -65,12 +65,15 @@ RodStatics CylinderActuator::Statics(const mjModel* m, int joint) {
       const WireRopeStatics rope = Rope::Statics(m, i);
       const double j = rod_ratio(rope.tendon);
       if (j == 0) continue;
-      // (In water: the weights in water, and the payload's added mass moves with it.)
+      // In water: the weights in water; the payload's added mass moves with it in the rope's
+      // mode, but stays out of the rod's nominal mass: behind the rope's compliance the rod
+      // does not carry it (with m_a >> m the mode is far slower than the rod's loop).
       const double rope_mass = rope.mass_per_length * rope.length;
       const double moving = rope.payload_mass + rope.added_mass;
       const double omega =
           RopeFundamental(rope.params.ea, rope.mass_per_length, rope.length, moving);
-      add(j, rope.sheave_tension, rope.payload_mass, RopeCarriedMass(moving, rope_mass),
+      add(j, rope.sheave_tension, rope.payload_mass,
+          RopeCarriedMass(rope.payload_mass, rope_mass),
           AxialMode{2 * std::numbers::pi / omega, rope.params.damping_ratio});
     }
   }

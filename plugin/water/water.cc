@@ -5,6 +5,7 @@
 #include <string>
 
 #include "plugin/attributes.h"
+#include "plugin/cable/cable.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
 
@@ -91,6 +92,17 @@ std::unique_ptr<Water> Water::Create(const mjModel* m, int instance) {
     }
     dof = m->jnt_dofadr[m->body_jntadr[b]];
     mass = m->body_mass[b];
+    // Above the seabed, where the water has a depth.
+    if (setup.water.depth > 0 && !InReferenceScratch()) {
+      const ReferencePose ref(m);
+      const double bottom = ref.data()->xpos[3 * b + 2] - 0.5 * setup.payload.height;
+      if (bottom < -setup.water.depth) {
+        FailConfig(std::string(kName) + " attribute water_depth = " +
+                   FormatNumber(setup.water.depth) + " m: the payload" + quoted.substr(2) +
+                   " hangs with its bottom " + FormatNumber(std::round(-bottom * 100) / 100) +
+                   " m down, below the seabed; the depth must be at least that");
+      }
+    }
   }
   // The ropes and cables must have applied their forces before this plugin computes.
   for (int i = instance + 1; i < m->nplugin; ++i) {

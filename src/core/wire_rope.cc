@@ -31,8 +31,8 @@ constexpr ParamSpec kWireRopeSpecs[] = {
          "minimum breaking load; 0: derived, 0.356 d^2 x 1960 MPa (6x36 IWRC grade 1960; 436 kN "
          "at 25 mm)"),
     Real("damping_ratio", "1", 0.05, 0.0, 0.5,
-         "damping ratio of the fundamental axial mode (the payload on the rope), the same at "
-         "every length (stiffness-proportional internal damping)"),
+         "damping ratio of the fundamental axial mode (the payload on the rope, in air), the "
+         "same at every length (stiffness-proportional internal damping)"),
     Integer("segments", 20, 1, 1000, "hanging segments S (S - 1 lumped nodes)"),
     Real("normal_drag", "1", 1.2, 0.0, 10.0,
          "in water: Morison drag coefficient across the rope, on its diameter (stranded wire)"),
