@@ -157,7 +157,7 @@
     <!-- no sea plane: ahc.water draws the wave surface (translucent) -->
     <camera name="overview" pos="-27 24 12.5" xyaxes="-0.5652 -0.8249 0.0000 0.0252 -0.0173 0.9995"/>
     <!-- just above the mean surface, at the splash zone under the A-frame -->
-    <camera name="splash" pos="-9 24 1.2" xyaxes="-0.7849 -0.6196 0 0.0637 -0.0806 0.9947"/>
+    <camera name="splash" pos="-11 26.5 1" xyaxes="-0.7842 -0.6206 0.0000 0.0661 -0.0836 0.9943"/>
     <camera name="payload" pos="-8 24 8" xyaxes="-0.8186 -0.5744 0 0.0817 -0.1164 0.9898"/>
 
     <body name="vessel">

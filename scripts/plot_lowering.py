@@ -10,7 +10,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def main(csv_path, out, mbl, weight, rope_weight_per_m, sea_period):
+def main(csv_path, out, mbl, weight, rope_weight_per_m, sea_period, moving_mass="4000",
+         ea="4.0e7"):
     rows = list(csv.DictReader(open(csv_path)))
     col = {k: [float(r[k]) for r in rows] for k in rows[0]}
     length = col["rope_length"]
@@ -19,10 +20,11 @@ def main(csv_path, out, mbl, weight, rope_weight_per_m, sea_period):
     ax.plot(length, col["natural_period_analytic"], "k-",
             label="analytic, top held by the in-air rope (EA / l_air)")
     ax.plot(length, col["natural_period_fixed_top"], "k:", lw=1,
-            label="analytic, fixed top: (wL/c) tan(wL/c) = mL/M")
+            label="analytic, fixed top: (wL/c) tan(wL/c) = mL/(M + m_a)")
     ax.plot(length, col["natural_period_sim"], "C0o", ms=4, label="simulated (kicked payload)")
-    massless = [2 * 3.141592653589793 * (4000 * l / 4.0e7) ** 0.5 for l in length]
-    ax.plot(length, massless, "C7--", lw=1, label="massless spring 2 pi sqrt(M L / EA)")
+    moving_mass, ea = float(moving_mass), float(ea)
+    massless = [2 * 3.141592653589793 * (moving_mass * l / ea) ** 0.5 for l in length]
+    ax.plot(length, massless, "C7--", lw=1, label="massless spring 2 pi sqrt((M + m_a) L / EA)")
     ax.axhline(sea_period, color="C3", lw=1, ls=":", label=f"sea period {sea_period:g} s")
     ax.set(xlabel="paid-out rope length [m]", ylabel="axial natural period [s]",
            title="Payload on the rope with mass: fundamental axial period")
@@ -38,7 +40,7 @@ def main(csv_path, out, mbl, weight, rope_weight_per_m, sea_period):
                     [1e-3 * v for v in col["tension_max_on"]], color="C0", alpha=0.6,
                     label="compensated, vs (min to max)")
     static = [1e-3 * (weight + rope_weight_per_m * l) for l in length]
-    ax.plot(length, static, "k-", lw=1, label="static (payload + rope) g")
+    ax.plot(length, static, "k-", lw=1, label="static: payload and rope, weights in water")
     ax.plot(length, [0.1 * s for s in static], "k:", lw=1, label="slack line, 0.1 x static")
     ax.axhline(1e-3 * mbl, color="k", lw=1.5, ls="--", label=f"MBL {1e-3 * mbl:.0f} kN")
     ax.set(xlabel="paid-out rope length [m]", ylabel="top tension [kN]",
@@ -61,4 +63,4 @@ def main(csv_path, out, mbl, weight, rope_weight_per_m, sea_period):
 
 if __name__ == "__main__":
     main(sys.argv[1], sys.argv[2], float(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5]),
-         float(sys.argv[6]))
+         float(sys.argv[6]), *sys.argv[7:9])

@@ -201,7 +201,8 @@ nlohmann::json LoweringStudy(const std::string& out_dir, const LoweringOptions& 
     s["plots"] = RunPlotScript("plot_lowering.py",
                                {csv_path.string(), out_dir, FormatNumber(rp.mbl),
                                 FormatNumber(weight), FormatNumber(rope_weight),
-                                FormatNumber(o.sea_period)});
+                                FormatNumber(o.sea_period), FormatNumber(moving),
+                                FormatNumber(rp.ea)});
   }
   return s;
 }
