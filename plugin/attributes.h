@@ -44,11 +44,27 @@ inline constexpr ParamSpec kWaterMapping[] = {
     Text("payload", "", "the body in the water (a free joint, its centre of mass at its "
          "frame origin, which is the centre of its height); empty: none"),
 };
+// A sensor value a plugin declares: its column name, unit and meaning.
+struct NamedQuantity {
+  const char* name;
+  const char* unit;
+  const char* meaning;
+};
 // The ahc.water sensor's values, in order (the app's column names).
-inline constexpr const char* kWaterQuantities[] = {"water_elevation", "submerged", "buoyancy",
-                                                   "hydro_force", "slam_force", "static_tension"};
+inline constexpr NamedQuantity kWaterQuantities[] = {
+    {"water_elevation", "m", "wave elevation above the payload's centre"},
+    {"submerged", "1", "the payload's submerged fraction of its height"},
+    {"buoyancy", "N", "the payload's buoyancy"},
+    {"hydro_force", "N", "vertical force the water applies (added-mass reaction included)"},
+    {"slam_force", "N", "slamming force while the bottom enters"},
+    {"static_tension", "N", "the payload's weight in water now, (m - rho V s) g"},
+};
 // The ahc.rope sensor's values, in order (the app's column names).
-inline constexpr const char* kRopeQuantities[] = {"cable_tension", "payload_tension", "paid_out"};
+inline constexpr NamedQuantity kRopeQuantities[] = {
+    {"cable_tension", "N", "rope tension at the sheave (what the pulley carries)"},
+    {"payload_tension", "N", "rope tension at the hook"},
+    {"paid_out", "m", "paid-out unstretched rope length"},
+};
 
 inline constexpr ParamSpec kCylinderMapping[] = {
     Text("controller", "", "ahc.controller instance that closes the loop (empty: open loop)"),

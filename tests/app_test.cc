@@ -434,5 +434,47 @@ TEST(Cli, ExitCodesAreTheDocumentedOnes) {
   EXPECT_NE(out.find("duration = \"abc\""), std::string::npos) << out;
 }
 
+// A run folder describes its run: columns.json gives every CSV column with its SI unit and
+// meaning, metrics.json the versions, the scenario, the command line and the seed; a rerun
+// without frames into the same folder leaves no frames or video of the earlier run; without a
+// terminal the progress comes as lines.
+TEST(Cli, RunFolderDescribesItsRun) {
+  const std::string ahc = std::string(AHC_BINARY_DIR) + "/bin/ahc";
+  const std::string scenario = kSource + "/models/scenarios/splash.yaml";
+  const fs::path out = TempDir("provenance");
+  std::string log;
+  ASSERT_EQ(Shell(ahc + " run " + scenario + " --out " + out.string() +
+                  " --set duration=0.4 --set settle=0.1 --set render.fps=5", &log), 0) << log;
+  ASSERT_TRUE(fs::exists(out / "frames" / "frame_00002.png"));
+  ASSERT_EQ(Shell(ahc + " run " + scenario + " --out " + out.string() +
+                  " --set duration=0.4 --set settle=0.1 --set sea.seed=9 --no-render", &log), 0)
+      << log;
+  EXPECT_FALSE(fs::exists(out / "frames"));
+  EXPECT_FALSE(fs::exists(out / "run.mp4"));
+  EXPECT_NE(log.find("progress 100 %"), std::string::npos) << log;
+  const nlohmann::json cols = nlohmann::json::parse(Slurp(out / "columns.json"));
+  std::ifstream csv(out / "timeseries.csv");
+  std::string header;
+  std::getline(csv, header);
+  std::vector<std::string> names;
+  std::stringstream hs(header);
+  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  ASSERT_EQ(cols.size(), names.size());
+  for (size_t i = 0; i < names.size(); ++i) {
+    EXPECT_EQ(cols[i]["name"], names[i]);
+    EXPECT_FALSE(cols[i]["unit"].get<std::string>().empty()) << names[i];
+    EXPECT_FALSE(cols[i]["meaning"].get<std::string>().empty()) << names[i];
+  }
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out / "metrics.json"));
+  std::printf("provenance: %s, MuJoCo %s, seed %s, %zu columns with units\n",
+              j["ahc_version"].dump().c_str(), j["mujoco_version"].dump().c_str(),
+              j["seed"].dump().c_str(), cols.size());
+  EXPECT_EQ(j["mujoco_version"], mj_versionString());
+  EXPECT_NE(j["ahc_version"].get<std::string>().find("0."), std::string::npos);
+  EXPECT_EQ(j["scenario"], scenario);
+  EXPECT_NE(j["command_line"].get<std::string>().find("--set sea.seed=9"), std::string::npos);
+  EXPECT_EQ(j["seed"], 9);
+}
+
 }  // namespace
 }  // namespace ahc::app

@@ -33,11 +33,13 @@
 namespace {
 
 int Run(const std::string& scenario_path, const std::string& out,
-        const std::vector<std::string>& sets, bool no_render) {
+        const std::vector<std::string>& sets, bool no_render, const std::string& command_line) {
   const ahc::app::Scenario s = ahc::app::LoadScenario(scenario_path, sets);
   ahc::app::RunOptions options;
   options.render = !no_render;
   options.progress = true;
+  options.version = AHC_VERSION;
+  options.command_line = command_line;
   const ahc::app::RunResult r = ahc::app::RunScenario(s, out, options);
   const auto& j = r.metrics;
   auto num = [&](const char* key, double scale, const char* fmt) {
@@ -89,6 +91,7 @@ struct RunCommand {
   std::string scenario, out;
   std::vector<std::string> sets;
   bool no_render = false;
+  std::string command_line;  // as typed, for the run's provenance
   CLI::App* cmd = nullptr;
   void Add(CLI::App& app) {
     cmd = app.add_subcommand("run", "run a scenario headless");
@@ -97,7 +100,7 @@ struct RunCommand {
     cmd->add_option("--set", sets, "override a scenario key: key=value (repeatable)");
     cmd->add_flag("--no-render", no_render, "skip frames and video");
   }
-  int Exec() const { return Run(scenario, out, sets, no_render); }
+  int Exec() const { return Run(scenario, out, sets, no_render, command_line); }
 };
 
 struct ParamsCommand {
@@ -260,6 +263,7 @@ int main(int argc, char** argv) {
   view.Add(app);
   study.Add(app);
   predict.Add(app);
+  for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,7 @@
 #include "src/app/roles.h"
 
 #include <cstring>
+#include <iterator>
 #include <string>
 
 #include "plugin/attributes.h"
@@ -47,9 +48,9 @@ std::vector<std::string> QuantityNames(const mjModel* m, int sensor) {
   if (p && std::strcmp(p->name, "ahc.cylinder_sensor") == 0) {
     for (const plugin::QuantitySpec& q : plugin::kCylinderQuantities) names.push_back(q.name);
   } else if (p && std::strcmp(p->name, "ahc.rope") == 0) {
-    for (const char* q : plugin::kRopeQuantities) names.push_back(q);
+    for (const auto& q : plugin::kRopeQuantities) names.push_back(q.name);
   } else if (p && std::strcmp(p->name, "ahc.water") == 0) {
-    for (const char* q : plugin::kWaterQuantities) names.push_back(q);
+    for (const auto& q : plugin::kWaterQuantities) names.push_back(q.name);
   }
   if (static_cast<int>(names.size()) != m->sensor_dim[sensor]) names.clear();
   return names;
@@ -85,6 +86,60 @@ std::vector<Column> Columns(const mjModel* m) {
     }
   }
   return cols;
+}
+
+namespace {
+
+// A plugin sensor's declared quantity k (unit "" where the plugin declares none).
+ColumnInfo PluginQuantity(const mjModel* m, int sensor, int k) {
+  const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[m->sensor_plugin[sensor]]);
+  const std::string name = p ? p->name : "";
+  auto in = [&](const auto& table) -> ColumnInfo {
+    if (k >= static_cast<int>(std::size(table))) return {};
+    return {table[k].unit, table[k].meaning};
+  };
+  if (name == "ahc.cylinder_sensor") return in(plugin::kCylinderQuantities);
+  if (name == "ahc.rope") return in(plugin::kRopeQuantities);
+  if (name == "ahc.water") return in(plugin::kWaterQuantities);
+  if (name == "ahc.heave") return {"m", "vertical displacement of the site from its reference"};
+  if (name == "ahc.vessel") return {"m", "the sea state's crane-tip heave reference z(t)"};
+  return {"", "plugin " + name + " sensor value " + std::to_string(k)};
+}
+
+// MuJoCo's own sensors, by type (a joint's unit by its kind).
+ColumnInfo MujocoSensor(const mjModel* m, int s, int k) {
+  const int type = m->sensor_type[s];
+  const bool angular = (type == mjSENS_JOINTPOS || type == mjSENS_JOINTVEL) &&
+                       m->sensor_objtype[s] == mjOBJ_JOINT &&
+                       m->jnt_type[m->sensor_objid[s]] == mjJNT_HINGE;
+  const std::string axis = ", component " + std::to_string(k);
+  switch (type) {
+    case mjSENS_JOINTPOS: return {angular ? "rad" : "m", "joint position"};
+    case mjSENS_JOINTVEL: return {angular ? "rad/s" : "m/s", "joint velocity"};
+    case mjSENS_FRAMEPOS: return {"m", "frame position (world)" + axis};
+    case mjSENS_FRAMELINVEL: return {"m/s", "frame linear velocity" + axis};
+    case mjSENS_FRAMELINACC: return {"m/s^2", "frame linear acceleration" + axis};
+    case mjSENS_ACCELEROMETER: return {"m/s^2", "accelerometer" + axis};
+    case mjSENS_FORCE: return {"N", "force" + axis};
+    case mjSENS_TENDONPOS: return {"m", "tendon length"};
+    case mjSENS_TENDONVEL: return {"m/s", "tendon velocity"};
+    case mjSENS_ACTUATORFRC: return {"N", "actuator force"};
+    default: return {"", "MuJoCo sensor type " + std::to_string(type)};
+  }
+}
+
+}  // namespace
+
+ColumnInfo DescribeColumn(const mjModel* m, const Column& c) {
+  if (c.sensor < 0) return {};
+  const int k = c.adr - m->sensor_adr[c.sensor];
+  ColumnInfo info = m->sensor_type[c.sensor] == mjSENS_PLUGIN ? PluginQuantity(m, c.sensor, k)
+                                                              : MujocoSensor(m, c.sensor, k);
+  // A role's meaning where the column plays one.
+  for (const RoleSpec& r : kRoles) {
+    if (c.name == r.name) info.meaning = r.meaning;
+  }
+  return info;
 }
 
 Column FindColumn(const mjModel* m, std::string_view name) {

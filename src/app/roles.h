@@ -37,6 +37,13 @@ struct Column {
   int adr = -1;     // sensordata address
 };
 std::vector<Column> Columns(const mjModel* m);
+// A column's unit (SI, "" where unknown) and meaning: a plugin's declared quantity, else by the
+// MuJoCo sensor type (a slide joint in m, a hinge in rad), with the role's meaning where it plays
+// one. Written to DIR/columns.json by ahc run.
+struct ColumnInfo {
+  std::string unit, meaning;
+};
+ColumnInfo DescribeColumn(const mjModel* m, const Column& c);
 // The column of that name, or one with sensor -1.
 Column FindColumn(const mjModel* m, std::string_view name);
 

@@ -11,10 +11,12 @@
 #include <fstream>
 #include <iterator>
 
+#include "plugin/config.h"
 #include "src/app/metrics.h"
 #include "src/app/renderer.h"
 #include "src/app/roles.h"
 #include "src/core/params.h"
+#include "src/core/sea_state.h"
 
 extern char** environ;
 
@@ -106,14 +108,21 @@ bool EncodeVideo(const std::string& frames_dir, double fps, const std::string& o
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
+// A bar on a terminal; elsewhere (a log, CI) a line every 10 %.
 class Progress {
  public:
-  explicit Progress(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
+  explicit Progress(bool enabled) : enabled_(enabled), tty_(isatty(STDERR_FILENO)) {}
   void Update(double t, double duration) {
     if (!enabled_) return;
     const int percent = static_cast<int>(100.0 * t / duration);
     if (percent == last_) return;
     last_ = percent;
+    if (!tty_) {
+      if (percent % 10 == 0) {
+        std::fprintf(stderr, "progress %3d %%  t = %.1f / %.1f s\n", percent, t, duration);
+      }
+      return;
+    }
     const int width = 40, filled = percent * width / 100;
     std::fprintf(stderr, "\r[%s%s] %3d%%  t = %.1f / %.1f s",
                  std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
@@ -121,13 +130,28 @@ class Progress {
     std::fflush(stderr);
   }
   void Done() {
-    if (enabled_) std::fprintf(stderr, "\n");
+    if (enabled_ && tty_) std::fprintf(stderr, "\n");
   }
 
  private:
-  bool enabled_;
+  bool enabled_, tty_;
   int last_ = -1;
 };
+
+}  // namespace
+
+namespace {
+
+// The seed of the model's (first) ahc.vessel sea state, if it has one.
+nlohmann::json SeaSeed(const mjModel* m) {
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    if (!p || std::string(p->name) != "ahc.vessel") continue;
+    const ParamSet set = plugin::ReadConfig(m, i, SeaStateParams::Specs(), "ahc.vessel");
+    return set.Integer("seed");
+  }
+  return nullptr;
+}
 
 }  // namespace
 
@@ -204,12 +228,21 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
                "\" has no ahc.cylinder actuator");
   }
   fs::create_directories(out);
+  // What an earlier run left here goes first: its frames and video describe another run.
+  fs::remove_all(out / "frames");
+  fs::remove(out / "run.mp4");
   std::ofstream(out / "model.xml") << resolved_xml;
-  if (render) {
-    fs::remove_all(out / "frames");
-    fs::create_directories(out / "frames");
-  }
+  if (render) fs::create_directories(out / "frames");
   const std::vector<Column> cols = Columns(m);
+  {
+    nlohmann::json units = nlohmann::json::array();
+    units.push_back({{"name", "time"}, {"unit", "s"}, {"meaning", "simulated time"}});
+    for (const Column& c : cols) {
+      const ColumnInfo info = DescribeColumn(m, c);
+      units.push_back({{"name", c.name}, {"unit", info.unit}, {"meaning", info.meaning}});
+    }
+    std::ofstream(out / "columns.json") << units.dump(2) << "\n";
+  }
   std::vector<int> adrs;
   for (const Column& c : cols) adrs.push_back(c.adr);
   std::FILE* csv = std::fopen((out / "timeseries.csv").c_str(), "w");
@@ -273,6 +306,13 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   result.metrics["frames"] = frames;
   result.metrics["settle"] = s.settle;
   result.metrics["timestep"] = dt;
+  result.metrics["ahc_version"] =
+      options.version.empty() ? nlohmann::json() : nlohmann::json(options.version);
+  result.metrics["mujoco_version"] = mj_versionString();
+  result.metrics["scenario"] = s.path.empty() ? nlohmann::json() : nlohmann::json(s.path);
+  result.metrics["command_line"] =
+      options.command_line.empty() ? nlohmann::json() : nlohmann::json(options.command_line);
+  result.metrics["seed"] = SeaSeed(m);
   std::ofstream(out / "metrics.json") << result.metrics.dump(2) << "\n";
   if (render && options.video && frames > 1 && OnPath("ffmpeg")) {
     if (!EncodeVideo((out / "frames").string(), s.fps, (out / "run.mp4").string())) {
