@@ -157,9 +157,10 @@ TEST(Runner, RenamedSceneGivesTheSameMetrics) {
     // A rope with mass's own metrics (ahc.rope): none for the rig's massless ahc.cable.
     const bool rope_only = key == "payload_tension_min" || key == "payload_tension_max" ||
                            key == "rope_length_final" || key == "mbl_utilisation";
-    // No snap in this run: no snap peak either.
+    // No snap in this run: no snap peak either; built in code: no scenario file, no command line.
     const bool no_snap = key == "snap_tension_max" && a["snap_events"] == 0;
-    EXPECT_EQ(value.is_null(), rope_only || no_snap) << key;
+    const bool not_cli = key == "command_line" || key == "scenario";
+    EXPECT_EQ(value.is_null(), rope_only || no_snap || not_cli) << key;
     EXPECT_EQ(b[key], value) << key;
     ++compared;
   }

@@ -39,4 +39,6 @@ if(NOT AHC_GIT_RESULT EQUAL 0)
 endif()
 target_compile_definitions(ahc PRIVATE AHC_PYTHON="${AHC_VENV_PYTHON}"
                            AHC_VERSION="${PROJECT_VERSION}+${AHC_GIT_DESCRIBE}")
+# The runner writes it into metrics.json.
+target_compile_definitions(ahc_app PRIVATE AHC_VERSION="${PROJECT_VERSION}+${AHC_GIT_DESCRIBE}")
 add_dependencies(ahc ahc_plugin)

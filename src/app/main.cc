@@ -38,7 +38,6 @@ int Run(const std::string& scenario_path, const std::string& out,
   ahc::app::RunOptions options;
   options.render = !no_render;
   options.progress = true;
-  options.version = AHC_VERSION;
   options.command_line = command_line;
   const ahc::app::RunResult r = ahc::app::RunScenario(s, out, options);
   const auto& j = r.metrics;

@@ -20,6 +20,10 @@
 
 extern char** environ;
 
+#ifndef AHC_VERSION
+#define AHC_VERSION "unknown"
+#endif
+
 namespace ahc::app {
 namespace {
 
@@ -306,8 +310,7 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   result.metrics["frames"] = frames;
   result.metrics["settle"] = s.settle;
   result.metrics["timestep"] = dt;
-  result.metrics["ahc_version"] =
-      options.version.empty() ? nlohmann::json() : nlohmann::json(options.version);
+  result.metrics["ahc_version"] = AHC_VERSION;
   result.metrics["mujoco_version"] = mj_versionString();
   result.metrics["scenario"] = s.path.empty() ? nlohmann::json() : nlohmann::json(s.path);
   result.metrics["command_line"] =

@@ -26,8 +26,8 @@ struct RunOptions {
   bool render = true;     // AND-ed with the scenario's render.enabled
   bool progress = false;  // progress bar on stderr
   bool video = true;      // run.mp4 when ffmpeg is on PATH
-  // Provenance written into metrics.json (ahc_version, command_line).
-  std::string version, command_line;
+  // The command line as typed, for metrics.json (empty: not run from the command line).
+  std::string command_line;
 };
 
 struct RunResult {
