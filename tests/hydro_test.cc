@@ -457,6 +457,12 @@ TEST(Hydro, BadInputIsRefusedByName) {
                                    "<inertial pos=\"0 0 0.3\" mass=\"4000\"");
   const std::string floats = error(StillWater("<config key=\"volume\" value=\"5\"/>"));
   const std::string seabed = error(StillWater("<config key=\"water_depth\" value=\"20\"/>"));
+  // A winch that would lower it through the seabed.
+  Column deep;
+  deep.length = 50;
+  deep.water = StillWater("<config key=\"water_depth\" value=\"80\"/>");
+  deep.winch = "<config key=\"speed\" value=\"1\"/><config key=\"stop_length\" value=\"90\"/>";
+  const std::string through = ahc::testing::XmlLoadError(ahc::testing::ColumnXml(deep));
   // Declared before the rope.
   Column c;
   c.length = 50;
@@ -477,6 +483,7 @@ TEST(Hydro, BadInputIsRefusedByName) {
            {floats, "ahc.water attribute volume = 5 m^3: the payload (4000 kg) floats"},
            {seabed, "ahc.water attribute water_depth = 20 m: the payload \"payload\" hangs with "
                     "its bottom 51"},
+           {through, "stop_length = 90 m: the payload's bottom would stop 91"},
            {order, "must be declared after the ahc.rope instance \"rope\""}}) {
     std::printf("%s\n", e.c_str());
     EXPECT_NE(e.find(want), std::string::npos) << e;

@@ -5,9 +5,11 @@
 #include <vector>
 
 #include "plugin/attributes.h"
+#include "plugin/cable/cable.h"
 #include "plugin/cable/rope.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
+#include "plugin/water/water.h"
 
 namespace ahc::plugin {
 namespace {
@@ -44,6 +46,20 @@ std::unique_ptr<WinchPlugin> WinchPlugin::Create(const mjModel* m, int instance)
         FailConfig("stop_length = " + FormatNumber(p.stop_length) + " m: the static top tension "
                    "there, " + FormatNumber(std::round(top)) + " N, is above the rope's MBL " +
                    FormatNumber(std::round(st.mbl)) + " N");
+      }
+      // In water of a given depth: the payload must stop above the seabed.
+      const WaterSetup water = Water::Of(m);
+      const int body = m->site_bodyid[st.hook_site];
+      if (water.present() && water.water.depth > 0 && water.payload_body == body) {
+        const ReferencePose ref(m);
+        const double bottom = ref.data()->xpos[3 * body + 2] - 0.5 * water.payload.height -
+                              (p.stop_length - st.length);
+        if (bottom < -water.water.depth) {
+          FailConfig("stop_length = " + FormatNumber(p.stop_length) + " m: the payload's bottom "
+                     "would stop " + FormatNumber(std::round(-bottom * 10) / 10) + " m down, "
+                     "below the seabed (ahc.water water_depth = " +
+                     FormatNumber(water.water.depth) + " m)");
+        }
       }
     }
     return std::unique_ptr<WinchPlugin>(new WinchPlugin(std::move(winch)));
