@@ -477,5 +477,27 @@ TEST(Cli, RunFolderDescribesItsRun) {
   EXPECT_EQ(j["seed"], 9);
 }
 
+// scenario.resolved.yaml holds every key the run ran with (the model's values included): run
+// again from it, the rig with a --set and the splash lift (rope, winch, water), the time series
+// are byte-identical.
+TEST(Runner, ResolvedScenarioRerunsTheRun) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"default.yaml", {"duration=3", "settle=1", "sea.amplitude=0.3"}},
+      {"splash.yaml", {"duration=8", "settle=2", "winch.start=1", "winch.speed=1"}}};
+  for (const auto& [file, sets] : cases) {
+    const Scenario s = LoadScenario(kSource + "/models/scenarios/" + file, sets);
+    const fs::path a = TempDir("resolved_a"), b = TempDir("resolved_b");
+    RunScenario(s, a.string(), {false, false, false});
+    const Scenario again = LoadScenario((a / "scenario.resolved.yaml").string(), {});
+    RunScenario(again, b.string(), {false, false, false});
+    const std::string x = Slurp(a / "timeseries.csv"), y = Slurp(b / "timeseries.csv");
+    std::printf("%s rerun from scenario.resolved.yaml: %zu bytes, %s\n", file.c_str(), x.size(),
+                x == y ? "byte-identical" : "DIFFERENT");
+    EXPECT_FALSE(x.empty());
+    EXPECT_EQ(x, y) << file;
+    EXPECT_NE(Slurp(a / "scenario.resolved.yaml").find("\nsea.kind: "), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace ahc::app

@@ -19,6 +19,7 @@ add_library(ahc_app STATIC
   prediction_study.cc
   lowering_study.cc
   splash_study.cc
+  resolved.cc
 )
 target_include_directories(ahc_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ahc_app PUBLIC ahc_core ahc_study ahc_plugin_config ahc::mujoco yaml-cpp

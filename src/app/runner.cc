@@ -14,6 +14,7 @@
 #include "plugin/config.h"
 #include "src/app/metrics.h"
 #include "src/app/renderer.h"
+#include "src/app/resolved.h"
 #include "src/app/roles.h"
 #include "src/core/params.h"
 #include "src/core/sea_state.h"
@@ -236,6 +237,14 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   fs::remove_all(out / "frames");
   fs::remove(out / "run.mp4");
   std::ofstream(out / "model.xml") << resolved_xml;
+  {
+    DataPtr probe(mj_makeData(m));
+    mj_forward(m, probe.get());
+    std::ofstream(out / "scenario.resolved.yaml")
+        << "# Every scenario key of this run, defaults and the model's values included; rerun\n"
+        << "# with: ahc run scenario.resolved.yaml --out DIR\n"
+        << ResolvedScenarioYaml(s, m, probe.get());
+  }
   if (render) fs::create_directories(out / "frames");
   const std::vector<Column> cols = Columns(m);
   {

@@ -1,0 +1,117 @@
+#include "src/app/resolved.h"
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "plugin/attributes.h"
+#include "plugin/config.h"
+#include "src/app/roles.h"
+#include "src/core/hydrodynamics.h"
+#include "src/core/params.h"
+#include "src/core/predictor.h"
+#include "src/core/sea_state.h"
+#include "src/core/water.h"
+#include "src/core/winch.h"
+#include "src/core/wire_rope.h"
+
+namespace ahc::app {
+namespace {
+
+int FirstInstance(const mjModel* m, const char* plugin) {
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    if (p && std::string(p->name) == plugin) return i;
+  }
+  return -1;
+}
+
+// YAML scalar: quoted where it is text.
+std::string Scalar(const ParamSpec& spec, const std::string& value) {
+  if (spec.kind == ParamKind::kText || spec.kind == ParamKind::kChoice) return "\"" + value + "\"";
+  return value;
+}
+
+class Writer {
+ public:
+  void Key(const std::string& key, const std::string& value) {
+    out_ << key << ": " << value << "\n";
+  }
+  // Every attribute of `specs` of a plugin instance, as `prefix` + name (without `strip`).
+  void Plugin(const mjModel* m, int instance, std::span<const ParamSpec> specs,
+              const std::string& plugin, const std::string& prefix,
+              const std::string& strip = "") {
+    const ParamSet set = plugin::ReadConfig(m, instance, specs, plugin);
+    for (const ParamSpec& spec : specs) {
+      const std::string value = set.ValueText(spec.name);
+      if (spec.kind == ParamKind::kText && value.empty()) continue;  // none given
+      std::string name(spec.name);
+      if (!strip.empty() && name.rfind(strip, 0) == 0) name = name.substr(strip.size());
+      Key(prefix + name, Scalar(spec, value));
+    }
+  }
+  std::string str() const { return out_.str(); }
+
+ private:
+  std::ostringstream out_;
+};
+
+}  // namespace
+
+std::string ResolvedScenarioYaml(const Scenario& s, const mjModel* m, const mjData* d) {
+  Writer w;
+  w.Key("model", "\"" + s.model + "\"");
+  w.Key("duration", FormatNumber(s.duration));
+  w.Key("settle", FormatNumber(s.settle));
+  w.Key("log.interval", FormatNumber(s.log_interval));
+  w.Key("render.enabled", s.render ? "\"true\"" : "\"false\"");
+  w.Key("render.fps", FormatNumber(s.fps));
+  w.Key("render.width", std::to_string(s.width));
+  w.Key("render.height", std::to_string(s.height));
+  w.Key("render.camera", "\"" + s.camera + "\"");
+  static constexpr const char* kValve[] = {"none", "constant", "sine", "square"};
+  w.Key("valve.kind", std::string("\"") + kValve[static_cast<int>(s.valve.kind)] + "\"");
+  w.Key("valve.offset", FormatNumber(s.valve.offset));
+  w.Key("valve.amplitude", FormatNumber(s.valve.amplitude));
+  w.Key("valve.frequency", FormatNumber(s.valve.frequency));
+  if (const int v = FirstInstance(m, "ahc.vessel"); v >= 0) {
+    w.Plugin(m, v, SeaStateParams::Specs(), "ahc.vessel", "sea.");
+  }
+  if (const int c = FirstInstance(m, "ahc.controller"); c >= 0) {
+    const ParamSet ctrl = plugin::ReadConfig(m, c, ControllerParams::Specs(), "ahc.controller");
+    const ParamSet map = plugin::ReadConfig(m, c, plugin::kControllerMapping, "ahc.controller");
+    w.Key("controller.kind", "\"" + ctrl.Text("kind") + "\"");
+    w.Key("controller.prediction", "\"" + map.Text("prediction") + "\"");
+    // mru.* only where the controller uses the MRU: giving one switches the heave source.
+    if (map.Text("heave_source") == "mru") {
+      const ParamSet mru = plugin::ReadConfig(m, c, MruParams::Specs(), "ahc.controller");
+      for (const char* key : {"delay", "noise", "kind", "highpass_period"}) {
+        w.Key(std::string("mru.") + key, mru.ValueText(std::string("mru_") + key));
+      }
+    }
+  }
+  if (const int r = FirstInstance(m, "ahc.rope"); r >= 0) {
+    const ParamSet rope = plugin::ReadConfig(m, r, WireRopeParams::Specs(), "ahc.rope");
+    const Column paid = FindColumn(m, "paid_out");
+    if (paid.sensor >= 0) w.Key("rope.length", FormatNumber(d->sensordata[paid.adr]));
+    for (const char* key : {"segments", "diameter", "ea", "mass_per_length", "mbl",
+                            "damping_ratio"}) {
+      w.Key(std::string("rope.") + key, rope.ValueText(key));
+    }
+    const ParamSet map = plugin::ReadConfig(m, r, plugin::kRopeMapping, "ahc.rope");
+    const int hook = mj_name2id(m, mjOBJ_SITE, map.Text("hook").c_str());
+    if (hook >= 0) {
+      w.Key("payload.mass", FormatNumber(m->body_subtreemass[m->site_bodyid[hook]]));
+    }
+  }
+  if (const int wi = FirstInstance(m, "ahc.winch"); wi >= 0) {
+    w.Plugin(m, wi, WinchParams::Specs(), "ahc.winch", "winch.");
+  }
+  if (const int wa = FirstInstance(m, "ahc.water"); wa >= 0) {
+    w.Plugin(m, wa, WaterParams::Specs(), "ahc.water", "sea.");
+    w.Plugin(m, wa, PayloadHydroParams::Specs(), "ahc.water", "payload.");
+  }
+  return w.str();
+}
+
+}  // namespace ahc::app
