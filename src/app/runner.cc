@@ -196,25 +196,11 @@ std::vector<PluginOverride> ScenarioOverrides(const Scenario& s) {
           {kRopeLengthOverride, placement}};
 }
 
-RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOptions& options) {
-  // Everything that can be refused is checked before the output folder is touched.
-  const fs::path out(out_dir);
-  std::string resolved_xml;
-  ModelPtr model = LoadModel(s.model, ScenarioOverrides(s), &resolved_xml);
-  mjModel* m = model.get();
-  RequireScoredRoles(m, s.model.c_str());
-  const double dt = m->opt.timestep;
-  const long log_every = StepsPer(s.log_interval, dt, "log.interval");
-  const long steps = std::lround(s.duration / dt);
-  const bool render = options.render && s.render;
-  DataPtr data(mj_makeData(m));
-  if (!data) FailConfig("model \"" + s.model + "\": mj_makeData failed");
-  mjData* d = data.get();
-  std::unique_ptr<OffscreenRenderer> renderer;
-  if (render) renderer = std::make_unique<OffscreenRenderer>(m, s.width, s.height, s.camera);
-  const bool mru = UsesMru(m);
+namespace {
 
-  // The open-loop valve command drives the first ahc.cylinder actuator.
+// The open-loop valve command drives the first ahc.cylinder actuator: its ctrl address (-1: none).
+// Refuses a valve command the model cannot take.
+int ValveCtrl(const Scenario& s, const mjModel* m) {
   int valve_ctrl = -1;
   for (int i = 0; i < m->nactuator && valve_ctrl < 0; ++i) {
     const int inst = m->actuator_plugin[i];
@@ -232,8 +218,15 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
     FailConfig("valve.kind: the scenario drives a valve but model \"" + s.model +
                "\" has no ahc.cylinder actuator");
   }
+  return valve_ctrl;
+}
+
+// The run folder's description of the run, written before it steps: the model as it ran, the
+// resolved scenario, the columns' units. What an earlier run left (frames, video) goes first.
+void WriteRunFolder(const Scenario& s, const mjModel* m, const fs::path& out,
+                    const std::string& resolved_xml, const std::vector<Column>& cols,
+                    bool render) {
   fs::create_directories(out);
-  // What an earlier run left here goes first: its frames and video describe another run.
   fs::remove_all(out / "frames");
   fs::remove(out / "run.mp4");
   std::ofstream(out / "model.xml") << resolved_xml;
@@ -246,16 +239,72 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
         << ResolvedScenarioYaml(s, m, probe.get());
   }
   if (render) fs::create_directories(out / "frames");
-  const std::vector<Column> cols = Columns(m);
-  {
-    nlohmann::json units = nlohmann::json::array();
-    units.push_back({{"name", "time"}, {"unit", "s"}, {"meaning", "simulated time"}});
-    for (const Column& c : cols) {
-      const ColumnInfo info = DescribeColumn(m, c);
-      units.push_back({{"name", c.name}, {"unit", info.unit}, {"meaning", info.meaning}});
-    }
-    std::ofstream(out / "columns.json") << units.dump(2) << "\n";
+  nlohmann::json units = nlohmann::json::array();
+  units.push_back({{"name", "time"}, {"unit", "s"}, {"meaning", "simulated time"}});
+  for (const Column& c : cols) {
+    const ColumnInfo info = DescribeColumn(m, c);
+    units.push_back({{"name", c.name}, {"unit", info.unit}, {"meaning", info.meaning}});
   }
+  std::ofstream(out / "columns.json") << units.dump(2) << "\n";
+}
+
+// One frame with the overlay of the signals the model has.
+void WriteFrame(const mjModel* m, mjData* d, double t, bool mru,
+                const std::vector<int>& overlay_adr, OffscreenRenderer* renderer,
+                const fs::path& file) {
+  std::string labels = "time", values = FormatOverlay("%.2f s", t);
+  for (size_t i = 0; i < std::size(kOverlay); ++i) {
+    const OverlayLine& line = kOverlay[i];
+    if (overlay_adr[i] < 0 || (line.mru && !mru)) continue;
+    const double v = d->sensordata[overlay_adr[i]];
+    labels.append("\n").append(line.label);
+    values.append("\n").append(FormatOverlay(line.format, v * line.scale));
+  }
+  WritePng(file.string(), renderer->Render(m, d, labels, values));
+}
+
+// The metrics and the run's provenance, as metrics.json has them.
+nlohmann::json RunMetrics(const Metrics& metrics, const Scenario& s, const mjModel* m,
+                          const RunOptions& options, double wall, int frames) {
+  nlohmann::json j = metrics.Finish();
+  j["sim_time"] = s.duration;
+  j["wall_time"] = wall;
+  j["realtime_factor"] = wall > 0 ? s.duration / wall : 0.0;
+  j["frames"] = frames;
+  j["settle"] = s.settle;
+  j["timestep"] = m->opt.timestep;
+  j["ahc_version"] = AHC_VERSION;
+  j["mujoco_version"] = mj_versionString();
+  j["scenario"] = s.path.empty() ? nlohmann::json() : nlohmann::json(s.path);
+  j["command_line"] =
+      options.command_line.empty() ? nlohmann::json() : nlohmann::json(options.command_line);
+  j["seed"] = SeaSeed(m);
+  return j;
+}
+
+}  // namespace
+
+RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOptions& options) {
+  // Everything that can be refused is checked before the output folder is touched.
+  const fs::path out(out_dir);
+  std::string resolved_xml;
+  ModelPtr model = LoadModel(s.model, ScenarioOverrides(s), &resolved_xml);
+  mjModel* m = model.get();
+  RequireScoredRoles(m, s.model.c_str());
+  const double dt = m->opt.timestep;
+  const long log_every = StepsPer(s.log_interval, dt, "log.interval");
+  const long steps = std::lround(s.duration / dt);
+  const bool render = options.render && s.render;
+  DataPtr data(mj_makeData(m));
+  if (!data) FailConfig("model \"" + s.model + "\": mj_makeData failed");
+  mjData* d = data.get();
+  std::unique_ptr<OffscreenRenderer> renderer;
+  if (render) renderer = std::make_unique<OffscreenRenderer>(m, s.width, s.height, s.camera);
+  const bool mru = UsesMru(m);
+  const int valve_ctrl = ValveCtrl(s, m);
+
+  const std::vector<Column> cols = Columns(m);
+  WriteRunFolder(s, m, out, resolved_xml, cols, render);
   std::vector<int> adrs;
   for (const Column& c : cols) adrs.push_back(c.adr);
   std::FILE* csv = std::fopen((out / "timeseries.csv").c_str(), "w");
@@ -289,18 +338,9 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
     }
     metrics.Add(t, d->sensordata);
     if (render && t + 0.5 * dt >= frames / s.fps) {
-      std::string labels = "time", values = FormatOverlay("%.2f s", t);
-      for (size_t i = 0; i < std::size(kOverlay); ++i) {
-        const OverlayLine& line = kOverlay[i];
-        if (overlay_adr[i] < 0 || (line.mru && !mru)) continue;
-        const double v = d->sensordata[overlay_adr[i]];
-        labels.append("\n").append(line.label);
-        values.append("\n").append(FormatOverlay(line.format, v * line.scale));
-      }
-      const Image img = renderer->Render(m, d, labels, values);
       char name[64];
       std::snprintf(name, sizeof(name), "frame_%05d.png", frames);
-      WritePng((out / "frames" / name).string(), img);
+      WriteFrame(m, d, t, mru, overlay_adr, renderer.get(), out / "frames" / name);
       ++frames;
     }
     progress.Update(t, s.duration);
@@ -312,19 +352,7 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
 
   RunResult result;
   result.frames = frames;
-  result.metrics = metrics.Finish();
-  result.metrics["sim_time"] = s.duration;
-  result.metrics["wall_time"] = wall;
-  result.metrics["realtime_factor"] = wall > 0 ? s.duration / wall : 0.0;
-  result.metrics["frames"] = frames;
-  result.metrics["settle"] = s.settle;
-  result.metrics["timestep"] = dt;
-  result.metrics["ahc_version"] = AHC_VERSION;
-  result.metrics["mujoco_version"] = mj_versionString();
-  result.metrics["scenario"] = s.path.empty() ? nlohmann::json() : nlohmann::json(s.path);
-  result.metrics["command_line"] =
-      options.command_line.empty() ? nlohmann::json() : nlohmann::json(options.command_line);
-  result.metrics["seed"] = SeaSeed(m);
+  result.metrics = RunMetrics(metrics, s, m, options, wall, frames);
   std::ofstream(out / "metrics.json") << result.metrics.dump(2) << "\n";
   if (render && options.video && frames > 1 && OnPath("ffmpeg")) {
     if (!EncodeVideo((out / "frames").string(), s.fps, (out / "run.mp4").string())) {
