@@ -255,5 +255,58 @@ TEST(Hydro, DnvSplashZoneLimit) {
   EXPECT_NEAR(JonswapTzOverTp(3.3), 0.7776, 5e-4);
 }
 
+// The heave's rotating phasors against direct evaluation: 3 h at 1 ms of a 400-component
+// JONSWAP sea (Hs 8 m, the largest heave we run), stepped as a run steps it (the time from the
+// step index); the largest differences of z, z' and z'' are printed, z within 1e-9 m. The value
+// at a step does not depend on the path to it; a jump back (a reset) and a time off the grid are
+// evaluated directly.
+TEST(SeaState, HeavePhasorsStayWithinANanometreOverThreeHours) {
+  SeaStateParams p;
+  p.kind = SeaStateParams::Kind::kIrregular;
+  p.hs = 8;
+  p.tp = 11;
+  p.gamma = 3.3;
+  p.sigma_a = 0.07;
+  p.sigma_b = 0.09;
+  p.seed = 3;
+  p.components = 400;
+  p.band_low = 0.5;
+  p.band_high = 5;
+  p.rao_peak_period = 8;
+  p.rao_peak = 1.5;
+  p.ramp = 10;
+  const SeaState sea(p);
+  const double dt = 0.001;
+  HeaveStepper stepper(&sea, dt);
+  double ez = 0, ezd = 0, ezdd = 0, peak = 0;
+  const long steps = 3 * 3600 * 1000;
+  for (long k = 0; k <= steps; ++k) {
+    const HeaveSample a = stepper.At(k * dt);
+    if (k % 997 != 0 && k % 1000 != 999) continue;  // spread over the resync cycle
+    const HeaveSample b = sea.Heave(k * dt);
+    ez = std::max(ez, std::abs(a.z - b.z));
+    ezd = std::max(ezd, std::abs(a.zd - b.zd));
+    ezdd = std::max(ezdd, std::abs(a.zdd - b.zdd));
+    peak = std::max(peak, std::abs(b.z));
+  }
+  std::printf("3 h at 1 ms, 400 components (peak heave %.2f m): largest |dz| %.2e m, |dz'| %.2e "
+              "m/s, |dz''| %.2e m/s^2\n", peak, ez, ezd, ezdd);
+  EXPECT_LT(ez, 1e-9);
+  EXPECT_LT(ezd, 1e-9);
+  EXPECT_LT(ezdd, 1e-8);
+  // A function of the step alone: a fresh stepper asked mid-cycle matches a straight run.
+  HeaveStepper straight(&sea, dt), fresh(&sea, dt);
+  HeaveSample last;
+  for (long k = 0; k <= 2537; ++k) last = straight.At(k * dt);
+  const HeaveSample jumped = fresh.At(2537 * dt);
+  EXPECT_EQ(jumped.z, last.z);
+  EXPECT_EQ(jumped.zd, last.zd);
+  EXPECT_EQ(jumped.zdd, last.zdd);
+  // A reset (back to t = 0) and a time off the grid.
+  EXPECT_EQ(stepper.At(0).z, sea.Heave(0).z);
+  EXPECT_EQ(stepper.At(12.3456789).z, sea.Heave(12.3456789).z);
+  EXPECT_NEAR(stepper.At(12.346).z, sea.Heave(12.346).z, 1e-12);
+}
+
 }  // namespace
 }  // namespace ahc

@@ -35,16 +35,15 @@ std::unique_ptr<Vessel> Vessel::Create(const mjModel* m, int instance) {
       new Vessel(std::move(sea), m->jnt_qposadr[joint], m->jnt_dofadr[joint], mass));
 }
 
-HeaveSample Vessel::HeaveAt(double t) const {
-  if (t != cached_t_) {
-    cached_ = sea_.Heave(t);
-    cached_t_ = t;
+HeaveSample Vessel::HeaveAt(const mjModel* m, double t) const {
+  if (!stepper_ || stepper_->dt() != m->opt.timestep) {
+    stepper_ = std::make_unique<HeaveStepper>(&sea_, m->opt.timestep);
   }
-  return cached_;
+  return stepper_->At(t);
 }
 
 void Vessel::Compute(const mjModel* m, mjData* d, int instance, int capability) const {
-  const HeaveSample s = HeaveAt(d->time);
+  const HeaveSample s = HeaveAt(m, d->time);
   if (capability & mjPLUGIN_PASSIVE) {
     d->qfrc_passive[dof_adr_] += HeaveDriveForce(subtree_mass_, -m->opt.gravity[2], s.zdd);
   }
@@ -58,7 +57,7 @@ void Vessel::Compute(const mjModel* m, mjData* d, int instance, int capability) 
 }
 
 void Vessel::Advance(const mjModel* m, mjData* d) const {
-  const HeaveSample s = HeaveAt(d->time);
+  const HeaveSample s = HeaveAt(m, d->time);
   d->qpos[qpos_adr_] = s.z;
   d->qvel[dof_adr_] = s.zd;
 }

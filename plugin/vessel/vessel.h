@@ -34,13 +34,16 @@ class Vessel {
  private:
   Vessel(SeaState sea, int qpos_adr, int dof_adr, double subtree_mass)
       : sea_(std::move(sea)), qpos_adr_(qpos_adr), dof_adr_(dof_adr), subtree_mass_(subtree_mass) {}
+  Vessel(const Vessel&) = delete;  // stepper_ points at sea_
+  Vessel& operator=(const Vessel&) = delete;
 
-  // The heave at one time, memoized: compute (passive, sensor) and the next step's compute ask for
-  // the time advance() just evaluated, so a step costs one evaluation instead of three. A pure
-  // function of t, per mjData: copies and parallel data stay bit-identical.
-  HeaveSample HeaveAt(double t) const;
-  mutable double cached_t_ = -1.0;
-  mutable HeaveSample cached_;
+  // The heave at one time: compute (passive, sensor) and the next step's compute ask for the
+  // step advance() just evaluated, so a step costs one evaluation instead of three; an irregular
+  // sea's components rotate as phasors from step to step (HeaveStepper, src/core/sea_state.h).
+  // Per mjData: parallel data and a reset rerun stay bit-identical. A changed model timestep
+  // rebuilds it.
+  HeaveSample HeaveAt(const mjModel* m, double t) const;
+  mutable std::unique_ptr<HeaveStepper> stepper_;
 
   SeaState sea_;
   int qpos_adr_;

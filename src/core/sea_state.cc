@@ -264,4 +264,75 @@ double SeaState::WaveElevation(double t) const {
   return eta;
 }
 
+HeaveStepper::HeaveStepper(const SeaState* sea, double dt)
+    : sea_(sea), dt_(dt),
+      phasors_(sea->params().kind == SeaStateParams::Kind::kIrregular && dt > 0) {
+  if (!phasors_) return;
+  const auto& comps = sea->components();
+  c_.resize(comps.size());
+  s_.resize(comps.size());
+  rc_.resize(comps.size());
+  rs_.resize(comps.size());
+  for (size_t i = 0; i < comps.size(); ++i) {
+    rc_[i] = std::cos(comps[i].omega * dt);
+    rs_[i] = std::sin(comps[i].omega * dt);
+  }
+}
+
+HeaveSample HeaveStepper::Sum(double t) const {
+  HeaveSample raw;
+  const auto& comps = sea_->components();
+  for (size_t i = 0; i < comps.size(); ++i) {
+    const double a = comps[i].heave_amplitude, w = comps[i].omega;
+    raw.z += a * c_[i];
+    raw.zd -= a * w * s_[i];
+    raw.zdd -= a * w * w * c_[i];
+  }
+  double r, rd, rdd;
+  SeaRamp(t, sea_->params().ramp, &r, &rd, &rdd);
+  return {r * raw.z, rd * raw.z + r * raw.zd, rdd * raw.z + 2.0 * rd * raw.zd + r * raw.zdd};
+}
+
+HeaveSample HeaveStepper::At(double t) {
+  if (!phasors_) {
+    if (t != exact_t_) {
+      last_ = sea_->Heave(t);
+      exact_t_ = t;
+    }
+    return last_;
+  }
+  const long step = std::lround(t / dt_);
+  if (std::abs(t - step * dt_) > 1e-6 * dt_) {
+    // Off the step grid (another timestep, an arbitrary time): directly, and resync after.
+    step_ = -2;  // no step follows on from this
+    return sea_->Heave(t);
+  }
+  if (step == step_) return last_;
+  const auto& comps = sea_->components();
+  auto rotate = [&] {
+    for (size_t i = 0; i < comps.size(); ++i) {
+      const double c = c_[i] * rc_[i] - s_[i] * rs_[i];
+      s_[i] = s_[i] * rc_[i] + c_[i] * rs_[i];
+      c_[i] = c;
+    }
+  };
+  // Direct at every multiple of kResync, rotated from it otherwise: the phasors at a step are
+  // a function of the step alone (a copy, a reset or a jump replays from the last multiple).
+  const long base = step - ((step % kResync) + kResync) % kResync;
+  if (step == step_ + 1 && step != base) {
+    rotate();
+  } else {
+    const double ts = base * dt_;
+    for (size_t i = 0; i < comps.size(); ++i) {
+      const double arg = comps[i].omega * ts + comps[i].heave_phase;
+      c_[i] = std::cos(arg);
+      s_[i] = std::sin(arg);
+    }
+    for (long k = base; k < step; ++k) rotate();
+  }
+  step_ = step;
+  last_ = Sum(step * dt_);
+  return last_;
+}
+
 }  // namespace ahc

@@ -92,6 +92,34 @@ class SeaState {
   std::vector<double> second_derivative_;  // spline moments at the knots
 };
 
+// The heave of a sea state stepped at a fixed dt, for one user (one mjData): an irregular sea's
+// components as rotating phasors, e^{i(omega_i t + phase_i)} advanced by the precomputed
+// e^{i omega_i dt} when asked for the next step, and evaluated directly at every multiple of
+// kResync steps. The phasors at step k are those evaluated at the multiple below k rotated on to
+// k, a function of k alone: a copied or reset mjData (which builds its own) and a jump (which
+// replays from the multiple) give the values a straight run does. Steps are round(t / dt), so a
+// time whose last bits differ (d->time set from the step index, or advanced by MuJoCo) asks for
+// the same step. Rounding grows by about 1e-16 per rotation, so the heave stays within 1e-11 m
+// of SeaState::Heave (tests/water_test.cc: 9e-12 m over 3 h at 1 ms, Hs 8 m). Other kinds:
+// SeaState::Heave, memoized on the exact time. A time off the step grid is evaluated directly.
+class HeaveStepper {
+ public:
+  static constexpr int kResync = 1000;
+  HeaveStepper(const SeaState* sea, double dt);
+  HeaveSample At(double t);
+  double dt() const { return dt_; }
+
+ private:
+  HeaveSample Sum(double t) const;  // from the phasors, the ramp at t
+  const SeaState* sea_;
+  double dt_;
+  bool phasors_;
+  std::vector<double> c_, s_, rc_, rs_;  // cos, sin of each phase; of its rotation per step
+  long step_ = -2;  // the step the phasors hold (-2: none)
+  double exact_t_ = -1;  // other kinds: the memo's time
+  HeaveSample last_;
+};
+
 // The C2 smootherstep start-up ramp r(t) of duration T (r(0) = r'(0) = r''(0) = 0, r = 1 for
 // t >= T) and its derivatives: the heave and the waves start from rest with it.
 void SeaRamp(double t, double duration, double* r, double* rd, double* rdd);
