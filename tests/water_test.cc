@@ -85,25 +85,31 @@ TEST(Water, FreeSurfaceConditionAndDeepWaterLimit) {
 }
 
 
-// The fast wave field (sorted components, decayed ones skipped, phases prepared at a nearby x, the
-// ramp) against the plain sum over every component, on a 400-component JONSWAP sea: after the
-// ramp the two agree to within 1e-3 of the surface velocity scale at every depth, the elevation
-// to 1e-9 m; at t = 0 the water is at rest.
-TEST(Water, WaveFieldMatchesThePlainSumAfterTheRamp) {
+// A 400-component JONSWAP sea (gamma 3.3, band 0.5-5 x the peak, RAO peak 1.5 at 8 s, 10 s ramp).
+SeaStateParams Jonswap(double hs, double tp, uint64_t seed) {
   SeaStateParams p;
   p.kind = SeaStateParams::Kind::kIrregular;
-  p.hs = 3;
-  p.tp = 8;
+  p.hs = hs;
+  p.tp = tp;
   p.gamma = 3.3;
   p.sigma_a = 0.07;
   p.sigma_b = 0.09;
-  p.seed = 7;
+  p.seed = seed;
   p.components = 400;
   p.band_low = 0.5;
   p.band_high = 5;
   p.rao_peak_period = 8;
   p.rao_peak = 1.5;
   p.ramp = 10;
+  return p;
+}
+
+// The fast wave field (sorted components, decayed ones skipped, phases prepared at a nearby x, the
+// ramp) against the plain sum over every component, on a 400-component JONSWAP sea: after the
+// ramp the two agree to within 1e-3 of the surface velocity scale at every depth, the elevation
+// to 1e-9 m; at t = 0 the water is at rest.
+TEST(Water, WaveFieldMatchesThePlainSumAfterTheRamp) {
+  const SeaStateParams p = Jonswap(3, 8, 7);
   const SeaState sea(p);
   const std::vector<WaveComponent> comps = sea.SurfaceComponents();
   for (double depth : {0.0, 80.0}) {
@@ -261,20 +267,7 @@ TEST(Hydro, DnvSplashZoneLimit) {
 // at a step does not depend on the path to it; a jump back (a reset) and a time off the grid are
 // evaluated directly.
 TEST(SeaState, HeavePhasorsStayWithinANanometreOverThreeHours) {
-  SeaStateParams p;
-  p.kind = SeaStateParams::Kind::kIrregular;
-  p.hs = 8;
-  p.tp = 11;
-  p.gamma = 3.3;
-  p.sigma_a = 0.07;
-  p.sigma_b = 0.09;
-  p.seed = 3;
-  p.components = 400;
-  p.band_low = 0.5;
-  p.band_high = 5;
-  p.rao_peak_period = 8;
-  p.rao_peak = 1.5;
-  p.ramp = 10;
+  const SeaStateParams p = Jonswap(8, 11, 3);
   const SeaState sea(p);
   const double dt = 0.001;
   HeaveStepper stepper(&sea, dt);

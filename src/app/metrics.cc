@@ -115,18 +115,6 @@ void Metrics::ReadRope(const mjModel* m, int sensor) {
   paid_out_adr_ = FindColumn(m, "paid_out").adr;
 }
 
-namespace {
-
-int FirstInstance(const mjModel* m, const char* plugin) {
-  for (int i = 0; i < m->nplugin; ++i) {
-    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
-    if (p && std::string(p->name) == plugin) return i;
-  }
-  return -1;
-}
-
-}  // namespace
-
 void Metrics::ReadBounds(const mjModel* m) {
   const int i = FirstInstance(m, "ahc.controller");
   if (i < 0) return;

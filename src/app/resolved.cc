@@ -18,14 +18,6 @@
 namespace ahc::app {
 namespace {
 
-int FirstInstance(const mjModel* m, const char* plugin) {
-  for (int i = 0; i < m->nplugin; ++i) {
-    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
-    if (p && std::string(p->name) == plugin) return i;
-  }
-  return -1;
-}
-
 // YAML scalar: quoted where it is text.
 std::string Scalar(const ParamSpec& spec, const std::string& value) {
   if (spec.kind == ParamKind::kText || spec.kind == ParamKind::kChoice) return "\"" + value + "\"";

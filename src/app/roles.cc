@@ -163,6 +163,14 @@ Column RoleColumn(const mjModel* m, Role role) {
   return c;
 }
 
+int FirstInstance(const mjModel* m, const char* plugin) {
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    if (p && std::string(p->name) == plugin) return i;
+  }
+  return -1;
+}
+
 int RoleSensor(const mjModel* m, Role role) { return RoleColumn(m, role).sensor; }
 int RoleAddress(const mjModel* m, Role role) { return RoleColumn(m, role).adr; }
 

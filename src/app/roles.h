@@ -52,6 +52,8 @@ Column FindColumn(const mjModel* m, std::string_view name);
 Column RoleColumn(const mjModel* m, Role role);
 int RoleSensor(const mjModel* m, Role role);   // its sensor id, or -1
 int RoleAddress(const mjModel* m, Role role);  // its sensordata address, or -1
+// The first instance of the named plugin in the model, or -1.
+int FirstInstance(const mjModel* m, const char* plugin);
 // Refuses a model that lacks a scored role, naming every missing one and how to declare it.
 void RequireScoredRoles(const mjModel* m, const char* model_name);
 
