@@ -86,7 +86,7 @@ TEST(Runner, BadModelConfigLosesNothing) {
   const fs::path out = TempDir("bad_model");
   Scenario s = Parse("model: ../ahc_scene.xml\nduration: 1\nsettle: 0\n");
   s.sea.emplace_back("amplitude", "0.2x");
-  const std::string e = ErrorOf([&] { RunScenario(s, out.string(), {false, false, false}); });
+  const std::string e = ErrorOf([&] { RunScenario(s, out.string(), RunOptions::DataOnly()); });
   EXPECT_NE(e.find("ahc.vessel attribute amplitude = \"0.2x\": not a number"), std::string::npos)
       << e;
   EXPECT_FALSE(fs::exists(out));
@@ -95,7 +95,7 @@ TEST(Runner, BadModelConfigLosesNothing) {
 nlohmann::json RunRegular(const std::string& name, const std::string& extra) {
   const Scenario s = Parse("model: ../ahc_scene.xml\nduration: 60\nsettle: 20\n"
                            "sea:\n  kind: regular\n  amplitude: 0.2\n  period: 8\n" + extra);
-  return RunScenario(s, TempDir(name).string(), {false, false, false}).metrics;
+  return RunScenario(s, TempDir(name).string(), RunOptions::DataOnly()).metrics;
 }
 
 // The rig scene with every sensor the metrics read and every plugin instance renamed, its roles
@@ -147,7 +147,7 @@ TEST(Runner, RenamedSceneGivesTheSameMetrics) {
                            "  tp: 7\n  seed: 3\n";
   auto run = [&](const std::string& model, const char* out) {
     const Scenario s = Parse("model: " + model + "\n" + body);
-    return RunScenario(s, TempDir(out).string(), {false, false, false}).metrics;
+    return RunScenario(s, TempDir(out).string(), RunOptions::DataOnly()).metrics;
   };
   const nlohmann::json a = run("../ahc_scene.xml", "renamed_a");
   const nlohmann::json b = run((dir / "renamed.xml").string(), "renamed_b");
@@ -201,8 +201,8 @@ TEST(Runner, SameSeedGivesByteIdenticalTimeseries) {
   const Scenario s = Parse("model: ../ahc_scene.xml\nduration: 20\nsettle: 5\n"
                            "sea:\n  kind: irregular\n  hs: 2\n  tp: 8\n  seed: 11\n");
   const fs::path a = TempDir("det_a"), b = TempDir("det_b");
-  RunScenario(s, a.string(), {false, false, false});
-  RunScenario(s, b.string(), {false, false, false});
+  RunScenario(s, a.string(), RunOptions::DataOnly());
+  RunScenario(s, b.string(), RunOptions::DataOnly());
   const std::string ca = Slurp(a / "timeseries.csv"), cb = Slurp(b / "timeseries.csv");
   EXPECT_GT(ca.size(), 10000u);
   EXPECT_EQ(ca, cb);
@@ -215,7 +215,7 @@ TEST(Runner, SameSeedGivesByteIdenticalTimeseries) {
   }
   const Scenario other = Parse("model: ../ahc_scene.xml\nduration: 20\nsettle: 5\n"
                                "sea:\n  kind: irregular\n  hs: 2\n  tp: 8\n  seed: 12\n");
-  RunScenario(other, b.string(), {false, false, false});
+  RunScenario(other, b.string(), RunOptions::DataOnly());
   EXPECT_NE(ca, Slurp(b / "timeseries.csv"));
 }
 
@@ -264,7 +264,7 @@ TEST(Runner, WritesFramesAtTheRequestedSize) {
   const Scenario s = Parse("model: ../ahc_scene.xml\nduration: 1\nsettle: 0\n"
                            "render:\n  fps: 4\n  width: 200\n  height: 120\n");
   const fs::path out = TempDir("frames");
-  const RunResult r = RunScenario(s, out.string(), {true, false, false});
+  const RunResult r = RunScenario(s, out.string(), RunOptions::Frames());
   EXPECT_EQ(r.frames, 5);  // t = 0, 0.25, 0.5, 0.75, 1
   EXPECT_EQ(r.metrics["frames"], 5);
   const std::string png = Slurp(out / "frames" / "frame_00004.png");
@@ -315,7 +315,7 @@ namespace {
 
 TEST(Runner, OpenLoopValveRunsTheRodIntoItsStops) {
   const Scenario s = LoadScenario(kScenarios + "/endstop.yaml", {"render.enabled=false"});
-  const nlohmann::json j = RunScenario(s, TempDir("endstop").string(), {false, false, false}).metrics;
+  const nlohmann::json j = RunScenario(s, TempDir("endstop").string(), RunOptions::DataOnly()).metrics;
   std::printf("open-loop square valve: rod in [%.4f, %.4f] m, endstop_hits %d\n",
               j["piston_position_min"].get<double>(), j["piston_position_max"].get<double>(),
               j["endstop_hits"].get<int>());
@@ -487,9 +487,9 @@ TEST(Runner, ResolvedScenarioRerunsTheRun) {
   for (const auto& [file, sets] : cases) {
     const Scenario s = LoadScenario(kSource + "/models/scenarios/" + file, sets);
     const fs::path a = TempDir("resolved_a"), b = TempDir("resolved_b");
-    RunScenario(s, a.string(), {false, false, false});
+    RunScenario(s, a.string(), RunOptions::DataOnly());
     const Scenario again = LoadScenario((a / "scenario.resolved.yaml").string(), {});
-    RunScenario(again, b.string(), {false, false, false});
+    RunScenario(again, b.string(), RunOptions::DataOnly());
     const std::string x = Slurp(a / "timeseries.csv"), y = Slurp(b / "timeseries.csv");
     std::printf("%s rerun from scenario.resolved.yaml: %zu bytes, %s\n", file.c_str(), x.size(),
                 x == y ? "byte-identical" : "DIFFERENT");

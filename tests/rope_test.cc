@@ -255,8 +255,8 @@ TEST(Rope, CompensatesAtDepth) {
     off_sets.push_back("controller.kind=off");
     const Scenario off = LoadScenario(file, off_sets);
     const fs::path dir = fs::temp_directory_path() / ("ahc_rope_depth_" + std::to_string(getpid()));
-    const auto a = RunScenario(on, (dir / "on").string(), {false, false, false}).metrics;
-    const auto b = RunScenario(off, (dir / "off").string(), {false, false, false}).metrics;
+    const auto a = RunScenario(on, (dir / "on").string(), RunOptions::DataOnly()).metrics;
+    const auto b = RunScenario(off, (dir / "off").string(), RunOptions::DataOnly()).metrics;
     std::printf("%s m: reduction %.4f (uncompensated %.4f), payload rms %.2f mm (%.1f mm), hits "
                 "%d, top tension %.1f..%.1f kN (%.1f..%.1f), MBL use %.3f, paid out %.3f m\n",
                 length, a["heave_reduction"].get<double>(), b["heave_reduction"].get<double>(),

@@ -28,6 +28,10 @@ struct RunOptions {
   bool video = true;      // run.mp4 when ffmpeg is on PATH
   // The command line as typed, for metrics.json (empty: not run from the command line).
   std::string command_line;
+  // A run that writes only its data: no frames, no progress, no video.
+  static RunOptions DataOnly() { return {false, false, false, ""}; }
+  // The same with frames.
+  static RunOptions Frames() { return {true, false, false, ""}; }
 };
 
 struct RunResult {
