@@ -499,5 +499,32 @@ TEST(Runner, ResolvedScenarioRerunsTheRun) {
   }
 }
 
+// `ahc predict` on a run's timeseries.csv: it finds time and crane_tip_z by name (or the column
+// --column names), writes the error figures beside the prediction, predicts better than the
+// delayed measurement on the regular sea, and refuses an --out that is its input and a column
+// the file lacks, by name.
+TEST(Cli, PredictReadsARunsColumns) {
+  const std::string ahc = std::string(AHC_BINARY_DIR) + "/bin/ahc";
+  const fs::path dir = TempDir("predict");
+  std::string log;
+  ASSERT_EQ(Shell(ahc + " run " + kSource + "/models/scenarios/default.yaml --out " +
+                  dir.string() + " --set duration=40 --no-render", &log), 0) << log;
+  const std::string csv = (dir / "timeseries.csv").string();
+  ASSERT_EQ(Shell(ahc + " predict --input " + csv + " --horizon 0.5 --out " +
+                  (dir / "pred.csv").string(), &log), 0) << log;
+  const nlohmann::json e = nlohmann::json::parse(Slurp(dir / "pred.json"));
+  std::printf("predict on a run's crane_tip_z: SMOPA %.4f, delayed %.4f\n",
+              e["smopa"].get<double>(), e["delayed"].get<double>());
+  EXPECT_LT(e["smopa"].get<double>(), 0.5 * e["delayed"].get<double>());
+  EXPECT_EQ(Shell(ahc + " predict --input " + csv + " --horizon 0.5 --column heave_ref --out " +
+                  (dir / "ref.csv").string(), &log), 0) << log;
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir / "ref.json"))["column"], "heave_ref");
+  EXPECT_EQ(Shell(ahc + " predict --input " + csv + " --horizon 0.5 --out " + csv, &log), 2);
+  EXPECT_NE(log.find("is the input"), std::string::npos) << log;
+  EXPECT_EQ(Shell(ahc + " predict --input " + csv + " --horizon 0.5 --column nope --out " +
+                  (dir / "x.csv").string(), &log), 2);
+  EXPECT_NE(log.find("the column \"nope\""), std::string::npos) << log;
+}
+
 }  // namespace
 }  // namespace ahc::app

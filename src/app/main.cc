@@ -206,17 +206,21 @@ struct StudyCommand {
 };
 
 struct PredictCommand {
-  std::string input, out;
+  std::string input, out, column;
   double horizon = 0.5;
   CLI::App* cmd = nullptr;
   void Add(CLI::App& app) {
-    cmd = app.add_subcommand("predict", "SMOPA heave prediction on a t,z record");
-    cmd->add_option("--input", input, "t,z CSV (uniform samples)")->required();
+    cmd = app.add_subcommand("predict", "SMOPA heave prediction on a t,z record or a run's CSV");
+    cmd->add_option("--input", input, "CSV with a t (or time) column, uniform samples")
+        ->required();
+    cmd->add_option("--column", column,
+                    "the column to predict (default: z, or crane_tip_z of a timeseries.csv)");
     cmd->add_option("--horizon", horizon, "prediction horizon H [s]")->required();
-    cmd->add_option("--out", out, "output t,z_pred CSV")->required();
+    cmd->add_option("--out", out, "output t,z_pred CSV (the error figures go to its .json)")
+        ->required();
   }
   int Exec() const {
-    const nlohmann::json e = ahc::app::Predict(input, horizon, out);
+    const nlohmann::json e = ahc::app::Predict(input, horizon, out, column);
     std::printf("relative RMS error of z(t+%.3g s), after %.0f s lock-on (%ld samples):\n",
                 horizon, e["lock_on"].get<double>(), e["samples_scored"].get<long>());
     std::printf("  SMOPA                %.4f\n", e["smopa"].get<double>());

@@ -2,18 +2,27 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 
+#include "src/app/study.h"
 #include "src/core/params.h"
 #include "src/core/predictor.h"
 #include "src/core/sea_state.h"
 
 namespace ahc::app {
 
-nlohmann::json Predict(const std::string& input, double horizon, const std::string& out) {
+nlohmann::json Predict(const std::string& input, double horizon, const std::string& out,
+                       const std::string& column) {
   if (!(horizon > 0 && horizon <= 10)) {
     FailConfig("--horizon = " + FormatNumber(horizon) + ": out of range; allowed: (0, 10] s");
   }
-  const HeaveRecord rec = HeaveRecord::Read(input, "--input");
+  std::error_code ec;
+  if (std::filesystem::equivalent(input, out, ec)) {
+    FailConfig("--out \"" + out + "\": is the input; the prediction would overwrite it");
+  }
+  HeaveRecord rec;
+  ReadSignal(input, column, &rec.t, &rec.z);
   const size_t n = rec.t.size();
   const double dt = (rec.t.back() - rec.t.front()) / (n - 1);
   for (size_t i = 1; i < n; ++i) {
@@ -53,13 +62,20 @@ nlohmann::json Predict(const std::string& input, double horizon, const std::stri
   }
   if (count == 0) FailConfig("input \"" + input + "\": too short for horizon " +
                              FormatNumber(horizon) + " s after the lock-on");
-  return {{"horizon", horizon},
-          {"samples_scored", count},
-          {"lock_on", lock_on},
-          {"smopa", std::sqrt(es / rms)},
-          {"delayed", std::sqrt(ed / rms)},
-          {"ar", std::sqrt(ea / rms)},
-          {"modes_hz", smopa.frequencies()}};
+  const nlohmann::json result = {{"input", input},
+                                 {"column", column.empty() ? "z or crane_tip_z" : column},
+                                 {"horizon", horizon},
+                                 {"samples_scored", count},
+                                 {"lock_on", lock_on},
+                                 {"smopa", std::sqrt(es / rms)},
+                                 {"delayed", std::sqrt(ed / rms)},
+                                 {"ar", std::sqrt(ea / rms)},
+                                 {"modes_hz", smopa.frequencies()}};
+  // The error figures beside the prediction: PRED.csv -> PRED.json.
+  std::filesystem::path json_path(out);
+  json_path.replace_extension(".json");
+  std::ofstream(json_path) << result.dump(2) << "\n";
+  return result;
 }
 
 }  // namespace ahc::app

@@ -12,7 +12,10 @@ namespace ahc::app {
 // samples up to t). Returns relative RMS errors (to the RMS of z) of SMOPA, the delayed
 // measurement and AR(40) against the record's own z(t+H), after a 2-minute lock-on (or the first
 // fifth of a shorter record). Throws ConfigError on bad input.
-nlohmann::json Predict(const std::string& input, double horizon, const std::string& out);
+// `column`: the signal to predict ("": z of a t,z record, or crane_tip_z of a run's
+// timeseries.csv); the error figures are returned and written beside `out` (.json).
+nlohmann::json Predict(const std::string& input, double horizon, const std::string& out,
+                       const std::string& column = "");
 
 }  // namespace ahc::app
 

@@ -115,8 +115,11 @@ nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots) {
 
 namespace {
 
-// t and crane-tip heave from a t,z record or a run's timeseries.csv.
-void ReadHeave(const std::string& path, std::vector<double>* t, std::vector<double>* z) {
+
+}  // namespace
+
+void ReadSignal(const std::string& path, const std::string& column, std::vector<double>* t,
+                std::vector<double>* z) {
   std::ifstream in(path);
   if (!in) FailConfig("--input \"" + path + "\": cannot be opened");
   std::string header;
@@ -128,11 +131,14 @@ void ReadHeave(const std::string& path, std::vector<double>* t, std::vector<doub
   int it = -1, iz = -1;
   for (int i = 0; i < static_cast<int>(cols.size()); ++i) {
     if (cols[i] == "t" || cols[i] == "time") it = i;
-    if (cols[i] == "z" || cols[i] == "crane_tip_z") iz = i;
+    const bool wanted = column.empty() ? (cols[i] == "z" || cols[i] == "crane_tip_z")
+                                       : cols[i] == column;
+    if (wanted) iz = i;
   }
   if (it < 0 || iz < 0) {
-    FailConfig("--input \"" + path + "\" line 1: header \"" + header +
-               "\"; expected t,z or a timeseries.csv with time and crane_tip_z");
+    FailConfig("--input \"" + path + "\" line 1: header \"" + header + "\"; expected " +
+               (column.empty() ? std::string("t,z or a timeseries.csv with time and crane_tip_z")
+                               : "a t or time column and the column \"" + column + "\""));
   }
   std::string line;
   for (int number = 2; std::getline(in, line); ++number) {
@@ -157,12 +163,10 @@ void ReadHeave(const std::string& path, std::vector<double>* t, std::vector<doub
   if (t->size() < 4) FailConfig("--input \"" + path + "\": fewer than 4 samples");
 }
 
-}  // namespace
-
 nlohmann::json IdealStudy(const std::string& input, const std::string& out_dir,
                           const IdealOptions& o) {
   std::vector<double> t, z;
-  ReadHeave(input, &t, &z);
+  ReadSignal(input, "", &t, &z);
   const double span = t.back() - t.front();
   if (!(o.dt > 0) || o.dt > span / 4) {
     FailConfig("--dt = " + FormatNumber(o.dt) + " s: must be in (0, " + FormatNumber(span / 4) +

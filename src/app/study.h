@@ -28,6 +28,12 @@ struct IdealOptions {
   double dt = 0.05;          // [s]
   double position_bound = 0.12, velocity_bound = 0.09, acceleration_bound = 0.1;
 };
+// A signal from a CSV: the t (or time) column and `column` ("": z, or crane_tip_z of a run's
+// timeseries.csv), strictly increasing in t, at least 4 rows. Throws ConfigError naming the file,
+// the line and what is wrong (as --input).
+void ReadSignal(const std::string& path, const std::string& column, std::vector<double>* t,
+                std::vector<double>* z);
+
 nlohmann::json IdealStudy(const std::string& input, const std::string& out_dir,
                           const IdealOptions& options);
 
