@@ -61,7 +61,6 @@ class WaveField {
   };
   const Phases& Prepare(double x0, double t, Phases* out) const;
 
-  bool still() const { return waves_.empty(); }
   // Below every trough and below the reach of every component: water at rest, surely wet.
   bool Deep(double z) const {
     return waves_.empty() || (z < -amplitude_sum_ && waves_.front().k * -z > 7.6);
@@ -71,7 +70,6 @@ class WaveField {
   WaterKinematics At(double x, double z, double t) const;
   double Elevation(const Phases& phases, double x) const;
   double Elevation(double x, double t) const;
-  double depth() const { return depth_; }
   double crest() const { return amplitude_sum_; }  // no elevation exceeds it [m]
 
  private:

@@ -110,10 +110,6 @@ WireRope::WireRope(const WireRopeParams& p, double length, double payload_mass,
   tau_ = 2 * p.damping_ratio / omega;
 }
 
-double WireRope::StaticTopTension(double w) const {
-  return w + mu_ * g_.norm() * (length_ - 0.5 * l_);
-}
-
 double WireRope::StaticHangingLength(double w) const {
   const double g = g_.norm();
   double sum = 0;

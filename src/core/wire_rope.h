@@ -137,8 +137,7 @@ class WireRope {
                      double* state) const;
   // The static chain hung from `top` along the unit `down` for payload weight W at the hook.
   StaticChain Static(const Vec3& top, const Vec3& down, double payload_weight) const;
-  // In air: the top segment's tension (W + mu g (L - l/2)) and the stretched hanging length.
-  double StaticTopTension(double payload_weight) const;
+  // In air: the stretched hanging length.
   double StaticHangingLength(double payload_weight) const;
   double payload_mass() const { return payload_mass_; }
   const RopeWater& water() const { return water_; }
