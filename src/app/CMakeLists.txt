@@ -12,6 +12,7 @@ add_library(ahc_app STATIC
   metrics.cc
   roles.cc
   renderer.cc
+  case.cc
   runner.cc
   params_cmd.cc
   study.cc

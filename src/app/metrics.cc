@@ -24,27 +24,6 @@ int SensorAdr(const mjModel* m, Role role, int* id = nullptr) {
   return s < 0 ? -1 : m->sensor_adr[s];
 }
 
-double Mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? 0 : s / v.size();
-}
-
-double Rms(const std::vector<double>& v) {
-  const double mu = Mean(v);
-  double s = 0;
-  for (double x : v) s += (x - mu) * (x - mu);
-  return v.empty() ? 0 : std::sqrt(s / v.size());
-}
-
-double StdDev(const std::vector<double>& v) {
-  if (v.empty()) return 0.0;
-  const double mu = Mean(v);
-  double sum = 0;
-  for (double x : v) sum += (x - mu) * (x - mu);
-  return std::sqrt(sum / v.size());
-}
-
 nlohmann::json OrNull(bool ok, double v) { return ok ? nlohmann::json(v) : nlohmann::json(); }
 
 }  // namespace
@@ -53,6 +32,15 @@ void Metrics::Channel::Extremes(double v) {
   min = seen ? std::min(min, v) : v;
   max = seen ? std::max(max, v) : v;
   seen = true;
+}
+
+void Metrics::Channel::Residual(double v) {
+  rmin = count > 0 ? std::min(rmin, v) : v;
+  rmax = count > 0 ? std::max(rmax, v) : v;
+  ++count;
+  const double delta = v - mean;
+  mean += delta / count;
+  m2 += delta * (v - mean);
 }
 
 Metrics::Metrics(const mjModel* m, double settle) : settle_(settle), dt_(m->opt.timestep) {
@@ -148,7 +136,7 @@ void Metrics::Add(double t, const mjtNum* sensordata) {
     if (c.adr < 0) return;
     const double v = sensordata[c.adr];
     c.Extremes(v);
-    if (residual) c.values.push_back(v);
+    if (residual) c.Residual(v);
   };
   sample(crane_);
   if (paid_out_adr_ >= 0) {
@@ -159,7 +147,7 @@ void Metrics::Add(double t, const mjtNum* sensordata) {
     // About its descent: a winch's pay-out is not heave.
     const double z = sensordata[payload_.adr] + (paid_out_adr_ >= 0 ? paid_out_ - paid_out_start_ : 0);
     payload_.Extremes(z);
-    if (residual) payload_.values.push_back(z);
+    if (residual) payload_.Residual(z);
   }
   sample(payload_tension_);
   sample(piston_pos_);
@@ -226,20 +214,15 @@ void Metrics::Add(double t, const mjtNum* sensordata) {
 
 nlohmann::json Metrics::Finish() const {
   nlohmann::json j;
-  const bool vessel = crane_.adr >= 0 && !crane_.values.empty();
-  const bool payload = payload_.adr >= 0 && !payload_.values.empty();
-  const double vessel_rms = vessel ? Rms(crane_.values) : 0;
-  const double payload_rms = payload ? Rms(payload_.values) : 0;
+  const bool vessel = crane_.adr >= 0 && crane_.count > 0;
+  const bool payload = payload_.adr >= 0 && payload_.count > 0;
+  const double vessel_rms = crane_.StdDev();
+  const double payload_rms = payload_.StdDev();
   j["vessel_heave_rms"] = OrNull(vessel, vessel_rms);
   j["payload_heave_rms"] = OrNull(payload, payload_rms);
   j["heave_reduction"] = OrNull(vessel && payload && vessel_rms > 0,
                                 vessel_rms > 0 ? 1.0 - payload_rms / vessel_rms : 0.0);
-  double peak = 0;
-  if (payload) {
-    const double mu = Mean(payload_.values);
-    for (double z : payload_.values) peak = std::max(peak, std::abs(z - mu));
-  }
-  j["payload_heave_peak"] = OrNull(payload, peak);
+  j["payload_heave_peak"] = OrNull(payload, payload_.Peak());
 
   auto extremes = [&](const Channel& c, const char* lo, const char* hi) {
     j[lo] = OrNull(c.seen, c.min);
@@ -260,8 +243,8 @@ nlohmann::json Metrics::Finish() const {
                                                           : nlohmann::json();
   j["endstop_hit_times"] = hit_times_;
   extremes(tension_, "cable_tension_min", "cable_tension_max");
-  const bool tension = tension_.adr >= 0 && !tension_.values.empty();
-  j["cable_tension_mean"] = OrNull(tension, Mean(tension_.values));
+  const bool tension = tension_.adr >= 0 && tension_.count > 0;
+  j["cable_tension_mean"] = OrNull(tension, tension_.mean);
   j["cable_tension_static"] = OrNull(static_tension_ > 0, static_tension_);
   extremes(payload_tension_, "payload_tension_min", "payload_tension_max");
   j["rope_length_final"] = OrNull(paid_out_adr_ >= 0 && samples_ > 0, paid_out_);
@@ -277,7 +260,7 @@ nlohmann::json Metrics::Finish() const {
   double snap_max = 0;
   for (double p : counted.snap_peaks()) snap_max = std::max(snap_max, p);
   j["snap_tension_max"] = OrNull(!counted.snap_peaks().empty(), snap_max);
-  j["tension_std"] = OrNull(tension, tension ? StdDev(tension_.values) : 0.0);
+  j["tension_std"] = OrNull(tension, tension_.StdDev());
   // Damage-equivalent ranges over N_eq = 1 cycle per second of the residual window.
   RainflowCounter rf = rainflow_;
   rf.Finish();
@@ -291,7 +274,7 @@ nlohmann::json Metrics::Finish() const {
   j["overload_times"] = overload_times_;
   j["endstop_hits_after_overload"] = overload ? nlohmann::json(hits_after_overload_)
                                               : nlohmann::json();
-  j["samples"] = crane_.values.size();
+  j["samples"] = crane_.count;
   return j;
 }
 

@@ -6,6 +6,8 @@
 #ifndef AHC_APP_METRICS_H_
 #define AHC_APP_METRICS_H_
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -32,12 +34,20 @@ class Metrics {
   static constexpr double kAccelerationWindow = 0.1;
 
  private:
+  // One signal: its extremes over the whole run, and its residual (t >= settle) statistics
+  // streamed (Welford's mean and variance, the extremes): constant memory in the duration.
   struct Channel {
     int adr = -1;
-    std::vector<double> values;  // t >= settle
-    double min = 0, max = 0;     // whole run
+    double min = 0, max = 0;  // whole run
     bool seen = false;
+    long count = 0;           // residual samples
+    double mean = 0, m2 = 0;  // residual mean and sum of squared deviations
+    double rmin = 0, rmax = 0;
     void Extremes(double v);
+    void Residual(double v);
+    double StdDev() const { return count > 0 ? std::sqrt(m2 / count) : 0.0; }
+    // The largest deviation from the residual mean.
+    double Peak() const { return count > 0 ? std::max(rmax - mean, mean - rmin) : 0.0; }
   };
   void ReadBounds(const mjModel* m);    // from the ahc.controller block, if any
   void ReadCapacity(const mjModel* m);  // from the ahc.cylinder the rod joint carries, if any

@@ -15,7 +15,7 @@ struct OffscreenRenderer::Gl {
   std::vector<uint8_t> buffer;
 };
 
-OffscreenRenderer::OffscreenRenderer(mjModel* m, int width, int height, const std::string& camera)
+OffscreenRenderer::OffscreenRenderer(const mjModel* m, int width, int height, const std::string& camera)
     : gl_(new Gl), width_(width), height_(height) {
   // The GL context must be current before mjr_makeContext.
   gl_->context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
@@ -26,8 +26,13 @@ OffscreenRenderer::OffscreenRenderer(mjModel* m, int width, int height, const st
     FailConfig("render: OSMesaMakeCurrent failed for " + std::to_string(width) + "x" +
                std::to_string(height));
   }
-  if (m->vis.global.offwidth < width) m->vis.global.offwidth = width;
-  if (m->vis.global.offheight < height) m->vis.global.offheight = height;
+  if (m->vis.global.offwidth < width || m->vis.global.offheight < height) {
+    OSMesaDestroyContext(gl_->context);
+    FailConfig("render: the model's offscreen buffer (visual/global offwidth x offheight = " +
+               std::to_string(m->vis.global.offwidth) + "x" +
+               std::to_string(m->vis.global.offheight) + ") is smaller than the frame " +
+               std::to_string(width) + "x" + std::to_string(height));
+  }
 
   mjv_defaultCamera(&camera_);
   mjv_defaultOption(&option_);

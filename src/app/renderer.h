@@ -21,7 +21,7 @@ class OffscreenRenderer {
  public:
   // m's offscreen buffer is enlarged if smaller than width x height. Throws ConfigError if the
   // camera is unknown or the GL context cannot be made.
-  OffscreenRenderer(mjModel* m, int width, int height, const std::string& camera);
+  OffscreenRenderer(const mjModel* m, int width, int height, const std::string& camera);
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;

@@ -12,6 +12,7 @@
 #include <iterator>
 
 #include "plugin/config.h"
+#include "src/app/case.h"
 #include "src/app/metrics.h"
 #include "src/app/renderer.h"
 #include "src/app/resolved.h"
@@ -29,17 +30,6 @@ namespace ahc::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Steps per interval; the interval must be a whole number of model steps.
-long StepsPer(double interval, double dt, const std::string& key) {
-  const double n = interval / dt;
-  const long steps = std::lround(n);
-  if (steps < 1 || std::abs(n - steps) > 1e-6 * n) {
-    FailConfig(key + " = " + FormatNumber(interval) + " s: must be a positive multiple of the " +
-               "model timestep " + FormatNumber(dt) + " s");
-  }
-  return steps;
-}
 
 // Overlay lines, drawn when the model has the sensor (the MRU ones only when the controller
 // reads the MRU: otherwise they repeat the true heave).
@@ -143,84 +133,6 @@ class Progress {
   int last_ = -1;
 };
 
-}  // namespace
-
-namespace {
-
-// The seed of the model's (first) ahc.vessel sea state, if it has one.
-nlohmann::json SeaSeed(const mjModel* m) {
-  for (int i = 0; i < m->nplugin; ++i) {
-    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
-    if (!p || std::string(p->name) != "ahc.vessel") continue;
-    const ParamSet set = plugin::ReadConfig(m, i, SeaStateParams::Specs(), "ahc.vessel");
-    return set.Integer("seed");
-  }
-  return nullptr;
-}
-
-}  // namespace
-
-void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t) {
-  struct Kind {
-    int warning;
-    const char* what;
-    mjtObj obj;
-  };
-  static constexpr Kind kKinds[] = {{mjWARN_BADQPOS, "position (qpos)", mjOBJ_JOINT},
-                                    {mjWARN_BADQVEL, "velocity (qvel)", mjOBJ_DOF},
-                                    {mjWARN_BADQACC, "acceleration (qacc)", mjOBJ_DOF},
-                                    {mjWARN_BADCTRL, "control (ctrl)", mjOBJ_ACTUATOR}};
-  for (const Kind& k : kKinds) {
-    if (d->warning[k.warning].number == 0) continue;
-    const int index = d->warning[k.warning].lastinfo;
-    std::string name = "index " + std::to_string(index);
-    if (k.obj == mjOBJ_DOF && index >= 0 && index < m->nv) {
-      const char* j = mj_id2name(m, mjOBJ_JOINT, m->dof_jntid[index]);
-      name = std::string("joint \"") + (j ? j : "?") + "\" (dof " + std::to_string(index) + ")";
-    } else if (k.obj == mjOBJ_ACTUATOR && index >= 0 && index < m->nu) {
-      const char* a = mj_id2name(m, mjOBJ_ACTUATOR, index);
-      name = std::string("actuator \"") + (a ? a : "?") + "\"";
-    }
-    throw SimulationError("simulation diverged at t = " + FormatNumber(t) + " s: MuJoCo found a " +
-                          "NaN, Inf or huge " + k.what + " at " + name +
-                          " and reset the state (the model's timestep or an input is out of hand)");
-  }
-}
-
-std::vector<PluginOverride> ScenarioOverrides(const Scenario& s) {
-  std::vector<std::pair<std::string, std::string>> rope_attrs, placement;
-  for (const auto& kv : s.rope) (kv.first == "length" ? placement : rope_attrs).push_back(kv);
-  return {{"ahc.vessel", s.sea},         {"ahc.controller", s.controller},
-          {kPayloadOverride, s.payload}, {"ahc.rope", rope_attrs},
-          {"ahc.winch", s.winch},        {"ahc.water", s.water},
-          {kRopeLengthOverride, placement}};
-}
-
-namespace {
-
-// The open-loop valve command drives the first ahc.cylinder actuator: its ctrl address (-1: none).
-// Refuses a valve command the model cannot take.
-int ValveCtrl(const Scenario& s, const mjModel* m) {
-  int valve_ctrl = -1;
-  for (int i = 0; i < m->nactuator && valve_ctrl < 0; ++i) {
-    const int inst = m->actuator_plugin[i];
-    const mjpPlugin* p = inst >= 0 ? mjp_getPluginAtSlot(m->plugin[inst]) : nullptr;
-    if (p && std::string(p->name) == "ahc.cylinder") valve_ctrl = m->actuator_ctrladr[i];
-  }
-  const bool closed_loop = [&] {
-    for (const auto& [k, v] : s.controller) if (k == "kind") return v != "off";
-    return false;
-  }();
-  if (s.valve.kind != ValveCommand::Kind::kNone && closed_loop) {
-    FailConfig("valve.kind: an open-loop valve command needs controller.kind = off");
-  }
-  if (s.valve.kind != ValveCommand::Kind::kNone && valve_ctrl < 0) {
-    FailConfig("valve.kind: the scenario drives a valve but model \"" + s.model +
-               "\" has no ahc.cylinder actuator");
-  }
-  return valve_ctrl;
-}
-
 // The run folder's description of the run, written before it steps: the model as it ran, the
 // resolved scenario, the columns' units. What an earlier run left (frames, video) goes first.
 void WriteRunFolder(const Scenario& s, const mjModel* m, const fs::path& out,
@@ -263,98 +175,113 @@ void WriteFrame(const mjModel* m, mjData* d, double t, bool mru,
   WritePng(file.string(), renderer->Render(m, d, labels, values));
 }
 
-// The metrics and the run's provenance, as metrics.json has them.
-nlohmann::json RunMetrics(const Metrics& metrics, const Scenario& s, const mjModel* m,
-                          const RunOptions& options, double wall, int frames) {
-  nlohmann::json j = metrics.Finish();
-  j["sim_time"] = s.duration;
+// metrics.json: the case's results and the run's provenance.
+nlohmann::json RunMetrics(const Metrics& metrics, const Case& c, const RunOptions& options,
+                          double wall, int frames) {
+  const Scenario& s = c.scenario();
+  nlohmann::json j = CaseResults(metrics.Finish(), c);
   j["wall_time"] = wall;
   j["realtime_factor"] = wall > 0 ? s.duration / wall : 0.0;
   j["frames"] = frames;
-  j["settle"] = s.settle;
-  j["timestep"] = m->opt.timestep;
   j["ahc_version"] = AHC_VERSION;
   j["mujoco_version"] = mj_versionString();
   j["scenario"] = s.path.empty() ? nlohmann::json() : nlohmann::json(s.path);
   j["command_line"] =
       options.command_line.empty() ? nlohmann::json() : nlohmann::json(options.command_line);
-  j["seed"] = SeaSeed(m);
   return j;
 }
+
+// timeseries.csv: every column, every log.interval.
+class CsvSink : public Sink {
+ public:
+  CsvSink(const fs::path& file, const std::vector<Column>& cols, long every) : every_(every) {
+    for (const Column& c : cols) adrs_.push_back(c.adr);
+    csv_ = std::fopen(file.c_str(), "w");
+    if (!csv_) FailConfig("cannot write " + file.string());
+    std::fprintf(csv_, "time");
+    for (const Column& c : cols) std::fprintf(csv_, ",%s", c.name.c_str());
+    std::fprintf(csv_, "\n");
+  }
+  ~CsvSink() override { std::fclose(csv_); }
+  void Sample(long step, double t, const mjData* d) override {
+    if (step % every_ != 0) return;
+    std::fprintf(csv_, "%.9g", t);
+    for (int a : adrs_) std::fprintf(csv_, ",%.9g", d->sensordata[a]);
+    std::fprintf(csv_, "\n");
+  }
+
+ private:
+  std::FILE* csv_ = nullptr;
+  std::vector<int> adrs_;
+  long every_;
+};
+
+// frames/frame_NNNNN.png at render.fps, with the overlay.
+class FrameSink : public Sink {
+ public:
+  FrameSink(const Case& c, const fs::path& dir)
+      : m_(c.model()), dir_(dir), fps_(c.scenario().fps), mru_(UsesMru(c.model())),
+        renderer_(c.model(), c.scenario().width, c.scenario().height, c.scenario().camera) {
+    for (const OverlayLine& line : kOverlay) overlay_adr_.push_back(RoleAddress(m_, line.sensor));
+  }
+  void Sample(long, double t, const mjData* d) override {
+    if (t + 0.5 * m_->opt.timestep < frames_ / fps_) return;
+    char name[64];
+    std::snprintf(name, sizeof(name), "frame_%05d.png", frames_);
+    WriteFrame(m_, const_cast<mjData*>(d), t, mru_, overlay_adr_, &renderer_, dir_ / name);
+    ++frames_;
+  }
+  int frames() const { return frames_; }
+
+ private:
+  const mjModel* m_;
+  fs::path dir_;
+  double fps_;
+  bool mru_;
+  OffscreenRenderer renderer_;
+  std::vector<int> overlay_adr_;  // each overlay line's sensordata address (-1: not in the model)
+  int frames_ = 0;
+};
+
+class ProgressSink : public Sink {
+ public:
+  ProgressSink(bool enabled, double duration) : progress_(enabled), duration_(duration) {}
+  ~ProgressSink() override { progress_.Done(); }
+  void Sample(long, double t, const mjData*) override { progress_.Update(t, duration_); }
+
+ private:
+  Progress progress_;
+  double duration_;
+};
 
 }  // namespace
 
 RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOptions& options) {
   // Everything that can be refused is checked before the output folder is touched.
   const fs::path out(out_dir);
-  std::string resolved_xml;
-  ModelPtr model = LoadModel(s.model, ScenarioOverrides(s), &resolved_xml);
-  mjModel* m = model.get();
-  RequireScoredRoles(m, s.model.c_str());
-  const double dt = m->opt.timestep;
-  const long log_every = StepsPer(s.log_interval, dt, "log.interval");
-  const long steps = std::lround(s.duration / dt);
+  const Case c(s);
   const bool render = options.render && s.render;
-  DataPtr data(mj_makeData(m));
-  if (!data) FailConfig("model \"" + s.model + "\": mj_makeData failed");
-  mjData* d = data.get();
-  std::unique_ptr<OffscreenRenderer> renderer;
-  if (render) renderer = std::make_unique<OffscreenRenderer>(m, s.width, s.height, s.camera);
-  const bool mru = UsesMru(m);
-  const int valve_ctrl = ValveCtrl(s, m);
+  // The renderer is made (and a missing camera refused) before the folder is written.
+  std::unique_ptr<FrameSink> frames;
+  if (render) frames = std::make_unique<FrameSink>(c, out / "frames");
+  const std::vector<Column> cols = Columns(c.model());
+  WriteRunFolder(s, c.model(), out, c.resolved_xml(), cols, render);
 
-  const std::vector<Column> cols = Columns(m);
-  WriteRunFolder(s, m, out, resolved_xml, cols, render);
-  std::vector<int> adrs;
-  for (const Column& c : cols) adrs.push_back(c.adr);
-  std::FILE* csv = std::fopen((out / "timeseries.csv").c_str(), "w");
-  if (!csv) FailConfig("cannot write " + (out / "timeseries.csv").string());
-  std::fprintf(csv, "time");
-  for (const Column& c : cols) std::fprintf(csv, ",%s", c.name.c_str());
-  std::fprintf(csv, "\n");
-
-  Metrics metrics(m, s.settle);
-  std::vector<int> overlay_adr;  // each overlay line's sensordata address (-1: not in the model)
-  for (const OverlayLine& line : kOverlay) overlay_adr.push_back(RoleAddress(m, line.sensor));
-  Progress progress(options.progress);
-  int frames = 0;
-  const auto wall_start = std::chrono::steady_clock::now();
-  mj_resetData(m, d);
-  for (long step = 0; step <= steps; ++step) {
-    // After mj_step, sensordata and the kinematics describe the state at the step's start time.
-    const double t = step * dt;
-    d->time = t;  // exact multiples of dt: no drift from repeated addition
-    if (s.valve.kind != ValveCommand::Kind::kNone) d->ctrl[valve_ctrl] = s.valve.At(t);
-    if (step < steps) {
-      mj_step(m, d);
-      CheckSimulationWarnings(m, d, t);
-    } else {
-      mj_forward(m, d);
-    }
-    if (step % log_every == 0) {
-      std::fprintf(csv, "%.9g", t);
-      for (int a : adrs) std::fprintf(csv, ",%.9g", d->sensordata[a]);
-      std::fprintf(csv, "\n");
-    }
-    metrics.Add(t, d->sensordata);
-    if (render && t + 0.5 * dt >= frames / s.fps) {
-      char name[64];
-      std::snprintf(name, sizeof(name), "frame_%05d.png", frames);
-      WriteFrame(m, d, t, mru, overlay_adr, renderer.get(), out / "frames" / name);
-      ++frames;
-    }
-    progress.Update(t, s.duration);
+  Metrics metrics(c.model(), s.settle);
+  MetricsSink metrics_sink(&metrics);
+  double wall = 0;
+  {
+    CsvSink csv(out / "timeseries.csv", cols, c.log_every());
+    ProgressSink progress(options.progress, s.duration);
+    std::vector<Sink*> sinks = {&csv, &metrics_sink, &progress};
+    if (frames) sinks.push_back(frames.get());
+    wall = c.Simulate(sinks);
   }
-  progress.Done();
-  std::fclose(csv);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-
   RunResult result;
-  result.frames = frames;
-  result.metrics = RunMetrics(metrics, s, m, options, wall, frames);
+  result.frames = frames ? frames->frames() : 0;
+  result.metrics = RunMetrics(metrics, c, options, wall, result.frames);
   std::ofstream(out / "metrics.json") << result.metrics.dump(2) << "\n";
-  if (render && options.video && frames > 1 && OnPath("ffmpeg")) {
+  if (render && options.video && result.frames > 1 && OnPath("ffmpeg")) {
     if (!EncodeVideo((out / "frames").string(), s.fps, (out / "run.mp4").string())) {
       std::fprintf(stderr, "warning: ffmpeg failed; frames are in %s\n",
                    (out / "frames").c_str());

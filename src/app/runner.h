@@ -1,4 +1,5 @@
-// `ahc run`: one headless scenario run -> timeseries.csv, metrics.json, frames/*.png, run.mp4.
+// `ahc run`: one headless scenario run -> timeseries.csv, metrics.json, frames/*.png, run.mp4:
+// the case engine (case.h) with the run folder's sinks.
 #ifndef AHC_APP_RUNNER_H_
 #define AHC_APP_RUNNER_H_
 
@@ -7,20 +8,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/app/case.h"
 #include "src/app/model.h"
 #include "src/app/scenario.h"
 
 namespace ahc::app {
-
-// The simulation itself failed (MuJoCo reset the state after a NaN, Inf or huge value): the
-// message names the time and the quantity. Metrics written up to then would hide it, so none are.
-class SimulationError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// Throws SimulationError if MuJoCo raised a bad-state warning during the step that ended at t.
-void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t);
 
 struct RunOptions {
   bool render = true;     // AND-ed with the scenario's render.enabled
@@ -38,9 +30,6 @@ struct RunResult {
   nlohmann::json metrics;
   int frames = 0;
 };
-
-// The scenario's sea.* keys as overrides for the ahc.vessel instances.
-std::vector<PluginOverride> ScenarioOverrides(const Scenario& s);
 
 // Runs the scenario and writes its outputs into out_dir (created). Throws ConfigError on bad
 // input; nothing in out_dir is half-written on a config error found before stepping.

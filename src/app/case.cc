@@ -1,0 +1,153 @@
+#include "src/app/case.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "plugin/config.h"
+#include "src/app/metrics.h"
+#include "src/app/roles.h"
+#include "src/core/params.h"
+#include "src/core/sea_state.h"
+
+namespace ahc::app {
+namespace {
+
+// Steps per interval; the interval must be a whole number of model steps.
+long StepsPer(double interval, double dt, const std::string& key) {
+  const double n = interval / dt;
+  const long steps = std::lround(n);
+  if (steps < 1 || std::abs(n - steps) > 1e-6 * n) {
+    FailConfig(key + " = " + FormatNumber(interval) + " s: must be a positive multiple of the " +
+               "model timestep " + FormatNumber(dt) + " s");
+  }
+  return steps;
+}
+
+// The open-loop valve command drives the first ahc.cylinder actuator: its ctrl address (-1: none).
+// Refuses a valve command the model cannot take.
+int ValveCtrl(const Scenario& s, const mjModel* m) {
+  int valve_ctrl = -1;
+  for (int i = 0; i < m->nactuator && valve_ctrl < 0; ++i) {
+    const int inst = m->actuator_plugin[i];
+    const mjpPlugin* p = inst >= 0 ? mjp_getPluginAtSlot(m->plugin[inst]) : nullptr;
+    if (p && std::string(p->name) == "ahc.cylinder") valve_ctrl = m->actuator_ctrladr[i];
+  }
+  const bool closed_loop = [&] {
+    for (const auto& [k, v] : s.controller) if (k == "kind") return v != "off";
+    return false;
+  }();
+  if (s.valve.kind != ValveCommand::Kind::kNone && closed_loop) {
+    FailConfig("valve.kind: an open-loop valve command needs controller.kind = off");
+  }
+  if (s.valve.kind != ValveCommand::Kind::kNone && valve_ctrl < 0) {
+    FailConfig("valve.kind: the scenario drives a valve but model \"" + s.model +
+               "\" has no ahc.cylinder actuator");
+  }
+  return valve_ctrl;
+}
+
+// The seed of the model's (first) ahc.vessel sea state, if it has one.
+nlohmann::json SeaSeed(const mjModel* m) {
+  const int i = FirstInstance(m, "ahc.vessel");
+  if (i < 0) return nullptr;
+  const ParamSet set = plugin::ReadConfig(m, i, SeaStateParams::Specs(), "ahc.vessel");
+  return set.Integer("seed");
+}
+
+}  // namespace
+
+void MetricsSink::Sample(long, double t, const mjData* d) { metrics_->Add(t, d->sensordata); }
+
+void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t) {
+  struct Kind {
+    int warning;
+    const char* what;
+    mjtObj obj;
+  };
+  static constexpr Kind kKinds[] = {{mjWARN_BADQPOS, "position (qpos)", mjOBJ_JOINT},
+                                    {mjWARN_BADQVEL, "velocity (qvel)", mjOBJ_DOF},
+                                    {mjWARN_BADQACC, "acceleration (qacc)", mjOBJ_DOF},
+                                    {mjWARN_BADCTRL, "control (ctrl)", mjOBJ_ACTUATOR}};
+  for (const Kind& k : kKinds) {
+    if (d->warning[k.warning].number == 0) continue;
+    const int index = d->warning[k.warning].lastinfo;
+    std::string name = "index " + std::to_string(index);
+    if (k.obj == mjOBJ_DOF && index >= 0 && index < m->nv) {
+      const char* j = mj_id2name(m, mjOBJ_JOINT, m->dof_jntid[index]);
+      name = std::string("joint \"") + (j ? j : "?") + "\" (dof " + std::to_string(index) + ")";
+    } else if (k.obj == mjOBJ_ACTUATOR && index >= 0 && index < m->nu) {
+      const char* a = mj_id2name(m, mjOBJ_ACTUATOR, index);
+      name = std::string("actuator \"") + (a ? a : "?") + "\"";
+    }
+    throw SimulationError("simulation diverged at t = " + FormatNumber(t) + " s: MuJoCo found a " +
+                          "NaN, Inf or huge " + k.what + " at " + name +
+                          " and reset the state (the model's timestep or an input is out of hand)");
+  }
+}
+
+std::vector<PluginOverride> ScenarioOverrides(const Scenario& s) {
+  std::vector<std::pair<std::string, std::string>> rope_attrs, placement;
+  for (const auto& kv : s.rope) (kv.first == "length" ? placement : rope_attrs).push_back(kv);
+  return {{"ahc.vessel", s.sea},         {"ahc.controller", s.controller},
+          {kPayloadOverride, s.payload}, {"ahc.rope", rope_attrs},
+          {"ahc.winch", s.winch},        {"ahc.water", s.water},
+          {kRopeLengthOverride, placement}};
+}
+
+Case::Case(const Scenario& s) : scenario_(s) {
+  model_ = LoadModel(s.model, ScenarioOverrides(s), &resolved_xml_);
+  mjModel* m = model_.get();
+  // The offscreen buffer holds the scenario's frames (a visual setting; no physics).
+  m->vis.global.offwidth = std::max(m->vis.global.offwidth, s.width);
+  m->vis.global.offheight = std::max(m->vis.global.offheight, s.height);
+  RequireScoredRoles(m, s.model.c_str());
+  log_every_ = StepsPer(s.log_interval, m->opt.timestep, "log.interval");
+  steps_ = std::lround(s.duration / m->opt.timestep);
+  valve_ctrl_ = ValveCtrl(s, m);
+}
+
+double Case::Simulate(std::span<Sink* const> sinks) const {
+  const mjModel* m = model_.get();
+  DataPtr data(mj_makeData(m));
+  if (!data) FailConfig("model \"" + scenario_.model + "\": mj_makeData failed");
+  mjData* d = data.get();
+  const double dt = m->opt.timestep;
+  const ValveCommand& valve = scenario_.valve;
+  const auto wall_start = std::chrono::steady_clock::now();
+  mj_resetData(m, d);
+  for (long step = 0; step <= steps_; ++step) {
+    // After mj_step, sensordata and the kinematics describe the state at the step's start time.
+    const double t = step * dt;
+    d->time = t;  // exact multiples of dt: no drift from repeated addition
+    if (valve.kind != ValveCommand::Kind::kNone) d->ctrl[valve_ctrl_] = valve.At(t);
+    if (step < steps_) {
+      mj_step(m, d);
+      CheckSimulationWarnings(m, d, t);
+    } else {
+      mj_forward(m, d);
+    }
+    for (Sink* sink : sinks) sink->Sample(step, t, d);
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+}
+
+nlohmann::json CaseResults(const nlohmann::json& metrics, const Case& c) {
+  nlohmann::json j = metrics;
+  j["sim_time"] = c.scenario().duration;
+  j["settle"] = c.scenario().settle;
+  j["timestep"] = c.model()->opt.timestep;
+  j["seed"] = SeaSeed(c.model());
+  return j;
+}
+
+nlohmann::json SimulateResults(const Case& c, double* wall_time) {
+  Metrics metrics(c.model(), c.scenario().settle);
+  MetricsSink sink(&metrics);
+  Sink* sinks[] = {&sink};
+  const double wall = c.Simulate(sinks);
+  if (wall_time) *wall_time = wall;
+  return CaseResults(metrics.Finish(), c);
+}
+
+}  // namespace ahc::app
