@@ -18,9 +18,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 include(FindAhcMuJoCo)
 include(Daqp)
-# Binaries find libmujoco through their RPATH, never LD_LIBRARY_PATH.
-set(CMAKE_BUILD_RPATH "${AHC_MUJOCO_LIBDIR}")
-set(CMAKE_INSTALL_RPATH "$ORIGIN")
+# Relocatable: libmujoco is copied next to the plugin, and binaries find both through a relative
+# RPATH (never LD_LIBRARY_PATH, never a build path): bin/ and lib/ can move together (the Ray
+# engine ships them to its workers).
+file(COPY "${AHC_MUJOCO_LIBRARY}" DESTINATION "${PROJECT_BINARY_DIR}/lib")
+set(CMAKE_BUILD_WITH_INSTALL_RPATH ON)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib;$ORIGIN")
 
 enable_testing()
 add_subdirectory(src/core)

@@ -13,6 +13,7 @@ add_library(ahc_app STATIC
   roles.cc
   renderer.cc
   case.cc
+  campaign.cc
   runner.cc
   params_cmd.cc
   study.cc
@@ -27,9 +28,6 @@ target_link_libraries(ahc_app PUBLIC ahc_core ahc_study ahc_plugin_config ahc::m
                       tinyxml2::tinyxml2
                       nlohmann_json::nlohmann_json PNG::PNG ${OSMESA_LIBRARY})
 
-set(AHC_VENV_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python")
-target_compile_definitions(ahc_app PRIVATE AHC_PYTHON="${AHC_VENV_PYTHON}"
-                           AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(ahc main.cc)
 target_link_libraries(ahc PRIVATE ahc_app CLI11::CLI11)
 # The version `ahc --version` prints: the project's, and git describe at configure time.
@@ -39,8 +37,7 @@ execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJEC
 if(NOT AHC_GIT_RESULT EQUAL 0)
   set(AHC_GIT_DESCRIBE "nogit")
 endif()
-target_compile_definitions(ahc PRIVATE AHC_PYTHON="${AHC_VENV_PYTHON}"
-                           AHC_VERSION="${PROJECT_VERSION}+${AHC_GIT_DESCRIBE}")
+target_compile_definitions(ahc PRIVATE AHC_VERSION="${PROJECT_VERSION}+${AHC_GIT_DESCRIBE}")
 # The runner writes it into metrics.json.
 target_compile_definitions(ahc_app PRIVATE AHC_VERSION="${PROJECT_VERSION}+${AHC_GIT_DESCRIBE}")
 add_dependencies(ahc ahc_plugin)

@@ -1,11 +1,14 @@
 // ahc: the command line. `ahc --help` lists the commands.
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -13,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <mujoco/mujoco.h>
 
+#include "src/app/campaign.h"
 #include "src/app/lowering_study.h"
 #include "src/app/splash_study.h"
 #include "src/app/model.h"
@@ -23,9 +27,6 @@
 #include "src/app/predict_cmd.h"
 #include "src/core/params.h"
 
-#ifndef AHC_PYTHON
-#define AHC_PYTHON "python3"
-#endif
 #ifndef AHC_VERSION
 #define AHC_VERSION "unknown"
 #endif
@@ -73,8 +74,7 @@ int Run(const std::string& scenario_path, const std::string& out,
 int View(const std::string& model) {
   // MuJoCo's own interactive viewer (Python package in .venv), with our plugin library loaded.
   const std::string lib = ahc::app::PluginLibraryPath();
-  const char* env_python = std::getenv("AHC_PYTHON");
-  const std::string python = env_python && *env_python ? env_python : AHC_PYTHON;
+  const std::string python = ahc::app::PythonPath();
   const char* script =
       "import sys, mujoco, mujoco.viewer\n"
       "mujoco.mj_loadPluginLibrary(sys.argv[1])\n"
@@ -230,6 +230,76 @@ struct PredictCommand {
   }
 };
 
+struct CampaignCommand {
+  std::string campaign, out, address;
+  ahc::app::CampaignOptions options;
+  bool no_plots = false;
+  CLI::App* cmd = nullptr;
+  void Add(CLI::App& app) {
+    cmd = app.add_subcommand("campaign", "sweep scenario keys over many cases, scored against "
+                                         "criteria (campaign.csv, campaign.json, plots); resumes");
+    cmd->add_option("campaign", campaign, "campaign YAML")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--out", out, "output folder (rerun into it to resume)")->required();
+    cmd->add_option("--jobs", options.jobs, "cases run at once (local: threads; ray: tasks)")
+        ->capture_default_str()->check(CLI::Range(1, 1024));
+    cmd->add_option("--engine", options.engine, "local (threads here) or ray (a Ray cluster)")
+        ->capture_default_str()->check(CLI::IsMember({"local", "ray"}));
+    cmd->add_option("--address", options.address,
+                    "ray: the cluster's address (host:port; not given: a local one)");
+    cmd->add_flag("--no-plots", no_plots, "skip the PNG plots");
+  }
+  int Exec() {
+    options.plots = !no_plots;
+    const auto t0 = std::chrono::steady_clock::now();
+    const ahc::app::Campaign c = ahc::app::LoadCampaign(campaign);
+    const nlohmann::json j = ahc::app::RunCampaign(c, out, options);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("campaign        %s: %zu cases (%s engine, %d jobs)\n", campaign.c_str(),
+                j["cases"].get<size_t>(), options.engine.c_str(), options.jobs);
+    std::printf("passed          %zu (%.1f %%), failed %zu, errors %zu\n",
+                j["passed"].get<size_t>(), 100 * j["pass_rate"].get<double>(),
+                j["failed"].get<size_t>(), j["errors"].get<size_t>());
+    for (const auto& [name, k] : j["criteria"].items()) {
+      std::printf("  %-14s %s: held in %zu, governed %zu failures\n", name.c_str(),
+                  k["criterion"].get<std::string>().c_str(), k["held"].get<size_t>(),
+                  k["governed_failures"].get<size_t>());
+    }
+    std::printf("output          %s (campaign.csv, campaign.json%s)\n", out.c_str(),
+                j["plots"].is_array() ? ", operability.png, heat map" : "");
+    std::printf("wall time       %.1f s\n", wall);
+    return 0;
+  }
+};
+
+// A Ray worker's case: a pack (JSON, from a file or - for stdin) to its record on stdout.
+struct CaseCommand {
+  std::string pack;
+  CLI::App* cmd = nullptr;
+  void Add(CLI::App& app) {
+    cmd = app.add_subcommand("case", "run one campaign case pack (the Ray engine's worker)");
+    cmd->group("");  // internal: not in --help
+    cmd->add_option("pack", pack, "pack JSON file, or - for stdin")->required();
+  }
+  int Exec() const {
+    std::stringstream text;
+    if (pack == "-") {
+      text << std::cin.rdbuf();
+    } else {
+      std::ifstream in(pack);
+      if (!in) throw ahc::ConfigError("ahc case: cannot open " + pack);
+      text << in.rdbuf();
+    }
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(text.str());
+    } catch (const nlohmann::json::exception& e) {
+      throw ahc::ConfigError(std::string("ahc case: the pack is not JSON: ") + e.what());
+    }
+    std::cout << ahc::app::RunCasePack(j).dump(2) << "\n";
+    return 0;
+  }
+};
+
 }  // namespace
 
 // Exit codes (also in --help).
@@ -253,6 +323,7 @@ int main(int argc, char** argv) {
       "  ahc run models/scenarios/jonswap.yaml --out out/j --set duration=120 --no-render\n"
       "  ahc study lowering --out out/lowering\n"
       "  ahc study splash-zone --out out/splash\n"
+      "  ahc campaign models/campaigns/operability.yaml --out out/op --jobs 2\n"
       "  ahc params models/ahc_scene.xml\n"
       "Exit codes: 0 ok; 2 bad input (the message names the field, the value and the allowed "
       "range); 3 the simulation failed; 4 file I/O; 64 command-line usage; 70 internal error.");
@@ -261,7 +332,11 @@ int main(int argc, char** argv) {
   ViewCommand view;
   StudyCommand study;
   PredictCommand predict;
+  CampaignCommand campaign;
+  CaseCommand case_cmd;
   run.Add(app);
+  campaign.Add(app);
+  case_cmd.Add(app);
   params.Add(app);
   view.Add(app);
   study.Add(app);
@@ -279,6 +354,8 @@ int main(int argc, char** argv) {
     if (*view.cmd) return view.Exec();
     if (*predict.cmd) return predict.Exec();
     if (*study.cmd) return study.Exec();
+    if (*campaign.cmd) return campaign.Exec();
+    if (*case_cmd.cmd) return case_cmd.Exec();
   } catch (const ahc::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kBadInput;

@@ -302,6 +302,25 @@ std::string PluginLibraryPath() {
   return (exe.parent_path().parent_path() / "lib" / "libahc_plugin.so").string();
 }
 
+std::string DataDir() {
+  if (const char* env = std::getenv("AHC_DATA_DIR"); env && *env) return env;
+  std::error_code ec;
+  const fs::path root = fs::read_symlink("/proc/self/exe", ec).parent_path().parent_path();
+  for (const fs::path& dir : {root.parent_path(), root / "share" / "ahc"}) {
+    if (fs::is_directory(dir / "models", ec) && fs::is_directory(dir / "scripts", ec)) {
+      return dir.string();
+    }
+  }
+  return (root / "share" / "ahc").string();
+}
+
+std::string PythonPath() {
+  if (const char* env = std::getenv("AHC_PYTHON"); env && *env) return env;
+  std::error_code ec;
+  const fs::path venv = fs::path(DataDir()) / ".venv" / "bin" / "python";
+  return fs::exists(venv, ec) ? venv.string() : "python3";
+}
+
 void LoadPlugins() {
   static std::once_flag once;
   std::call_once(once, [] {

@@ -24,8 +24,14 @@ struct DataDeleter {
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
+// Nothing here is a path compiled in: a build's bin/ and lib/ move together (relocatable).
 // $AHC_PLUGIN_LIB, else <dir of this executable>/../lib/libahc_plugin.so.
 std::string PluginLibraryPath();
+// The folder with models/, scripts/ and python/: $AHC_DATA_DIR, else the source tree a build
+// folder sits in (<exe>/../..), else <exe>/../share/ahc.
+std::string DataDir();
+// $AHC_PYTHON, else DataDir()/.venv/bin/python where it exists, else python3 on PATH.
+std::string PythonPath();
 // Loads libahc_plugin.so once per process. Throws ConfigError if it cannot be found.
 void LoadPlugins();
 

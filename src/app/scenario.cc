@@ -104,6 +104,21 @@ std::string KnownKeys() {
 
 std::span<const ParamSpec> ScenarioSpecs() { return kScenarioSpecs; }
 
+const ParamSpec* FindScenarioKey(std::string_view key) {
+  auto find = [](std::span<const ParamSpec> specs, std::string_view name) -> const ParamSpec* {
+    for (const ParamSpec& s : specs) if (s.name == name) return &s;
+    return nullptr;
+  };
+  if (key.rfind("sea.", 0) == 0) {
+    if (const ParamSpec* s = find(SeaStateParams::Specs(), key.substr(4))) return s;
+    if (const ParamSpec* s = find(WaterParams::Specs(), key.substr(4))) return s;
+  }
+  if (key.rfind("payload.", 0) == 0) {
+    if (const ParamSpec* s = find(PayloadHydroParams::Specs(), key.substr(8))) return s;
+  }
+  return find(kScenarioSpecs, key);
+}
+
 double ValveCommand::At(double t) const {
   const double phase = 2 * std::numbers::pi * frequency * t;
   switch (kind) {

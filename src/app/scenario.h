@@ -4,6 +4,7 @@
 
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -13,6 +14,8 @@ namespace ahc::app {
 
 // Keys outside the sea section, declared once like every other parameter.
 std::span<const ParamSpec> ScenarioSpecs();
+// The declaration of a scenario key as written in a file ("sea.hs", "duration"), or nullptr.
+const ParamSpec* FindScenarioKey(std::string_view key);
 
 // Open-loop valve command u(t) for an ahc.cylinder actuator (clamped to [-1, 1] by the plant).
 struct ValveCommand {

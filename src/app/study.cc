@@ -1,4 +1,6 @@
 #include "src/app/study.h"
+
+#include "src/app/model.h"
 #include "src/core/ideal.h"
 #include <sstream>
 
@@ -16,23 +18,16 @@
 
 extern char** environ;
 
-#ifndef AHC_PYTHON
-#define AHC_PYTHON "python3"
-#endif
-#ifndef AHC_SOURCE_DIR
-#define AHC_SOURCE_DIR "."
-#endif
 
 namespace ahc::app {
 
 std::string ModelFile(const std::string& name) {
-  return std::string(AHC_SOURCE_DIR) + "/models/" + name;
+  return DataDir() + "/models/" + name;
 }
 
 bool RunPlotScript(const std::string& script, std::vector<std::string> args) {
-  const char* env = std::getenv("AHC_PYTHON");
-  std::string python = env && *env ? env : AHC_PYTHON;
-  args.insert(args.begin(), std::string(AHC_SOURCE_DIR) + "/scripts/" + script);
+  std::string python = PythonPath();
+  args.insert(args.begin(), DataDir() + "/scripts/" + script);
   args.insert(args.begin(), python);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

@@ -39,7 +39,7 @@ nlohmann::json IdealStudy(const std::string& input, const std::string& out_dir,
 
 // Runs scripts/<script> with .venv's python (or $AHC_PYTHON) and the given arguments; true when
 // it exits 0.
-// A shipped scene: <source>/models/<name>.
+// A shipped scene: DataDir()/models/<name>.
 std::string ModelFile(const std::string& name);
 bool RunPlotScript(const std::string& script, std::vector<std::string> args);
 
