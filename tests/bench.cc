@@ -2,8 +2,13 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include <filesystem>
+#include <fstream>
+
+#include "src/app/campaign.h"
 #include "src/app/model.h"
 #include "src/app/renderer.h"
 #include "src/core/predictor.h"
@@ -80,5 +85,27 @@ int main() {
   for (int i = 0; i < frames; ++i) r.Render(model.get(), data.get(), "t", "0");
   const double s = std::chrono::duration<double>(Clock::now() - t0).count();
   std::printf("render 640x360 (OSMesa): %.1f frames/s\n", frames / s);
+
+  // Campaign throughput: 8 JONSWAP cases of 120 s, --jobs 1 against --jobs 2.
+  const std::string yaml = "base:\n  scenario: " + std::string(AHC_SOURCE_DIR) +
+                           "/models/scenarios/jonswap_overrange.yaml\n  duration: 120\n"
+                           "sweep:\n  grid:\n    sea.seed: [1, 2, 3, 4, 5, 6, 7, 8]\n";
+  const ahc::app::Campaign c = ahc::app::ParseCampaign(yaml, "/");
+  double wall[2] = {0, 0};
+  for (int jobs : {1, 2}) {
+    const std::string out = "/tmp/ahc_bench_campaign_" + std::to_string(jobs);
+    std::filesystem::remove_all(out);
+    ahc::app::CampaignOptions o;
+    o.jobs = jobs;
+    o.progress = false;
+    o.plots = false;
+    const auto c0 = Clock::now();
+    ahc::app::RunCampaign(c, out, o);
+    wall[jobs - 1] = std::chrono::duration<double>(Clock::now() - c0).count();
+    std::filesystem::remove_all(out);
+  }
+  std::printf("campaign, 8 cases of 120 s: --jobs 1 %.2f s, --jobs 2 %.2f s: %.2fx the "
+              "throughput (%u hardware threads)\n", wall[0], wall[1], wall[0] / wall[1],
+              std::thread::hardware_concurrency());
   return 0;
 }

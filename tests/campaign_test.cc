@@ -1,0 +1,450 @@
+// ahc campaign: sweeps, criteria, resume, failures, refusals, the local and Ray engines; and the
+// case engine's memory (constant in the run's duration).
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "src/app/campaign.h"
+#include "src/app/runner.h"
+#include "tests/test_util.h"
+
+extern char** environ;
+
+namespace ahc::app {
+namespace {
+
+namespace fs = std::filesystem;
+using ahc::testing::ErrorOf;
+
+const std::string kSource = AHC_SOURCE_DIR;
+const std::string kAhc = std::string(AHC_BINARY_DIR) + "/bin/ahc";
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("ahc_campaign_" + name + "_" +
+                                                  std::to_string(getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// A campaign file in a fresh folder; returns its path.
+std::string WriteCampaign(const std::string& name, const std::string& yaml) {
+  const fs::path dir = TempDir(name + "_file");
+  fs::create_directories(dir);
+  const fs::path p = dir / "campaign.yaml";
+  std::ofstream(p) << yaml;
+  return p.string();
+}
+
+std::string Base(const std::string& scenario, double duration, double settle) {
+  return "base:\n  scenario: " + kSource + "/models/scenarios/" + scenario + "\n  duration: " +
+         std::to_string(duration) + "\n  settle: " + std::to_string(settle) + "\n";
+}
+
+using Table = std::vector<std::map<std::string, std::string>>;
+
+// campaign.csv as rows of named cells (quoted cells unquoted), and its header.
+Table ReadCsv(const fs::path& p, std::vector<std::string>* header = nullptr) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells(1);
+    bool quoted = false;
+    for (size_t i = 0; i < line.size(); ++i) {
+      const char ch = line[i];
+      if (quoted && ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cells.back() += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = !quoted;
+      } else if (ch == ',' && !quoted) {
+        cells.emplace_back();
+      } else {
+        cells.back() += ch;
+      }
+    }
+    rows.push_back(cells);
+  }
+  Table t;
+  if (rows.empty()) return t;
+  if (header) *header = rows[0];
+  for (size_t r = 1; r < rows.size(); ++r) {
+    std::map<std::string, std::string> row;
+    for (size_t c = 0; c < rows[0].size() && c < rows[r].size(); ++c) row[rows[0][c]] = rows[r][c];
+    t.push_back(row);
+  }
+  return t;
+}
+
+// campaign.csv without its wall_time column: what must be bit-identical.
+std::string WithoutWallTime(const fs::path& p) {
+  std::vector<std::string> header;
+  const Table t = ReadCsv(p, &header);
+  std::string out;
+  for (const auto& h : header) if (h != "wall_time") out += h + ",";
+  out += "\n";
+  for (const auto& row : t) {
+    for (const auto& h : header) if (h != "wall_time") out += row.at(h) + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+CampaignOptions Quiet(int jobs) {
+  CampaignOptions o;
+  o.jobs = jobs;
+  o.progress = false;
+  o.plots = false;
+  return o;
+}
+
+// Runs a command; returns its exit status and, if asked, its output and max RSS [kB].
+int Spawn(std::vector<std::string> args, std::string* output = nullptr, long* max_rss_kb = nullptr) {
+  const fs::path log = fs::temp_directory_path() / ("ahc_campaign_log_" + std::to_string(getpid()));
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  const int err = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (err != 0) return -1;
+  int status = 0;
+  struct rusage usage {};
+  wait4(pid, &status, 0, &usage);
+  if (max_rss_kb) *max_rss_kb = usage.ru_maxrss;
+  if (output) *output = Slurp(log);
+  fs::remove(log);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(Criterion, ParsesStrictlyAndScores) {
+  const Criterion c = ParseCriterion("heave", "payload_heave_peak <= 0.05");
+  EXPECT_EQ(c.metric, "payload_heave_peak");
+  EXPECT_EQ(c.op, Criterion::Op::kLe);
+  EXPECT_DOUBLE_EQ(c.limit, 0.05);
+  EXPECT_TRUE(c.Holds(0.05));
+  EXPECT_FALSE(c.Holds(0.0500001));
+  EXPECT_NEAR(c.Margin(0.04), 0.2, 1e-12);
+  EXPECT_NEAR(c.Margin(0.06), -0.2, 1e-12);
+  EXPECT_EQ(ParseCriterion("hits", "endstop_hits==0").op, Criterion::Op::kEq);
+  EXPECT_TRUE(std::isinf(ParseCriterion("hits", "endstop_hits == 0").Margin(0)));
+  EXPECT_EQ(ParseCriterion("r", "heave_reduction >= 0.3").op, Criterion::Op::kGe);
+  EXPECT_NEAR(ParseCriterion("r", "heave_reduction >= 0.3").Margin(0.15), -0.5, 1e-12);
+  for (const char* bad : {"payload_heave_peak <= 0.05 m", "payload_heave_peak", "<= 0.05",
+                          "payload_heave_peak <= ", "payload heave <= 1", "a <= nan"}) {
+    const std::string e = ErrorOf([&] { ParseCriterion("x", bad); });
+    EXPECT_NE(e.find("criteria.x"), std::string::npos) << bad << ": " << e;
+  }
+}
+
+// Random cases: within their ranges, integers where the key is one, and case r the same
+// whatever the count (drawn from (seed, r) alone).
+TEST(Campaign, RandomCasesAreReproducibleAlone) {
+  auto parse = [](int count) {
+    return ParseCampaign(Base("jonswap_overrange.yaml", 10, 2) +
+                             "sweep:\n  random:\n    count: " + std::to_string(count) +
+                             "\n    seed: 7\n    ranges:\n      sea.hs: [0.5, 3]\n"
+                             "      sea.seed: [1, 1000]\n",
+                         "/");
+  };
+  const Campaign a = parse(200), b = parse(10);
+  ASSERT_EQ(a.cases.size(), 200u);
+  ASSERT_EQ(a.swept, (std::vector<std::string>{"sea.hs", "sea.seed"}));
+  double lo = 1e9, hi = -1e9;
+  for (size_t i = 0; i < a.cases.size(); ++i) {
+    double hs = 0;
+    int64_t seed = 0;
+    ASSERT_TRUE(ParseReal(a.cases[i][0].second, &hs));
+    ASSERT_TRUE(ParseInteger(a.cases[i][1].second, &seed)) << a.cases[i][1].second;
+    EXPECT_GE(hs, 0.5);
+    EXPECT_LE(hs, 3.0);
+    EXPECT_GE(seed, 1);
+    EXPECT_LE(seed, 1000);
+    lo = std::min(lo, hs);
+    hi = std::max(hi, hs);
+    if (i < b.cases.size()) {
+      EXPECT_EQ(a.cases[i], b.cases[i]) << i;
+    }
+  }
+  // 200 uniform draws span most of the range.
+  EXPECT_LT(lo, 0.6);
+  EXPECT_GT(hi, 2.9);
+  std::printf("200 random cases: sea.hs in [%g, %g]\n", lo, hi);
+}
+
+// A 2 x 2 grid: rows in grid order, each case's metrics those of `ahc run` on its scenario, the
+// criteria and pass scored from them, and the same file for 1 and 2 jobs.
+TEST(Campaign, SmallGridMatchesSingleRunsForAnyJobs) {
+  const std::string file = WriteCampaign(
+      "grid", Base("jonswap_overrange.yaml", 30, 10) +
+                  "sweep:\n  grid:\n    sea.hs: [0.5, 2.5]\n    sea.tp: [6, 9]\n"
+                  "criteria:\n  heave: payload_heave_peak <= 0.6\n  stops: endstop_hits == 0\n");
+  const Campaign c = LoadCampaign(file);
+  const fs::path one = TempDir("grid1"), two = TempDir("grid2");
+  const nlohmann::json summary = RunCampaign(c, one.string(), Quiet(1));
+  RunCampaign(c, two.string(), Quiet(2));
+  EXPECT_EQ(WithoutWallTime(one / "campaign.csv"), WithoutWallTime(two / "campaign.csv"));
+  EXPECT_EQ(Slurp(one / "campaign.json"), Slurp(two / "campaign.json"));
+
+  std::vector<std::string> header;
+  const Table t = ReadCsv(one / "campaign.csv", &header);
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_EQ(header[0], "case");
+  EXPECT_EQ(header[1], "sea.hs");
+  EXPECT_EQ(header[2], "sea.tp");
+  EXPECT_EQ(header.back(), "wall_time");
+  const char* order[4][2] = {{"0.5", "6"}, {"0.5", "9"}, {"2.5", "6"}, {"2.5", "9"}};
+  size_t passed = 0;
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(t[i].at("sea.hs"), order[i][0]);
+    EXPECT_EQ(t[i].at("sea.tp"), order[i][1]);
+    const nlohmann::json m =
+        RunScenario(CaseScenario(c, i), TempDir("single").string(), RunOptions::DataOnly()).metrics;
+    for (const char* k : {"heave_reduction", "payload_heave_peak", "cable_tension_max",
+                          "piston_acceleration_max", "tension_del_m3"}) {
+      double v = 0;
+      ASSERT_TRUE(ParseReal(t[i].at(k), &v)) << k << " = " << t[i].at(k);
+      EXPECT_EQ(v, m[k].get<double>()) << "case " << i << " " << k;
+    }
+    const bool heave = m["payload_heave_peak"].get<double>() <= 0.6;
+    const bool stops = m["endstop_hits"].get<int>() == 0;
+    EXPECT_EQ(t[i].at("heave"), heave ? "true" : "false");
+    EXPECT_EQ(t[i].at("stops"), stops ? "true" : "false");
+    EXPECT_EQ(t[i].at("pass"), heave && stops ? "true" : "false");
+    EXPECT_EQ(t[i].at("error"), "");
+    passed += heave && stops;
+    std::printf("case %zu (Hs %s, Tp %s): peak %.3f m, reduction %.3f, %s\n", i, order[i][0],
+                order[i][1], m["payload_heave_peak"].get<double>(),
+                m["heave_reduction"].get<double>(), t[i].at("pass").c_str());
+  }
+  EXPECT_EQ(summary["passed"].get<size_t>(), passed);
+  // The small sea passes and the large one fails on heave: the table is not trivial.
+  EXPECT_EQ(t[0].at("pass"), "true");
+  EXPECT_EQ(t[3].at("governing"), "heave");
+  EXPECT_EQ(t[3].at("pass"), "false");
+}
+
+// A kill mid-campaign, then a rerun into the same folder: the finished cases are not run again
+// and campaign.csv is the uninterrupted run's.
+TEST(Campaign, ResumesAfterAKillByteIdentically) {
+  const std::string file = WriteCampaign(
+      "resume", Base("jonswap_overrange.yaml", 150, 10) +
+                    "sweep:\n  grid:\n    sea.seed: [1, 2, 3, 4, 5, 6, 7, 8]\n"
+                    "criteria:\n  heave: payload_heave_peak <= 0.3\n");
+  const fs::path killed = TempDir("killed"), whole = TempDir("whole");
+  std::vector<std::string> args = {kAhc, "campaign", file, "--out", killed.string(), "--jobs",
+                                   "1", "--no-plots"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ), 0);
+  auto records = [&] {
+    int n = 0;
+    std::error_code ec;
+    if (!fs::is_directory(killed / "cases", ec)) return 0;
+    for (const auto& e : fs::directory_iterator(killed / "cases")) n += e.path().extension() == ".json";
+    return n;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  while (records() < 3 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const int done = records();
+  ASSERT_GE(done, 3);
+  ASSERT_LT(done, 8) << "the campaign finished before the kill";
+  EXPECT_FALSE(fs::exists(killed / "campaign.csv"));
+  std::map<std::string, std::string> before;
+  for (const auto& e : fs::directory_iterator(killed / "cases")) {
+    if (e.path().extension() == ".json") before[e.path().filename()] = Slurp(e.path());
+  }
+  std::string log;
+  ASSERT_EQ(Spawn({kAhc, "campaign", file, "--out", killed.string(), "--jobs", "2", "--no-plots"},
+                &log), 0) << log;
+  EXPECT_NE(log.find("resuming, " + std::to_string(done) + " of 8 cases already done"),
+            std::string::npos) << log;
+  for (const auto& [name, text] : before) {
+    EXPECT_EQ(Slurp(killed / "cases" / name), text) << name << " was run again";
+  }
+  ASSERT_EQ(Spawn({kAhc, "campaign", file, "--out", whole.string(), "--jobs", "1", "--no-plots"}),
+            0);
+  EXPECT_EQ(WithoutWallTime(killed / "campaign.csv"), WithoutWallTime(whole / "campaign.csv"));
+  EXPECT_EQ(Slurp(killed / "campaign.json"), Slurp(whole / "campaign.json"));
+  std::printf("killed after %d of 8 cases; the resumed campaign.csv matches the whole run's\n",
+              done);
+}
+
+// A case whose simulation diverges (a rope far too stiff for the timestep) is recorded with its
+// message; the other cases run and score.
+TEST(Campaign, FailingCaseIsRecordedNotFatal) {
+  const std::string file = WriteCampaign(
+      "failing", Base("deep.yaml", 1.0, 0.2) +
+                     "sweep:\n  list:\n    - {rope.length: 20, rope.ea: 1e11, rope.segments: 200}\n"
+                     "    - {rope.length: 20}\ncriteria:\n  stops: endstop_hits == 0\n");
+  const fs::path out = TempDir("failing");
+  const nlohmann::json j = RunCampaign(LoadCampaign(file), out.string(), Quiet(2));
+  const Table t = ReadCsv(out / "campaign.csv");
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_NE(t[0].at("error").find("simulation diverged at t = "), std::string::npos)
+      << t[0].at("error");
+  EXPECT_EQ(t[0].at("pass"), "false");
+  EXPECT_EQ(t[0].at("stops"), "");
+  EXPECT_EQ(t[0].at("heave_reduction"), "");
+  EXPECT_EQ(t[1].at("error"), "");
+  EXPECT_EQ(t[1].at("pass"), "true");
+  EXPECT_EQ(j["errors"].get<int>(), 1);
+  EXPECT_EQ(j["passed"].get<int>(), 1);
+  EXPECT_EQ(j["error_cases"][0]["case"].get<int>(), 0);
+  std::printf("case 0 recorded: %s\n", t[0].at("error").c_str());
+}
+
+// Refusals name the case and the key, and come before any case runs: the output folder is not
+// made. A folder holding another campaign is refused and left as it was.
+TEST(Campaign, InvalidCampaignRefusedBeforeAnyCaseRuns) {
+  const std::string base = Base("jonswap_overrange.yaml", 10, 2);
+  struct Bad {
+    std::string yaml;
+    std::vector<std::string> words;
+  };
+  const std::vector<Bad> bad = {
+      {base + "sweep:\n  grid:\n    sea.hs: [1, 99]\n", {"case 1", "sea.hs", "99", "[0"}},
+      {base + "sweep:\n  grid:\n    sea.hs: [1, abc]\n", {"case 1", "sea.hs", "abc"}},
+      {base + "sweep:\n  grid:\n    sea.height: [1]\n", {"sweep.grid", "sea.height"}},
+      {base + "sweep:\n  grid:\n    payload.mass: [4000, 200000]\n", {"case 1", "payload"}},
+      {base + "sweep:\n  grid:\n    sea.hs: [1]\ncriteria:\n  c: payload_peak <= 1\n",
+       {"criteria.c", "payload_peak", "known:"}},
+      {base + "sweep:\n  grid:\n    sea.hs: [1]\ncriteria:\n  c: payload_heave_peak <= 1x\n",
+       {"criteria.c", "1x"}},
+      {base + "sweep:\n  random: {count: 3, ranges: {sea.hs: [0.5, 50]}}\n",
+       {"sweep.random.ranges.sea.hs", "50"}},
+      {base + "sweep:\n  random: {count: 0, ranges: {sea.hs: [0.5, 1]}}\n",
+       {"sweep.random.count", "0"}},
+      {base + "sweep:\n  grid:\n    sea.hs: [1]\nplot:\n  x: sea.tp\n", {"plot.x", "sea.tp"}},
+      {base + "sweep:\n  grid:\n    sea.hs: [1]\ncriterion:\n  c: a <= 1\n",
+       {"criterion", "unknown campaign key"}},
+      {base + "sweep:\n  grid:\n    sea.hs: [1]\n  random: {count: 2, ranges: {sea.hs: [1, 2]}}\n",
+       {"sea.hs", "swept by two parts"}},
+      {"base: nowhere.yaml\nsweep:\n  grid:\n    sea.hs: [1]\n", {"base", "nowhere.yaml"}},
+  };
+  for (const Bad& b : bad) {
+    const fs::path out = TempDir("refused");
+    const std::string e = ErrorOf([&] {
+      RunCampaign(ParseCampaign(b.yaml, kSource + "/models/campaigns"), out.string(), Quiet(2));
+    });
+    for (const std::string& w : b.words) {
+      EXPECT_NE(e.find(w), std::string::npos) << "\"" << w << "\" not in: " << e;
+    }
+    EXPECT_FALSE(fs::exists(out)) << e;
+  }
+  // From the command line: exit code 2, the message on stderr.
+  const std::string file = WriteCampaign("refused_cli", bad[0].yaml);
+  std::string log;
+  EXPECT_EQ(Spawn({kAhc, "campaign", file, "--out", TempDir("refused_cli").string()}, &log), 2);
+  EXPECT_NE(log.find("case 1"), std::string::npos) << log;
+  // Another campaign's folder.
+  const fs::path out = TempDir("taken");
+  const std::string a = base + "sweep:\n  grid:\n    sea.hs: [0.5]\n";
+  RunCampaign(ParseCampaign(a, "/"), out.string(), Quiet(1));
+  const std::string csv = Slurp(out / "campaign.csv");
+  const std::string e = ErrorOf([&] {
+    RunCampaign(ParseCampaign(base + "sweep:\n  grid:\n    sea.hs: [0.7]\n", "/"), out.string(),
+                Quiet(1));
+  });
+  EXPECT_NE(e.find("another campaign"), std::string::npos) << e;
+  EXPECT_EQ(Slurp(out / "campaign.csv"), csv);
+}
+
+// keep.cases: the chosen case's run folder, whose metrics are its row's.
+TEST(Campaign, KeptCaseHasItsRunFolder) {
+  const std::string file = WriteCampaign(
+      "keep", Base("jonswap_overrange.yaml", 10, 2) +
+                  "sweep:\n  grid:\n    sea.hs: [0.5, 1.5]\nkeep:\n  cases: [1]\n");
+  const fs::path out = TempDir("keep");
+  RunCampaign(LoadCampaign(file), out.string(), Quiet(2));
+  EXPECT_FALSE(fs::exists(out / "runs" / "00000"));
+  ASSERT_TRUE(fs::exists(out / "runs" / "00001" / "timeseries.csv"));
+  EXPECT_FALSE(fs::exists(out / "runs" / "00001" / "frames"));
+  const nlohmann::json m = nlohmann::json::parse(Slurp(out / "runs" / "00001" / "metrics.json"));
+  const Table t = ReadCsv(out / "campaign.csv");
+  double v = 0;
+  ASSERT_TRUE(ParseReal(t[1].at("payload_heave_rms"), &v));
+  EXPECT_EQ(v, m["payload_heave_rms"].get<double>());
+}
+
+// The Ray engine on a local cluster (ray start --head, 2 CPUs on 127.0.0.1): a 20-case campaign
+// whose campaign.csv is the local engine's.
+TEST(Campaign, RayEngineMatchesTheLocalOne) {
+  const std::string ray = kSource + "/.venv/bin/ray";
+  ASSERT_TRUE(fs::exists(ray)) << "ray is missing from .venv: run scripts/bootstrap";
+  const std::string file = WriteCampaign(
+      "ray", Base("jonswap_overrange.yaml", 20, 5) +
+                 "sweep:\n  grid:\n    sea.hs: [0.5, 2.5]\n"
+                 "  random: {count: 10, seed: 3, ranges: {sea.tp: [5, 12], sea.seed: [1, 99999]}}\n"
+                 "criteria:\n  heave: payload_heave_peak <= 0.5\n");
+  const fs::path local = TempDir("local"), on_ray = TempDir("on_ray");
+  RunCampaign(LoadCampaign(file), local.string(), Quiet(2));
+  const std::string temp = "/tmp/ahcray_" + std::to_string(getpid());
+  const std::string port = std::to_string(20000 + getpid() % 20000);
+  std::string log;
+  ASSERT_EQ(Spawn({ray, "start", "--head", "--node-ip-address=127.0.0.1", "--port=" + port,
+                 "--num-cpus=2", "--temp-dir=" + temp, "--include-dashboard=false",
+                 "--disable-usage-stats"}, &log), 0) << log;
+  const int rc = Spawn({kAhc, "campaign", file, "--out", on_ray.string(), "--engine", "ray",
+                      "--address", "127.0.0.1:" + port, "--no-plots"}, &log);
+  std::string stop_log;
+  Spawn({ray, "stop", "--force"}, &stop_log);
+  fs::remove_all(temp);
+  ASSERT_EQ(rc, 0) << log;
+  const Table t = ReadCsv(on_ray / "campaign.csv");
+  ASSERT_EQ(t.size(), 20u);
+  EXPECT_EQ(WithoutWallTime(local / "campaign.csv"), WithoutWallTime(on_ray / "campaign.csv"));
+  EXPECT_EQ(Slurp(local / "campaign.json"), Slurp(on_ray / "campaign.json"));
+}
+
+// Metrics are streamed: a 1-hour run's max RSS within 10 % of a 1-minute run's.
+TEST(Runner, MemoryIsConstantInTheRunsDuration) {
+  const std::string scenario = kSource + "/models/scenarios/default.yaml";
+  long minute = 0, hour = 0;
+  std::string log;
+  ASSERT_EQ(Spawn({kAhc, "run", scenario, "--out", TempDir("minute").string(), "--no-render",
+                 "--set", "duration=60"}, &log, &minute), 0) << log;
+  ASSERT_EQ(Spawn({kAhc, "run", scenario, "--out", TempDir("hour").string(), "--no-render",
+                 "--set", "duration=3600"}, &log, &hour), 0) << log;
+  std::printf("max RSS: 1 min %ld kB, 1 h %ld kB (ratio %.3f)\n", minute, hour,
+              static_cast<double>(hour) / minute);
+  EXPECT_LE(hour, 1.10 * minute);
+}
+
+}  // namespace
+}  // namespace ahc::app
