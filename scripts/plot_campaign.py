@@ -11,7 +11,9 @@ cases is in campaign.json).
 """
 import collections
 import csv
+import json
 import math
+import re
 import os
 import sys
 
@@ -115,6 +117,13 @@ def main():
     if not rows or xk not in rows[0] or yk not in rows[0]:
         sys.exit(f"{path}: no columns {xk} and {yk}")
     xs, ys, groups, grid = cells(rows, xk, yk)
+    # The criteria's metrics (campaign.json beside the CSV), for the governing value per cell.
+    metric_of = {}
+    summary = os.path.join(os.path.dirname(os.path.abspath(path)), "campaign.json")
+    if os.path.exists(summary):
+        with open(summary) as f:
+            for cname, crit in json.load(f).get("criteria", {}).items():
+                metric_of[cname] = re.split(r"\s*(?:<=|>=|==|!=|<|>)", crit["criterion"])[0].strip()
     name = os.path.basename(os.path.dirname(os.path.abspath(path)))
 
     fig, ax = plt.subplots(figsize=(7.5, 5.5))
@@ -133,7 +142,13 @@ def main():
             colour = "#e53935"
         else:
             colour = "#ffb300"
-        text = gov if len(g) == 1 else f"{gov}\n{passed}/{len(g)}"
+        text = gov
+        values = [number(r.get(metric_of.get(gov, ""), "")) for r in g]
+        values = [v for v in values if v is not None]
+        if values and len(g) == 1:
+            text += f"\n{values[0]:.3g}"
+        if len(g) > 1:
+            text += f"\n{passed}/{len(g)}"
         return colour, text, "black" if passed == len(g) else "white"
 
     draw_cells(ax, xs, ys, grid, operability)
@@ -151,7 +166,7 @@ def main():
     ax.set_ylabel(yk)
     total = sum(r["pass"] == "true" for r in rows)
     ax.set_title(f"{name}: operability, {total}/{len(rows)} cases pass\n"
-                 "(text: the governing criterion)", fontsize=10)
+                 "(text: the governing criterion, its metric; or the cases passing)", fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "operability.png"), dpi=110)
     plt.close(fig)

@@ -305,6 +305,11 @@ TEST(Params, ReadmeTablesAreGeneratedFromTheDeclarations) {
                     "<!-- END SCENARIO KEYS -->"),
             ScenarioTableMarkdown())
       << "regenerate with: build/bin/ahc params --scenario-markdown";
+  EXPECT_EQ(Between(Slurp(kSource + "/README.md"),
+                    "<!-- BEGIN CAMPAIGN KEYS (ahc params --campaign-markdown) -->\n",
+                    "<!-- END CAMPAIGN KEYS -->"),
+            CampaignTableMarkdown())
+      << "regenerate with: scripts/gen-docs";
 }
 
 }  // namespace

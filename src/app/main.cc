@@ -104,16 +104,19 @@ struct RunCommand {
 
 struct ParamsCommand {
   std::string model;
-  bool markdown = false, scenario_markdown = false;
+  bool markdown = false, scenario_markdown = false, campaign_markdown = false;
   CLI::App* cmd = nullptr;
   void Add(CLI::App& app) {
     cmd = app.add_subcommand("params", "print every resolved plugin parameter as JSON");
     cmd->add_option("model", model, "MJCF model");
     cmd->add_flag("--markdown", markdown, "print the attribute tables of every plugin instead");
     cmd->add_flag("--scenario-markdown", scenario_markdown, "print the scenario key table");
+    cmd->add_flag("--campaign-markdown", campaign_markdown, "print the campaign key table");
   }
   int Exec() const {
-    if (scenario_markdown) {
+    if (campaign_markdown) {
+      std::cout << ahc::app::CampaignTableMarkdown();
+    } else if (scenario_markdown) {
       std::cout << ahc::app::ScenarioTableMarkdown();
     } else if (markdown) {
       std::cout << ahc::app::AttributeTablesMarkdown();

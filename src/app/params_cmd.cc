@@ -1,5 +1,7 @@
 #include "src/app/params_cmd.h"
 
+#include "src/app/campaign.h"
+
 #include <map>
 #include <sstream>
 
@@ -97,6 +99,13 @@ std::string ScenarioTableMarkdown() {
   for (const ParamSpec& s : PayloadHydroParams::Specs()) {
     Row(md, "payload." + std::string(s.name), s);
   }
+  return md.str();
+}
+
+std::string CampaignTableMarkdown() {
+  std::ostringstream md;
+  md << "| key | unit | default | range | meaning |\n|---|---|---|---|---|\n";
+  for (const ParamSpec& s : CampaignSpecs()) Row(md, std::string(s.name), s);
   return md.str();
 }
 

@@ -16,6 +16,8 @@ nlohmann::json ResolvedParams(const std::string& model_path);
 std::string AttributeTablesMarkdown();
 // Markdown table of the scenario keys (key | unit | default | range | meaning).
 std::string ScenarioTableMarkdown();
+// The campaign file's keys (README, campaigns).
+std::string CampaignTableMarkdown();
 
 }  // namespace ahc::app
 
