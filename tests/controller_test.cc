@@ -262,9 +262,10 @@ TEST(Controller, ARefusedLoadLeavesLaterLoadsAsTheyWere) {
 }
 
 // Heavy seas (JONSWAP Hs 2, 4, 8 m at Tp 7, 9, 11 s; 10 minutes, true heave), the default against
-// the uncompensated rod: Hs 2 and 4 give no end-stop hit; at every Hs the slack events are no
-// more than uncompensated; every hit (if any) follows an overload (2T + m_rod g above what the
-// cylinder holds at supply pressure). The peak tensions are printed side by side.
+// the uncompensated rod: Hs 2 and 4 give no end-stop hit; at every Hs the peak tension and the
+// slack events are no more than uncompensated; every hit (if any) follows an overload (2T +
+// m_rod g above what the cylinder holds at supply pressure). At Hs 8 the overload yield
+// (yield_band) keeps the peak below the locked rod's: without it, +0.9 %.
 void HeavySea(const char* hs, const char* tp, bool hits_allowed) {
   const Attrs sea = {{"kind", "irregular"}, {"hs", hs}, {"tp", tp}, {"seed", "1"}};
   const Result vs = Simulate(sea, {{"kind", "vs"}}, 600);
@@ -284,6 +285,7 @@ void HeavySea(const char* hs, const char* tp, bool hits_allowed) {
   }
   EXPECT_EQ(a["endstop_hits_after_overload"], a["endstop_hits"]);
   EXPECT_LE(a["slack_events"].get<int>(), b["slack_events"].get<int>());
+  EXPECT_LE(a["cable_tension_max"].get<double>(), b["cable_tension_max"].get<double>());
 }
 
 TEST(Controller, HeavySeaHs2) { HeavySea("2", "7", false); }

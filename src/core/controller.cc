@@ -33,6 +33,10 @@ constexpr ParamSpec kControllerSpecs[] = {
     Real("nominal_internal_leakage", "m^3/(s Pa)", 0.0, 0.0, 1.0e-8, "nominal C_int"),
     Real("nominal_valve_rated_flow", "m^3/s", 6.6667e-4, 1.0e-7, 1.0, "nominal Q_N"),
     Real("nominal_valve_rated_pressure_drop", "Pa", 7.0e6, 1.0e5, 5.0e7, "nominal dp_N"),
+    Real("yield_band", "Pa", 1.0e6, 0.0, 1.0e8,
+         "overload: where the cap pressure and the load's pressure (2T + m_rod g) / A_cap both "
+         "come within this of the supply, the valve opens the cap to the supply, fully at "
+         "supply pressure: the rod yields instead of locking (0: off)"),
     Real("k1", "1/s", 4.0, 1.0e-3, 1.0e4, "position-error gain k1, eq. (32)"),
     Real("k2", "1/s", 60.0, 1.0e-3, 1.0e5, "force-error gain k2, eq. (39)"),
     Real("rho", "m/s^2", 0.5, 0.0, 1.0e3, "robust gain rho, eq. (36)"),
@@ -214,6 +218,7 @@ ControllerParams ControllerParams::From(const ParamSet& s) {
   p.internal_leakage = s.Real("nominal_internal_leakage");
   p.valve_rated_flow = s.Real("nominal_valve_rated_flow");
   p.valve_rated_pressure_drop = s.Real("nominal_valve_rated_pressure_drop");
+  p.yield_band = s.Real("yield_band");
   p.k1 = s.Real("k1");
   p.k2 = s.Real("k2");
   p.rho = s.Real("rho");
@@ -566,7 +571,7 @@ VsController::Velocity VsController::BoundedVelocity(const ControllerState& s,
 }
 
 double VsController::ValveCommand(const ControlInput& in, double x3, double phi3,
-                                  double phi3_rate, double alpha2) const {
+                                  double phi3_rate, double alpha2, double load) const {
   // Valve, eq. (39): the chamber stiffnesses at the measured position.
   const double vc = p_.dead_volume_cap + a_cap_ * (in.x - x_min_);
   const double vr = p_.dead_volume_rod + a_rod_ * (x_max_ - in.x);
@@ -581,7 +586,20 @@ double VsController::ValveCommand(const ControlInput& in, double x3, double phi3
       ? k_valve_ * (a_cap_ * hc * Root(ps - in.p_cap) + a_rod_ * hr * Root(in.p_rod - pt))
       : k_valve_ * (a_cap_ * hc * Root(in.p_cap - pt) + a_rod_ * hr * Root(ps - in.p_rod));
   const double f4_floor = 1e-3 * k_valve_ * (a_cap_ * hc + a_rod_ * hr) * std::sqrt(ps);
-  return std::clamp(numerator / std::max(f4, f4_floor), -1.0, 1.0);
+  double u = numerator / std::max(f4, f4_floor);
+  if (p_.yield_band > 0) {
+    // An overload (the load beyond what the supply holds): eq. (39) would ask for force the
+    // supply cannot give, its floored f4 banging the valve between open (the cap drains into
+    // the supply) and shut (the rod locks on its trapped oil, loading the rope more than the
+    // uncompensated rod). Across the band the valve opens the cap to the supply instead, fully
+    // at supply pressure: the rod yields smoothly, as a passive compensator does.
+    const double load_pressure = (load + a_rod_ * pt) / a_cap_;
+    const double cap = std::clamp(1.0 - (ps - in.p_cap) / p_.yield_band, 0.0, 1.0);
+    const double loaded = std::clamp(1.0 - (ps - load_pressure) / p_.yield_band, 0.0, 1.0);
+    const double yield = std::min(cap, loaded);
+    if (yield > 0) u = std::max(u, yield);
+  }
+  return std::clamp(u, -1.0, 1.0);
 }
 
 ControlOutput VsController::Update(const ControllerState& s, const ControlInput& in,
@@ -638,7 +656,7 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   next->phi3_rate = phi3_rate;
   next->mode = w.mode;
   next->primed = 1;
-  out.u = ValveCommand(in, x3, phi3, phi3_rate, alpha2);
+  out.u = ValveCommand(in, x3, phi3, phi3_rate, alpha2, -f2);
   return out;
 }
 

@@ -68,6 +68,7 @@ struct ControllerParams {
   double dead_volume_cap = 0, dead_volume_rod = 0;
   double supply_pressure = 0, tank_pressure = 0, internal_leakage = 0;
   double valve_rated_flow = 0, valve_rated_pressure_drop = 0;
+  double yield_band = 1.0e6;  // [Pa] below supply: the overload yield (ValveCommand)
   // Gains.
   double k1 = 0, k2 = 0, rho = 0, rho_boundary = 0, derivative_time = 0, k_oa = 0;
   // Bounds (the mechanical stroke lies beyond the position bounds).
@@ -197,8 +198,9 @@ class VsController {
   void WatchSea(const ControllerState& s, const ControlInput& in, ControllerState* next) const;
   Velocity BoundedVelocity(const ControllerState& s, const ControlInput& in,
                            const Reference& ref) const;
+  // load: 2T + m_rod (g + deck acceleration), the force the rope and the rod put on the piston.
   double ValveCommand(const ControlInput& in, double x3, double phi3, double phi3_rate,
-                      double alpha2) const;
+                      double alpha2, double load) const;
   // The plan's pieces: its first state (from the rod), the forecast target r_k and r_k'' aimed
   // lead ahead, whether the recent sea is calm, and a new plan at a step's end (returns its
   // acceleration).
