@@ -267,8 +267,9 @@ struct CampaignCommand {
                   k["criterion"].get<std::string>().c_str(), k["held"].get<size_t>(),
                   k["governed_failures"].get<size_t>());
     }
+    const bool plots = j.contains("plots") && j["plots"].is_array();
     std::printf("output          %s (campaign.csv, campaign.json%s)\n", out.c_str(),
-                j["plots"].is_array() ? ", operability.png, heat map" : "");
+                plots ? ", operability.png, heat map" : "");
     std::printf("wall time       %.1f s\n", wall);
     return 0;
   }
