@@ -33,3 +33,16 @@ add_executable(ahc_bench bench.cc)
 target_link_libraries(ahc_bench PRIVATE ahc_app)
 target_include_directories(ahc_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ahc_bench PRIVATE AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Python (.venv): the example script and the plugin's loading. Not in a sanitizer build (its
+# plugin library needs the sanitizer runtime, which the venv's python lacks).
+function(ahc_python_test name script)
+  add_test(NAME ${name} COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python
+           ${PROJECT_SOURCE_DIR}/${script})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT
+    "AHC_PLUGIN_LIB=$<TARGET_FILE:ahc_plugin>;AHC_BIN=$<TARGET_FILE:ahc>")
+endfunction()
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  ahc_python_test(Python.Example python/examples/quickstart.py)
+  ahc_python_test(Python.PluginLoading tests/python/test_loading.py)
+endif()

@@ -1,4 +1,113 @@
 """ahc_mujoco: the Python side of the AHC project.
 
-ray_campaign: the Ray engine of `ahc campaign --engine ray` (the cases as Ray tasks).
+    import ahc_mujoco
+    model = ahc_mujoco.load_model("models/ahc_scene.xml")      # a plain mujoco.MjModel
+    metrics, series = ahc_mujoco.run("models/scenarios/jonswap.yaml", duration=120,
+                                     sea__hs=1.5)              # sea__hs: the key sea.hs
+
+The plugin library (build/lib/libahc_plugin.so, or $AHC_PLUGIN_LIB) is loaded once per process:
+by `import mujoco` itself, through this package's `mujoco.plugins` entry point, or by
+load_plugin(); loading again is a no-op, so the stock viewer, `ahc view` and scripts never
+register the plugins twice. ray_campaign is the Ray engine of `ahc campaign --engine ray`.
 """
+import json
+import os
+import subprocess
+import tempfile
+
+_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+_loaded = None  # the library path once loaded
+
+
+def project_root():
+    """The source tree this package belongs to (models/, scripts/, build/)."""
+    return os.environ.get("AHC_DATA_DIR") or _ROOT
+
+
+def plugin_path():
+    """$AHC_PLUGIN_LIB, else build/lib/libahc_plugin.so of the project."""
+    return os.environ.get("AHC_PLUGIN_LIB") or os.path.join(_ROOT, "build", "lib",
+                                                            "libahc_plugin.so")
+
+
+def ahc_binary():
+    """$AHC_BIN, else build/bin/ahc of the project."""
+    return os.environ.get("AHC_BIN") or os.path.join(_ROOT, "build", "bin", "ahc")
+
+
+def _registered(mujoco):
+    try:
+        mujoco.MjModel.from_xml_string(
+            '<mujoco><extension><plugin plugin="ahc.vessel"/></extension></mujoco>')
+        return True
+    except ValueError:
+        return False
+
+
+def load_plugin():
+    """Loads the AHC plugin library unless its plugins are registered already; returns its path.
+    Raises FileNotFoundError (with what to do) when the library is not built."""
+    global _loaded
+    import mujoco
+    if _loaded or _registered(mujoco):
+        _loaded = _loaded or "registered"
+        return _loaded
+    path = plugin_path()
+    if not os.path.isfile(path):
+        raise FileNotFoundError(f"{path}: the AHC plugin library is not built (run scripts/build, "
+                                "or set AHC_PLUGIN_LIB)")
+    mujoco.mj_loadPluginLibrary(path)
+    _loaded = path
+    return path
+
+
+def _entry_point():
+    """Called by `import mujoco` (entry point group mujoco.plugins): loads the plugins where the
+    library is built, and stays quiet where it is not yet."""
+    try:
+        load_plugin()
+    except FileNotFoundError:
+        pass
+
+
+def load_model(path):
+    """A mujoco.MjModel of an MJCF that uses the AHC plugins."""
+    import mujoco
+    load_plugin()
+    return mujoco.MjModel.from_xml_path(os.fspath(path))
+
+
+def _key(name):
+    return name.replace("__", ".")
+
+
+def run(scenario, out=None, render=False, overrides=None, **keys):
+    """Runs a scenario headless with `ahc run`; returns (metrics dict, time series DataFrame).
+
+    Scenario keys go as keyword arguments with __ for the dot (sea__hs=2 is sea.hs=2) or in
+    `overrides` ({"sea.hs": 2}). `out`: the run folder (default: a temporary one, removed).
+    Bad keys raise ValueError with ahc's message (the key, the value, the allowed range)."""
+    import pandas
+    sets = dict(overrides or {})
+    sets.update({_key(k): v for k, v in keys.items()})
+    tmp = None
+    if out is None:
+        tmp = tempfile.TemporaryDirectory(prefix="ahc_run_")
+        out = tmp.name
+    args = [ahc_binary(), "run", os.fspath(scenario), "--out", os.fspath(out)]
+    if not render:
+        args.append("--no-render")
+    for k, v in sets.items():
+        args += ["--set", f"{k}={v}"]
+    p = subprocess.run(args, capture_output=True, text=True)
+    try:
+        if p.returncode != 0:
+            message = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else p.stdout
+            raise ValueError(f"ahc run {scenario}: {message}")
+        with open(os.path.join(out, "metrics.json")) as f:
+            metrics = json.load(f)
+        series = pandas.read_csv(os.path.join(out, "timeseries.csv"))
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
+    return metrics, series

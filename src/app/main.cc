@@ -72,14 +72,19 @@ int Run(const std::string& scenario_path, const std::string& out,
 }
 
 int View(const std::string& model) {
-  // MuJoCo's own interactive viewer (Python package in .venv), with our plugin library loaded.
+  // MuJoCo's interactive viewer (Python package in .venv), the plugins loaded once through
+  // python/ahc_mujoco (a no-op where `import mujoco` has loaded them already).
   const std::string lib = ahc::app::PluginLibraryPath();
+  setenv("AHC_PLUGIN_LIB", lib.c_str(), 1);
   const std::string python = ahc::app::PythonPath();
+  const std::string package = ahc::app::DataDir() + "/python";
   const char* script =
-      "import sys, mujoco, mujoco.viewer\n"
-      "mujoco.mj_loadPluginLibrary(sys.argv[1])\n"
+      "import sys\n"
+      "sys.path.insert(0, sys.argv[1])\n"
+      "import mujoco, mujoco.viewer, ahc_mujoco\n"
+      "ahc_mujoco.load_plugin()\n"
       "mujoco.viewer.launch_from_path(sys.argv[2])\n";
-  execlp(python.c_str(), python.c_str(), "-c", script, lib.c_str(), model.c_str(),
+  execlp(python.c_str(), python.c_str(), "-c", script, package.c_str(), model.c_str(),
          static_cast<char*>(nullptr));
   std::fprintf(stderr, "ahc view: cannot start %s (set AHC_PYTHON)\n", python.c_str());
   return 1;
