@@ -495,11 +495,20 @@ TEST(Runner, ResolvedScenarioRerunsTheRun) {
     RunScenario(s, a.string(), RunOptions::DataOnly());
     const Scenario again = LoadScenario((a / "scenario.resolved.yaml").string(), {});
     RunScenario(again, b.string(), RunOptions::DataOnly());
+    // The folder is self-contained: moved elsewhere, it reruns the same (its model.xml names no
+    // absolute path).
+    const fs::path moved = TempDir("resolved_moved"), c = TempDir("resolved_c");
+    fs::create_directories(moved);
+    for (const char* f : {"scenario.resolved.yaml", "model.xml"}) fs::copy_file(a / f, moved / f);
+    EXPECT_EQ(Slurp(a / "model.xml").find(kSource), std::string::npos);
+    RunScenario(LoadScenario((moved / "scenario.resolved.yaml").string(), {}), c.string(),
+                RunOptions::DataOnly());
     const std::string x = Slurp(a / "timeseries.csv"), y = Slurp(b / "timeseries.csv");
     std::printf("%s rerun from scenario.resolved.yaml: %zu bytes, %s\n", file.c_str(), x.size(),
                 x == y ? "byte-identical" : "DIFFERENT");
     EXPECT_FALSE(x.empty());
     EXPECT_EQ(x, y) << file;
+    EXPECT_EQ(x, Slurp(c / "timeseries.csv")) << file << ", moved";
     EXPECT_NE(Slurp(a / "scenario.resolved.yaml").find("\nsea.kind: "), std::string::npos);
   }
 }

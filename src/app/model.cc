@@ -52,7 +52,16 @@ void AbsolutizePaths(XMLElement* root, const fs::path& dir) {
   for (const char* a : {"assetdir", "meshdir", "texturedir"}) {
     if (compiler->Attribute(a)) Absolutize(compiler, a, dir);
   }
-  if (!compiler->Attribute("assetdir") && !compiler->Attribute("meshdir") &&
+  // An asset file (mesh, texture, hfield, skin) resolves against assetdir when compiled from a
+  // string; a model without one gets no assetdir (its resolved XML names no path at all).
+  bool files = false;
+  for (std::vector<XMLElement*> todo{root}; !todo.empty() && !files;) {
+    XMLElement* e = todo.back();
+    todo.pop_back();
+    files = std::string(e->Name()) != "include" && e->Attribute("file");
+    for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) todo.push_back(c);
+  }
+  if (files && !compiler->Attribute("assetdir") && !compiler->Attribute("meshdir") &&
       !compiler->Attribute("texturedir")) {
     compiler->SetAttribute("assetdir", dir.string().c_str());
   }
@@ -333,6 +342,30 @@ void LoadPlugins() {
   if (!mjp_getPlugin("ahc.vessel", nullptr)) {
     FailConfig("plugin library \"" + PluginLibraryPath() + "\" did not register ahc.vessel");
   }
+}
+
+std::string RelativeXml(const std::string& xml, const std::string& dir) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) return xml;
+  auto relative = [&](XMLElement* e, const char* attr) {
+    const char* v = e->Attribute(attr);
+    if (v && fs::path(v).is_absolute()) {
+      e->SetAttribute(attr, fs::path(v).lexically_relative(fs::absolute(dir)).string().c_str());
+    }
+  };
+  for (std::vector<XMLElement*> todo{doc.RootElement()}; !todo.empty();) {
+    XMLElement* e = todo.back();
+    todo.pop_back();
+    const std::string name = e->Name();
+    if (name == "compiler") {
+      for (const char* a : {"assetdir", "meshdir", "texturedir"}) relative(e, a);
+    }
+    if (name == "include") relative(e, "file");
+    for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) todo.push_back(c);
+  }
+  tinyxml2::XMLPrinter printer;
+  doc.Print(&printer);
+  return printer.CStr();
 }
 
 ModelPtr LoadModel(const std::string& path, const std::vector<PluginOverride>& overrides,

@@ -54,6 +54,10 @@ struct PluginOverride {
 ModelPtr LoadModel(const std::string& path, const std::vector<PluginOverride>& overrides = {},
                    std::string* resolved_xml = nullptr);
 
+// A resolved MJCF (LoadModel's) with its asset folders and includes relative to dir: the run
+// folder's model.xml.
+std::string RelativeXml(const std::string& xml, const std::string& dir);
+
 // The model's ahc.water, read from its config (as the plugins read it).
 struct SceneWater {
   bool present = false;

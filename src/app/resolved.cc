@@ -50,9 +50,10 @@ class Writer {
 
 }  // namespace
 
-std::string ResolvedScenarioYaml(const Scenario& s, const mjModel* m, const mjData* d) {
+std::string ResolvedScenarioYaml(const Scenario& s, const mjModel* m, const mjData* d,
+                                 const std::string& model) {
   Writer w;
-  w.Key("model", "\"" + s.model + "\"");
+  w.Key("model", "\"" + model + "\"");
   w.Key("duration", FormatNumber(s.duration));
   w.Key("settle", FormatNumber(s.settle));
   w.Key("log.interval", FormatNumber(s.log_interval));

@@ -14,8 +14,10 @@
 
 namespace ahc::app {
 
-// `d` holds the model's state at reset after mj_forward (the rope's derived paid-out length).
-std::string ResolvedScenarioYaml(const Scenario& s, const mjModel* m, const mjData* d);
+// `d` holds the model's state at reset after mj_forward (the rope's derived paid-out length);
+// `model` is the file the YAML names (the run folder's model.xml, relative to the YAML).
+std::string ResolvedScenarioYaml(const Scenario& s, const mjModel* m, const mjData* d,
+                                 const std::string& model);
 
 }  // namespace ahc::app
 

@@ -141,14 +141,15 @@ void WriteRunFolder(const Scenario& s, const mjModel* m, const fs::path& out,
   fs::create_directories(out);
   fs::remove_all(out / "frames");
   fs::remove(out / "run.mp4");
-  std::ofstream(out / "model.xml") << resolved_xml;
+  std::ofstream(out / "model.xml") << RelativeXml(resolved_xml, out.string());
   {
     DataPtr probe(mj_makeData(m));
     mj_forward(m, probe.get());
     std::ofstream(out / "scenario.resolved.yaml")
-        << "# Every scenario key of this run, defaults and the model's values included; rerun\n"
-        << "# with: ahc run scenario.resolved.yaml --out DIR\n"
-        << ResolvedScenarioYaml(s, m, probe.get());
+        << "# Every scenario key of this run, defaults and the model's values included, on the\n"
+        << "# model as it ran (model.xml beside it); rerun with: ahc run scenario.resolved.yaml\n"
+        << "# --out DIR\n"
+        << ResolvedScenarioYaml(s, m, probe.get(), "model.xml");
   }
   if (render) fs::create_directories(out / "frames");
   nlohmann::json units = nlohmann::json::array();
