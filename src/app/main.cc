@@ -49,8 +49,11 @@ int Run(const std::string& scenario_path, const std::string& out,
     return std::string(buf);
   };
   std::printf("scenario        %s\n", scenario_path.c_str());
-  std::printf("output          %s (timeseries.csv, metrics.json%s)\n", out.c_str(),
-              r.frames ? ", frames/" : "");
+  std::error_code ec;
+  const bool video = std::filesystem::exists(std::filesystem::path(out) / "run.mp4", ec);
+  std::printf("output          %s (timeseries.csv, columns.json, metrics.json, "
+              "scenario.resolved.yaml, model.xml%s%s)\n", out.c_str(),
+              r.frames ? ", frames/" : "", video ? ", run.mp4" : "");
   std::printf("simulated       %s s in %s s wall (%s x real time)\n",
               num("sim_time", 1, "%.1f").c_str(), num("wall_time", 1, "%.1f").c_str(),
               num("realtime_factor", 1, "%.1f").c_str());
