@@ -279,13 +279,22 @@ TEST(Runner, WritesFramesAtTheRequestedSize) {
 }
 
 TEST(Params, ResolvedParamsOfTheScene) {
+  // Nested by instance name ({instance: {plugin, attributes: {name: {value, unit, ...}}}}); a
+  // sensor's instance goes by the sensor's name.
   const nlohmann::json j = ResolvedParams(kSource + "/models/ahc_scene.xml");
-  EXPECT_EQ(j["ea"]["value"], 4e7);
-  EXPECT_EQ(j["ea"]["unit"], "N");
-  EXPECT_EQ(j["period"]["value"], 8.0);
-  EXPECT_EQ(j["gamma"]["value"], 3.3);  // a default, resolved
-  EXPECT_EQ(j["vessel/kind"]["value"], "regular");
-  EXPECT_EQ(j["controller/kind"]["value"], "vs");
+  EXPECT_EQ(j["cable"]["plugin"], "ahc.cable");
+  EXPECT_EQ(j["cable"]["attributes"]["ea"]["value"], 4e7);
+  EXPECT_EQ(j["cable"]["attributes"]["ea"]["unit"], "N");
+  EXPECT_EQ(j["vessel"]["attributes"]["period"]["value"], 8.0);
+  EXPECT_EQ(j["vessel"]["attributes"]["gamma"]["value"], 3.3);  // a default, resolved
+  EXPECT_EQ(j["vessel"]["attributes"]["gamma"]["given"], false);
+  EXPECT_EQ(j["vessel"]["attributes"]["kind"]["value"], "regular");
+  EXPECT_EQ(j["controller"]["attributes"]["kind"]["value"], "vs");
+  for (const auto& [name, inst] : j.items()) {
+    EXPECT_EQ(name.rfind("plugin", 0), std::string::npos) << name << ": an unnamed instance";
+    EXPECT_TRUE(inst["plugin"].is_string()) << name;
+  }
+  EXPECT_EQ(j["crane_tip_z"]["plugin"], "ahc.heave");  // a sensor instance, by its sensor
 }
 
 std::string Between(const std::string& text, const std::string& begin, const std::string& end) {

@@ -323,7 +323,10 @@ TEST(Cylinder, BadConfigIsRefusedAtLoad) {
 }
 
 TEST(Cylinder, ParamsCommandListsThePlant) {
-  const nlohmann::json j = ResolvedParams(kScene);
+  const nlohmann::json all = ResolvedParams(kScene);
+  ASSERT_TRUE(all.contains("cylinder"));
+  EXPECT_EQ(all["cylinder"]["plugin"], "ahc.cylinder");
+  const nlohmann::json& j = all["cylinder"]["attributes"];
   for (const char* key : {"bore_diameter", "rod_diameter", "supply_pressure", "tank_pressure",
                           "bulk_modulus", "friction_sigma0"}) {
     ASSERT_TRUE(j.contains(key)) << key;

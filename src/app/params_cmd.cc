@@ -40,24 +40,31 @@ std::string Range(const ParamSpec& spec) {
 
 }  // namespace
 
+// An instance's name: its own, else that of the sensor or actuator it is declared in.
+std::string InstanceName(const mjModel* m, int i) {
+  if (const char* n = mj_id2name(m, mjOBJ_PLUGIN, i); n && *n) return n;
+  for (int k = 0; k < m->nsensor; ++k) {
+    const char* n = mj_id2name(m, mjOBJ_SENSOR, k);
+    if (m->sensor_plugin[k] == i && n && *n) return n;
+  }
+  for (int k = 0; k < m->nactuator; ++k) {
+    const char* n = mj_id2name(m, mjOBJ_ACTUATOR, k);
+    if (m->actuator_plugin[k] == i && n && *n) return n;
+  }
+  return "plugin" + std::to_string(i);
+}
+
 nlohmann::json ResolvedParams(const std::string& model_path) {
   ModelPtr model = LoadModel(model_path);
   const mjModel* m = model.get();
   const auto all = plugin::AllPluginAttributes();
   nlohmann::json out = nlohmann::json::object();
-  std::map<std::string, int> uses;
-  struct Entry {
-    std::string name;
-    nlohmann::json value;
-  };
-  std::vector<Entry> entries;
   for (int i = 0; i < m->nplugin; ++i) {
     const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
     if (!p) continue;
     for (const auto& pa : all) {
       if (pa.plugin != p->name) continue;
-      const char* inst = mj_id2name(m, mjOBJ_PLUGIN, i);
-      const std::string instance = inst ? inst : "plugin" + std::to_string(i);
+      nlohmann::json attributes = nlohmann::json::object();
       for (const auto& table : pa.tables) {
         ParamSet set(table, std::string(pa.plugin) + " attribute ");
         for (const ParamSpec& spec : table) {
@@ -67,19 +74,16 @@ nlohmann::json ResolvedParams(const std::string& model_path) {
         for (const ParamSpec& spec : table) {
           nlohmann::json e = {{"value", Value(set, spec)},
                               {"unit", std::string(spec.unit)},
-                              {"plugin", std::string(pa.plugin)},
-                              {"instance", instance}};
+                              {"default", DefaultText(spec)},
+                              {"range", Range(spec)},
+                              {"given", set.IsSet(spec.name)},
+                              {"meaning", std::string(spec.meaning)}};
           if (spec.required && !set.IsSet(spec.name)) e["value"] = nullptr;
-          entries.push_back({std::string(spec.name), e});
-          ++uses[std::string(spec.name)];
+          attributes[std::string(spec.name)] = e;
         }
       }
+      out[InstanceName(m, i)] = {{"plugin", std::string(pa.plugin)}, {"attributes", attributes}};
     }
-  }
-  for (auto& e : entries) {
-    const std::string key = uses[e.name] > 1 ? e.value["instance"].get<std::string>() + "/" + e.name
-                                             : e.name;
-    out[key] = e.value;
   }
   return out;
 }
