@@ -31,9 +31,12 @@ def main(out):
     for ax, case in zip(axes, cases):
         sel = [r for r in rows if r["case"] == case]
         h = [float(r["horizon"]) for r in sel]
-        for key, style in (("smopa", "C0-o"), ("delayed", "C3-s"), ("ar", "C2-^")):
-            ax.plot(h, [float(r[key]) for r in sel], style, ms=3, label=key)
-        ax.set(xlabel="horizon [s]", title=case, yscale="log")
+        for key, style, label in (("smopa", "C0-o", "SMOPA (paper II-B)"),
+                                  ("delayed", "C3-s", "delayed measurement (no prediction)"),
+                                  ("ar", "C2-^", "AR(40) least squares")):
+            ax.plot(h, [float(r[key]) for r in sel], style, ms=3, label=label)
+        titles = {"two_component": "two-component sea", "jonswap": "JONSWAP sea"}
+        ax.set(xlabel="horizon [s]", title=titles.get(case, case.replace("_", " ")), yscale="log")
         ax.grid(True, which="both", lw=0.3)
     axes[0].set_ylabel("RMS error / RMS heave")
     axes[0].legend()
