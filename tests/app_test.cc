@@ -31,13 +31,7 @@ const std::string kSource = AHC_SOURCE_DIR;
 const std::string kScenarios = kSource + "/models/scenarios";
 
 using ahc::testing::ErrorOf;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using ahc::testing::Slurp;
 
 fs::path TempDir(const std::string& name) {
   fs::path p = fs::temp_directory_path() / ("ahc_app_test_" + name);

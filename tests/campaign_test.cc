@@ -32,16 +32,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using ahc::testing::ErrorOf;
+using ahc::testing::Slurp;
 
 const std::string kSource = AHC_SOURCE_DIR;
 const std::string kAhc = std::string(AHC_BINARY_DIR) + "/bin/ahc";
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 fs::path TempDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("ahc_campaign_" + name + "_" +
