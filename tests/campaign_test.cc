@@ -350,6 +350,7 @@ TEST(Campaign, InvalidCampaignRefusedBeforeAnyCaseRuns) {
       {base + "sweep:\n  grid:\n    sea.hs: [1]\n  random: {count: 2, ranges: {sea.hs: [1, 2]}}\n",
        {"sea.hs", "swept by two parts"}},
       {"base: nowhere.yaml\nsweep:\n  grid:\n    sea.hs: [1]\n", {"base", "nowhere.yaml"}},
+      {"42\n", {"campaign: expected a mapping"}},
   };
   for (const Bad& b : bad) {
     const fs::path out = TempDir("refused");
@@ -361,6 +362,12 @@ TEST(Campaign, InvalidCampaignRefusedBeforeAnyCaseRuns) {
     }
     EXPECT_FALSE(fs::exists(out)) << e;
   }
+  // An empty --out is refused (it would write into the working folder).
+  EXPECT_NE(ErrorOf([&] {
+              RunCampaign(ParseCampaign(base + "sweep:\n  grid:\n    sea.hs: [1]\n", "/"), "",
+                          Quiet(1));
+            }).find("--out"),
+            std::string::npos);
   // From the command line: exit code 2, the message on stderr.
   const std::string file = WriteCampaign("refused_cli", bad[0].yaml);
   std::string log;

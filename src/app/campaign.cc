@@ -106,7 +106,7 @@ std::string ScalarText(const YAML::Node& n, const std::string& where) {
 
 void CheckKeys(const YAML::Node& map, const std::string& where,
                std::initializer_list<const char*> allowed) {
-  if (!map.IsMap()) FailConfig(where + ": expected a mapping");
+  if (!map.IsMap()) FailConfig((where.empty() ? "campaign" : where) + ": expected a mapping");
   for (const auto& kv : map) {
     const std::string k = kv.first.as<std::string>();
     bool ok = false;
@@ -902,6 +902,7 @@ Scenario CaseScenario(const Campaign& c, size_t i) {
 nlohmann::json RunCampaign(const Campaign& c, const std::string& out_dir,
                            const CampaignOptions& options) {
   const fs::path dir(out_dir);
+  if (out_dir.empty()) FailConfig("--out \"\": give the campaign's output folder");
   if (options.jobs < 1 || options.jobs > 1024) {
     FailConfig("--jobs " + std::to_string(options.jobs) + ": out of range; allowed: [1, 1024]");
   }

@@ -259,6 +259,7 @@ class ProgressSink : public Sink {
 
 RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOptions& options) {
   // Everything that can be refused is checked before the output folder is touched.
+  if (out_dir.empty()) FailConfig("--out \"\": give the run's output folder");
   const fs::path out(out_dir);
   const Case c(s);
   const bool render = options.render && s.render;
