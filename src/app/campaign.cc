@@ -1,7 +1,5 @@
 #include "src/app/campaign.h"
 
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,7 +26,6 @@
 #include "src/app/runner.h"
 #include "src/app/study.h"
 
-extern char** environ;
 
 namespace ahc::app {
 namespace {
@@ -686,8 +683,7 @@ void RequireSingleFile(const std::string& model) {
 // What a Ray worker needs for case i: the base scenario's text and keys with the model and the
 // sea record shipped as files of the pack.
 nlohmann::json CasePack(const Campaign& c, size_t i) {
-  const Scenario s = CaseScenario(c, i);
-  RequireSingleFile(s.model);
+  const Scenario s = CaseScenario(c, i);  // RunCampaign checked its model is a single file
   nlohmann::json pack;
   pack["case"] = i;
   pack["keys"] = KeysJson(c.cases[i]);
@@ -705,17 +701,6 @@ nlohmann::json CasePack(const Campaign& c, size_t i) {
   pack["sets"] = sets;
   pack["files"] = files;
   return pack;
-}
-
-int Spawn(std::vector<std::string> args) {
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid;
-  if (posix_spawnp(&pid, args[0].c_str(), nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 // The Ray engine: the pending cases' packs to the project's driver (python/ahc_mujoco), which
@@ -737,7 +722,7 @@ void RunOnRay(const Campaign& c, const std::vector<size_t>& pending, const fs::p
   if (!options.address.empty()) args.insert(args.end(), {"--address", options.address});
   if (options.jobs > 0) args.insert(args.end(), {"--jobs", std::to_string(options.jobs)});
   if (!options.progress) args.push_back("--quiet");
-  const int rc = Spawn(args);
+  const int rc = RunProgram(args);
   fs::remove(packs, ec);
   if (rc != 0) {
     FailConfig("--engine ray: the driver " + driver + " exited with status " +

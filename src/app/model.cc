@@ -1,5 +1,7 @@
 #include "src/app/model.h"
 
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -17,6 +19,8 @@
 #include "src/core/hydrodynamics.h"
 #include "src/core/water.h"
 #include "src/core/wire_rope.h"
+
+extern char** environ;
 
 namespace ahc::app {
 namespace {
@@ -328,6 +332,17 @@ std::string PythonPath() {
   std::error_code ec;
   const fs::path venv = fs::path(DataDir()) / ".venv" / "bin" / "python";
   return fs::exists(venv, ec) ? venv.string() : "python3";
+}
+
+int RunProgram(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  if (posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 void LoadPlugins() {

@@ -32,6 +32,9 @@ std::string PluginLibraryPath();
 std::string DataDir();
 // $AHC_PYTHON, else DataDir()/.venv/bin/python where it exists, else python3 on PATH.
 std::string PythonPath();
+// Runs args[0] (looked up on PATH) with the rest as its arguments and waits: its exit status, or
+// -1 where it could not start or did not exit.
+int RunProgram(std::vector<std::string> args);
 // Loads libahc_plugin.so once per process. Throws ConfigError if it cannot be found.
 void LoadPlugins();
 

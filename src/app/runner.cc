@@ -1,7 +1,5 @@
 #include "src/app/runner.h"
 
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -20,7 +18,6 @@
 #include "src/core/params.h"
 #include "src/core/sea_state.h"
 
-extern char** environ;
 
 #ifndef AHC_VERSION
 #define AHC_VERSION "unknown"
@@ -93,14 +90,7 @@ bool EncodeVideo(const std::string& frames_dir, double fps, const std::string& o
   std::vector<std::string> args = {"ffmpeg", "-y", "-loglevel", "error", "-framerate", rate,
                                    "-i", pattern, "-c:v", "libx264", "-pix_fmt", "yuv420p",
                                    "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", out};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid;
-  if (posix_spawnp(&pid, "ffmpeg", nullptr, nullptr, argv.data(), environ) != 0) return false;
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  return RunProgram(args) == 0;
 }
 
 // A bar on a terminal; elsewhere (a log, CI) a line every 10 %.

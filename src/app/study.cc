@@ -4,8 +4,6 @@
 #include "src/core/ideal.h"
 #include <sstream>
 
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +14,6 @@
 #include "src/core/double_integrator.h"
 #include "src/core/params.h"
 
-extern char** environ;
 
 
 namespace ahc::app {
@@ -29,15 +26,7 @@ bool RunPlotScript(const std::string& script, std::vector<std::string> args) {
   std::string python = PythonPath();
   args.insert(args.begin(), DataDir() + "/scripts/" + script);
   args.insert(args.begin(), python);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid;
-  int status = -1;
-  if (posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) == 0) {
-    waitpid(pid, &status, 0);
-  }
-  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  const bool ok = RunProgram(args) == 0;
   if (!ok) std::fprintf(stderr, "warning: %s failed (needs %s with matplotlib)\n", script.c_str(),
                         python.c_str());
   return ok;
