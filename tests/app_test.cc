@@ -17,6 +17,7 @@
 
 #include "tests/test_util.h"
 
+#include "src/app/bench_cmd.h"
 #include "src/app/model.h"
 #include "src/app/params_cmd.h"
 #include "src/app/renderer.h"
@@ -218,8 +219,12 @@ TEST(Renderer, FrameShowsVesselCableAndPayload) {
   mjModel* m = model.get();
   DataPtr data(mj_makeData(m));
   mj_forward(m, data.get());
-  OffscreenRenderer r(m, 320, 180, "overview");
-  const Image img = r.Render(m, data.get(), "time", "0.00 s");
+  RenderSettings settings;
+  settings.width = 320;
+  settings.height = 180;
+  settings.camera = "overview";
+  OffscreenRenderer r(m, settings);
+  const Image img = r.Render(data.get(), "time", "0.00 s");
   ASSERT_EQ(img.width, 320);
   ASSERT_EQ(img.height, 180);
   ASSERT_EQ(img.rgb.size(), 320u * 180u * 3u);
@@ -234,7 +239,7 @@ TEST(Renderer, FrameShowsVesselCableAndPayload) {
   EXPECT_GT(colours.size(), 200u);
   EXPECT_GT(hi - lo, 100);
   // Segmentation: the vessel, the payload and the rope tendon each cover pixels in the frame.
-  const std::vector<int> ids = r.RenderSegmentation(m, data.get());
+  const std::vector<int> ids = r.RenderSegmentation(data.get());
   std::map<std::string, int> pixels;
   const int vessel = mj_name2id(m, mjOBJ_BODY, "vessel");
   const int payload = mj_name2id(m, mjOBJ_GEOM, "payload");
@@ -270,6 +275,87 @@ TEST(Runner, WritesFramesAtTheRequestedSize) {
   };
   EXPECT_EQ(be32(16), 200u);
   EXPECT_EQ(be32(20), 120u);
+}
+
+// The frames do not depend on how many threads draw them: one worker and three give the same
+// bytes, frame for frame (each worker has its own GL context; the scenes are snapshots).
+TEST(Runner, FramesDoNotDependOnTheRenderThreads) {
+  auto run = [](int threads) {
+    const Scenario s = Parse("model: ../ahc_scene.xml\nduration: 2\nsettle: 0\n"
+                             "sea:\n  kind: irregular\n  hs: 2\n"
+                             "render:\n  fps: 5\n  width: 240\n  height: 136\n  threads: " +
+                             std::to_string(threads) + "\n");
+    const fs::path out = TempDir("threads_" + std::to_string(threads));
+    EXPECT_EQ(RunScenario(s, out.string(), RunOptions::Frames()).frames, 11);
+    return out;
+  };
+  const fs::path one = run(1), three = run(3);
+  std::set<std::string> distinct;
+  for (int i = 0; i <= 10; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%05d.png", i);
+    const std::string a = Slurp(one / "frames" / name);
+    ASSERT_GT(a.size(), 1000u) << name;
+    EXPECT_EQ(a, Slurp(three / "frames" / name)) << name;
+    distinct.insert(a);
+  }
+  EXPECT_EQ(distinct.size(), 11u);  // the vessel moves: every frame differs from the others
+}
+
+// Both qualities draw the scene: many colours, and the vessel, the payload and the cable
+// visible. high draws the sun's shadow (the same frame with the sun casting none has hundreds of
+// lighter pixels); fast draws none (the two are the same).
+TEST(Renderer, BothQualitiesShowTheScene) {
+  ModelPtr model = LoadModel(kSource + "/models/ahc_scene.xml");
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mj_forward(m, data.get());
+  for (RenderQuality q : {RenderQuality::kFast, RenderQuality::kHigh}) {
+    RenderSettings settings;
+    settings.width = 320;
+    settings.height = 180;
+    settings.camera = "overview";
+    settings.quality = q;
+    OffscreenRenderer r(m, settings);
+    const Image img = r.Render(data.get(), "", "");
+    std::set<int> colours;
+    for (size_t i = 0; i < img.rgb.size(); i += 3) {
+      colours.insert(img.rgb[i] << 16 | img.rgb[i + 1] << 8 | img.rgb[i + 2]);
+    }
+    // The same frame with the sun casting no shadow.
+    ModelPtr no_shadow(mj_copyModel(nullptr, m));
+    for (int l = 0; l < m->nlight; ++l) no_shadow->light_castshadow[l] = 0;
+    const Image lit = OffscreenRenderer(no_shadow.get(), settings).Render(data.get(), "", "");
+    int shaded = 0;
+    for (size_t i = 0; i < img.rgb.size(); i += 3) {
+      shaded += lit.rgb[i] + lit.rgb[i + 1] + lit.rgb[i + 2] >
+                img.rgb[i] + img.rgb[i + 1] + img.rgb[i + 2] + 30;
+    }
+    std::printf("%s: %zu colours, %d pixels in shadow\n", RenderQualityName(q), colours.size(),
+                shaded);
+    if (q == RenderQuality::kHigh) {
+      EXPECT_GT(shaded, 300);
+    } else {
+      EXPECT_EQ(img.rgb, lit.rgb);
+    }
+    EXPECT_GT(colours.size(), q == RenderQuality::kHigh ? 1000u : 200u);
+    const std::vector<int> ids = r.RenderSegmentation(data.get());
+    int vessel = 0, payload = 0, cable = 0;
+    for (int id : ids) {
+      if (id <= 0 || id > r.scene().ngeom) continue;
+      const mjvGeom& g = r.scene().geoms[id - 1];
+      vessel += g.objtype == mjOBJ_GEOM &&
+                m->geom_bodyid[g.objid] == mj_name2id(m, mjOBJ_BODY, "vessel");
+      payload += g.objtype == mjOBJ_GEOM && g.objid == mj_name2id(m, mjOBJ_GEOM, "payload");
+      cable += g.objtype == mjOBJ_TENDON;
+    }
+    EXPECT_GT(vessel, 5000) << RenderQualityName(q);
+    EXPECT_GT(payload, 100) << RenderQualityName(q);
+    EXPECT_GT(cable, 50) << RenderQualityName(q);
+  }
+  EXPECT_EQ(ParseRenderQuality("high"), RenderQuality::kHigh);
+  const std::string e = ahc::testing::ErrorOf([] { ParseRenderQuality("ultra"); });
+  EXPECT_NE(e.find("render.quality = \"ultra\": allowed: fast | high"), std::string::npos) << e;
 }
 
 TEST(Params, ResolvedParamsOfTheScene) {
@@ -422,6 +508,75 @@ int Shell(const std::string& command, std::string* out = nullptr) {
   }
   fs::remove(log);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// With ffmpeg on PATH the frames stream into run.mp4 as they are drawn: it has every frame.
+// An ffmpeg that fails (here one that exits at once) costs the video, not the run: every frame
+// is still written, with a warning, and no SIGPIPE.
+TEST(Cli, VideoHasEveryFrameAndAFailingEncoderLosesNoFrame) {
+  const std::string ahc = std::string(AHC_BINARY_DIR) + "/bin/ahc";
+  const std::string scenario = kSource + "/models/scenarios/default.yaml";
+  const std::string sets = " --set duration=3 --set render.fps=5 --set render.width=160"
+                           " --set render.height=90";
+  std::string log;
+  if (Shell("command -v ffprobe", &log) == 0) {
+    const fs::path out = TempDir("video");
+    ASSERT_EQ(Shell(ahc + " run " + scenario + " --out " + out.string() + sets, &log), 0) << log;
+    ASSERT_EQ(Shell("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                    "stream=nb_read_frames,width,height -of csv=p=0 " +
+                    (out / "run.mp4").string(), &log), 0) << log;
+    EXPECT_EQ(log, "160,90,16\n");
+  } else {
+    std::printf("ffprobe not on PATH: the video half is skipped\n");
+  }
+  const fs::path bin = TempDir("fake_ffmpeg");
+  fs::create_directories(bin);
+  std::ofstream(bin / "ffmpeg") << "#!/bin/sh\nexit 3\n";
+  fs::permissions(bin / "ffmpeg", fs::perms::owner_all);
+  const fs::path out = TempDir("video_fails");
+  ASSERT_EQ(Shell("PATH=" + bin.string() + ":$PATH " + ahc + " run " + scenario + " --out " +
+                  out.string() + sets, &log), 0) << log;
+  EXPECT_NE(log.find("warning: ffmpeg failed; frames are in"), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(out / "frames" / "frame_00015.png"));
+  EXPECT_TRUE(fs::exists(out / "metrics.json"));
+}
+
+// ahc bench's baseline is the same scene in MuJoCo's own elements: the same bodies, joints, dofs,
+// geoms and tendon, no plugin. A cost baseline, not a physics twin: its payload hangs on the
+// tendon's spring within a metre of the scene's pose (the unpowered rod rests on its end stop,
+// 2 x 0.15 m of rope; the vessel's servo sags 0.1 m).
+TEST(Bench, BareSceneIsTheSceneWithoutPlugins) {
+  ModelPtr scene = LoadModel(kSource + "/models/ahc_scene.xml");
+  ModelPtr bare = LoadBareScene(kSource + "/models/ahc_scene.xml");
+  EXPECT_EQ(bare->nplugin, 0);
+  EXPECT_EQ(bare->nbody, scene->nbody);
+  EXPECT_EQ(bare->njnt, scene->njnt);
+  EXPECT_EQ(bare->nv, scene->nv);
+  EXPECT_EQ(bare->ngeom, scene->ngeom);
+  EXPECT_EQ(bare->ntendon, scene->ntendon);
+  EXPECT_EQ(bare->nwrap, scene->nwrap);
+  DataPtr d(mj_makeData(bare.get()));
+  for (int i = 0; i < 5000; ++i) mj_step(bare.get(), d.get());
+  const int payload = mj_name2id(bare.get(), mjOBJ_BODY, "payload");
+  EXPECT_TRUE(std::isfinite(d->xpos[3 * payload + 2]));
+  EXPECT_NEAR(d->xpos[3 * payload + 2], scene->body_pos[3 * payload + 2], 1.0);
+}
+
+// `ahc bench --json` prints every documented key (the figures themselves are not asserted).
+TEST(Cli, BenchJsonHasEveryKey) {
+  const std::string ahc = std::string(AHC_BINARY_DIR) + "/bin/ahc";
+  std::string out;
+  ASSERT_EQ(Shell(ahc + " bench --json --no-demo --rounds 1 --steps 200", &out), 0)
+      << out;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  for (const char* key : {"bare_step_us", "scene_step_us", "jonswap_step_us", "mru_step_us",
+                          "overhead_ratio", "render_fps_fast", "render_fps_high"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+    EXPECT_GT(j[key].get<double>(), 0) << key;
+  }
+  EXPECT_TRUE(j.contains("demo_realtime_factor"));
+  EXPECT_TRUE(j["demo_realtime_factor"].is_null());  // --no-demo
+  EXPECT_EQ(Shell(ahc + " bench --rounds 0", &out), 64) << out;
 }
 
 TEST(Cli, ExitCodesAreTheDocumentedOnes) {

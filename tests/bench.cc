@@ -79,10 +79,12 @@ int main() {
   ahc::app::ModelPtr model = ahc::app::LoadModel(scene);
   ahc::app::DataPtr data(mj_makeData(model.get()));
   mj_forward(model.get(), data.get());
-  ahc::app::OffscreenRenderer r(model.get(), 640, 360, "overview");
+  ahc::app::RenderSettings settings;
+  settings.camera = "overview";
+  ahc::app::OffscreenRenderer r(model.get(), settings);
   const int frames = 20;
   const auto t0 = Clock::now();
-  for (int i = 0; i < frames; ++i) r.Render(model.get(), data.get(), "t", "0");
+  for (int i = 0; i < frames; ++i) r.Render(data.get(), "t", "0");
   const double s = std::chrono::duration<double>(Clock::now() - t0).count();
   std::printf("render 640x360 (OSMesa): %.1f frames/s\n", frames / s);
 

@@ -22,6 +22,7 @@ add_library(ahc_app STATIC
   lowering_study.cc
   splash_study.cc
   resolved.cc
+  bench_cmd.cc
 )
 target_include_directories(ahc_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ahc_app PUBLIC ahc_core ahc_study ahc_plugin_config ahc::mujoco yaml-cpp

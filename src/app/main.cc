@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <mujoco/mujoco.h>
 
+#include "src/app/bench_cmd.h"
 #include "src/app/campaign.h"
 #include "src/app/lowering_study.h"
 #include "src/app/splash_study.h"
@@ -144,6 +145,33 @@ struct ViewCommand {
     cmd->add_option("model", model, "MJCF model")->required()->check(CLI::ExistingFile);
   }
   int Exec() const { return View(model); }
+};
+
+struct BenchCommand {
+  ahc::app::BenchOptions options;
+  bool json = false, no_demo = false;
+  CLI::App* cmd = nullptr;
+  void Add(CLI::App& app) {
+    cmd = app.add_subcommand("bench", "the cost of a step (bare MuJoCo, the scene, JONSWAP, MRU), "
+                                      "of a frame, and of the demo end to end; prints figures");
+    cmd->add_flag("--json", json, "print the figures as one JSON object on stdout");
+    cmd->add_flag("--no-demo", no_demo, "skip the demo scenario's end-to-end run (~40 s)");
+    cmd->add_option("--rounds", options.rounds, "interleaved rounds of the step figures")
+        ->check(CLI::Range(1, 1000));
+    cmd->add_option("--steps", options.steps, "steps per round and kind")
+        ->check(CLI::Range(100, 10000000));
+  }
+  int Exec() {
+    options.demo = !no_demo;
+    options.progress = !json;  // the JSON is for machines: stdout alone, nothing on stderr
+    const nlohmann::json j = ahc::app::RunBench(options);
+    if (json) {
+      std::printf("%s\n", j.dump(2).c_str());
+    } else {
+      std::printf("%s", ahc::app::FormatBench(j).c_str());
+    }
+    return 0;
+  }
 };
 
 struct StudyCommand {
@@ -337,6 +365,7 @@ int main(int argc, char** argv) {
       "  ahc study splash-zone --out out/splash\n"
       "  ahc campaign models/campaigns/operability.yaml --out out/op --jobs 2\n"
       "  ahc params models/ahc_scene.xml\n"
+      "  ahc bench --json\n"
       "Exit codes: 0 ok; 2 bad input (the message names the field, the value and the allowed "
       "range); 3 the simulation failed; 4 file I/O; 64 command-line usage; 70 internal error.");
   RunCommand run;
@@ -346,6 +375,7 @@ int main(int argc, char** argv) {
   PredictCommand predict;
   CampaignCommand campaign;
   CaseCommand case_cmd;
+  BenchCommand bench;
   run.Add(app);
   campaign.Add(app);
   case_cmd.Add(app);
@@ -353,6 +383,7 @@ int main(int argc, char** argv) {
   view.Add(app);
   study.Add(app);
   predict.Add(app);
+  bench.Add(app);
   for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
   try {
     app.parse(argc, argv);
@@ -368,6 +399,7 @@ int main(int argc, char** argv) {
     if (*study.cmd) return study.Exec();
     if (*campaign.cmd) return campaign.Exec();
     if (*case_cmd.cmd) return case_cmd.Exec();
+    if (*bench.cmd) return bench.Exec();
   } catch (const ahc::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kBadInput;

@@ -35,6 +35,12 @@ std::string PythonPath();
 // Runs args[0] (looked up on PATH) with the rest as its arguments and waits: its exit status, or
 // -1 where it could not start or did not exit.
 int RunProgram(std::vector<std::string> args);
+// Starts args[0] (looked up on PATH) with *input connected to its standard input (a socket:
+// writing to it after the program exits fails with EPIPE and raises no SIGPIPE; close it for
+// end of input). Returns its pid, or -1 where it could not start.
+int SpawnWithInput(std::vector<std::string> args, int* input);
+// Waits for a SpawnWithInput program: its exit status, or -1 where it did not exit.
+int WaitProgram(int pid);
 // Loads libahc_plugin.so once per process. Throws ConfigError if it cannot be found.
 void LoadPlugins();
 

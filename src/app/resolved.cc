@@ -62,6 +62,8 @@ std::string ResolvedScenarioYaml(const Scenario& s, const mjModel* m, const mjDa
   w.Key("render.width", std::to_string(s.width));
   w.Key("render.height", std::to_string(s.height));
   w.Key("render.camera", "\"" + s.camera + "\"");
+  w.Key("render.quality", "\"" + s.quality + "\"");
+  w.Key("render.threads", std::to_string(s.render_threads));
   static constexpr const char* kValve[] = {"none", "constant", "sine", "square"};
   w.Key("valve.kind", std::string("\"") + kValve[static_cast<int>(s.valve.kind)] + "\"");
   w.Key("valve.offset", FormatNumber(s.valve.offset));

@@ -2,12 +2,15 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <thread>
+#include <utility>
 
 #include "plugin/config.h"
 #include "src/app/case.h"
@@ -84,15 +87,6 @@ bool OnPath(const char* program) {
   return false;
 }
 
-bool EncodeVideo(const std::string& frames_dir, double fps, const std::string& out) {
-  const std::string rate = FormatNumber(fps);
-  const std::string pattern = frames_dir + "/frame_%05d.png";
-  std::vector<std::string> args = {"ffmpeg", "-y", "-loglevel", "error", "-framerate", rate,
-                                   "-i", pattern, "-c:v", "libx264", "-pix_fmt", "yuv420p",
-                                   "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", out};
-  return RunProgram(args) == 0;
-}
-
 // A bar on a terminal; elsewhere (a log, CI) a line every 10 %.
 class Progress {
  public:
@@ -151,10 +145,9 @@ void WriteRunFolder(const Scenario& s, const mjModel* m, const fs::path& out,
   std::ofstream(out / "columns.json") << units.dump(2) << "\n";
 }
 
-// One frame with the overlay of the signals the model has.
-void WriteFrame(const mjModel* m, mjData* d, double t, bool mru,
-                const std::vector<int>& overlay_adr, OffscreenRenderer* renderer,
-                const fs::path& file) {
+// The overlay of the signals the model has: (labels, values), one line each.
+std::pair<std::string, std::string> Overlay(const mjData* d, double t, bool mru,
+                                            const std::vector<int>& overlay_adr) {
   std::string labels = "time", values = FormatOverlay("%.2f s", t);
   for (size_t i = 0; i < std::size(kOverlay); ++i) {
     const OverlayLine& line = kOverlay[i];
@@ -163,7 +156,7 @@ void WriteFrame(const mjModel* m, mjData* d, double t, bool mru,
     labels.append("\n").append(line.label);
     values.append("\n").append(FormatOverlay(line.format, v * line.scale));
   }
-  WritePng(file.string(), renderer->Render(m, d, labels, values));
+  return {labels, values};
 }
 
 // metrics.json: the case's results and the run's provenance.
@@ -207,21 +200,41 @@ class CsvSink : public Sink {
   long every_;
 };
 
-// frames/frame_NNNNN.png at render.fps, with the overlay.
+RenderSettings RenderSettingsOf(const Scenario& s) {
+  RenderSettings r;
+  r.width = s.width;
+  r.height = s.height;
+  r.camera = s.camera;
+  r.quality = ParseRenderQuality(s.quality);
+  return r;
+}
+
+int RenderThreads(const Scenario& s) {
+  if (s.render_threads > 0) return s.render_threads;
+  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
+}
+
+// frames/frame_NNNNN.png at render.fps, with the overlay, drawn on worker threads.
 class FrameSink : public Sink {
  public:
-  FrameSink(const Case& c, const fs::path& dir)
+  // A non-empty video path streams the frames to ffmpeg as they are drawn.
+  FrameSink(const Case& c, const fs::path& dir, const std::string& video)
       : m_(c.model()), dir_(dir), fps_(c.scenario().fps), mru_(UsesMru(c.model())),
-        renderer_(c.model(), c.scenario().width, c.scenario().height, c.scenario().camera) {
+        writer_(c.model(), RenderSettingsOf(c.scenario()), RenderThreads(c.scenario()), video,
+                c.scenario().fps) {
     for (const OverlayLine& line : kOverlay) overlay_adr_.push_back(RoleAddress(m_, line.sensor));
   }
   void Sample(long, double t, const mjData* d) override {
     if (t + 0.5 * m_->opt.timestep < frames_ / fps_) return;
     char name[64];
     std::snprintf(name, sizeof(name), "frame_%05d.png", frames_);
-    WriteFrame(m_, const_cast<mjData*>(d), t, mru_, overlay_adr_, &renderer_, dir_ / name);
+    auto [labels, values] = Overlay(d, t, mru_, overlay_adr_);
+    writer_.Write(d, std::move(labels), std::move(values), (dir_ / name).string());
     ++frames_;
   }
+  // Every frame on disk (throws a worker's error).
+  void Finish() { writer_.Finish(); }
+  bool video_ok() const { return writer_.video_ok(); }
   int frames() const { return frames_; }
 
  private:
@@ -229,7 +242,7 @@ class FrameSink : public Sink {
   fs::path dir_;
   double fps_;
   bool mru_;
-  OffscreenRenderer renderer_;
+  FrameWriter writer_;
   std::vector<int> overlay_adr_;  // each overlay line's sensordata address (-1: not in the model)
   int frames_ = 0;
 };
@@ -253,11 +266,16 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   const fs::path out(out_dir);
   const Case c(s);
   const bool render = options.render && s.render;
-  // The renderer is made (and a missing camera refused) before the folder is written.
-  std::unique_ptr<FrameSink> frames;
-  if (render) frames = std::make_unique<FrameSink>(c, out / "frames");
+  // A missing camera or too small an offscreen buffer is refused before the folder is written.
+  if (render) CheckRenderSettings(c.model(), RenderSettingsOf(s));
   const std::vector<Column> cols = Columns(c.model());
   WriteRunFolder(s, c.model(), out, c.resolved_xml(), cols, render);
+  const bool video = render && options.video && OnPath("ffmpeg");
+  std::unique_ptr<FrameSink> frames;
+  if (render) {
+    frames = std::make_unique<FrameSink>(c, out / "frames", video ? (out / "run.mp4").string()
+                                                                  : std::string());
+  }
 
   Metrics metrics(c.model(), s.settle);
   MetricsSink metrics_sink(&metrics);
@@ -267,18 +285,20 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
     ProgressSink progress(options.progress, s.duration);
     std::vector<Sink*> sinks = {&csv, &metrics_sink, &progress};
     if (frames) sinks.push_back(frames.get());
-    wall = c.Simulate(sinks);
+    // The wall time counts the frames still drawing when the physics ends.
+    const auto start = std::chrono::steady_clock::now();
+    c.Simulate(sinks);
+    if (frames) frames->Finish();
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   RunResult result;
   result.frames = frames ? frames->frames() : 0;
   result.metrics = RunMetrics(metrics, c, options, wall, result.frames);
   std::ofstream(out / "metrics.json") << result.metrics.dump(2) << "\n";
-  if (render && options.video && result.frames > 1 && OnPath("ffmpeg")) {
-    if (!EncodeVideo((out / "frames").string(), s.fps, (out / "run.mp4").string())) {
-      std::fprintf(stderr, "warning: ffmpeg failed; frames are in %s\n",
-                   (out / "frames").c_str());
-    }
+  if (video && !frames->video_ok()) {
+    std::fprintf(stderr, "warning: ffmpeg failed; frames are in %s\n", (out / "frames").c_str());
   }
+  if (video && result.frames <= 1) fs::remove(out / "run.mp4");  // one frame is no video
   return result;
 }
 

@@ -31,6 +31,12 @@ constexpr ParamSpec kScenarioSpecs[] = {
     Integer("render.width", 640, 16, 3840, "frame width [px]"),
     Integer("render.height", 360, 16, 2160, "frame height [px]"),
     Text("render.camera", "overview", "camera name in the model"),
+    Choice("render.quality", "high", "fast|high",
+           "high: sun shadows (1024 px map), 4x multisampling, 16-slice capsules; fast: no "
+           "shadows, no anti-aliasing, 12 slices (about 2x the frame rate)"),
+    Integer("render.threads", 0, 0, 16,
+            "threads that draw and encode frames beside the simulation (0: one per hardware "
+            "thread, at most 4); the frames do not depend on it"),
     Choice("controller.kind", "vs", "vs|vs_published|backstepping|off",
            "sets the ahc.controller kind (when given; otherwise the model's)"),
     Choice("controller.prediction", "on", "on|off",
@@ -180,6 +186,8 @@ void ReadRun(const ParamSet& top, Scenario* s) {
   s->width = static_cast<int>(top.Integer("render.width"));
   s->height = static_cast<int>(top.Integer("render.height"));
   s->camera = top.Text("render.camera");
+  s->quality = top.Text("render.quality");
+  s->render_threads = static_cast<int>(top.Integer("render.threads"));
 }
 
 // The plugin attributes the scenario overrides: controller, MRU, payload; the open-loop valve.

@@ -35,6 +35,8 @@ struct Scenario {
   double fps = 0;
   int width = 0, height = 0;
   std::string camera;
+  std::string quality;     // render.quality: fast | high
+  int render_threads = 0;  // 0: one per hardware thread, at most 4
   ValveCommand valve;
   // sea.* keys the scenario gives explicitly, as (attribute, text); they override the model.
   std::vector<std::pair<std::string, std::string>> sea;
