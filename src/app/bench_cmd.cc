@@ -143,7 +143,9 @@ nlohmann::json RunBench(const BenchOptions& o) {
               {"ahc.controller", {{"heave_source", "mru"}, {"mru_delay", "0.5"}}}});
   for (Stepper& k : kinds) {
     k.data.reset(mj_makeData(k.model.get()));
-    k.Run(1000);  // warm-up: caches, the first identification's set-up
+    // Warm-up past SMOPA's 180 s window: its identifications then score a full window, as in
+    // any run longer than that (a shorter warm-up would time cheap early ones).
+    k.Run(200000);
     k.seconds = 0;
     k.steps = 0;
   }

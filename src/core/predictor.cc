@@ -226,14 +226,52 @@ SmoModel SmopaPredictor::BuildModel(const std::vector<double>& freq,
   return m;
 }
 
-void SmopaPredictor::Step(const SmoModel& m, Vec& x, double y) {
-  // Observer, eq. (7): sliding-mode injection outside the boundary layer, linear inside it.
-  const double e = x(m.n - 1) - y;
-  if (std::abs(e) > m.boundary) {
-    x = m.phi * x + m.gamma * (e > 0 ? m.boundary : -m.boundary);
-  } else {
-    x = m.phi_cl * x + m.gamma_cl * y;
+namespace {
+
+// The observer step at a compile-time order N: fixed-size products the compiler unrolls, where
+// the run-time order pays a general matrix-vector call per step (the PEM scoring runs ~10^6 of
+// them per identification).
+template <int N>
+struct FixedObserver {
+  Eigen::Matrix<double, N, N> phi, phi_cl;
+  Eigen::Matrix<double, N, 1> gamma, gamma_cl;
+  double boundary;
+  explicit FixedObserver(const SmoModel& m)
+      : phi(m.phi), phi_cl(m.phi_cl), gamma(m.gamma), gamma_cl(m.gamma_cl),
+        boundary(m.boundary) {}
+  // Eq. (7): sliding-mode injection outside the boundary layer, linear inside it.
+  void Step(Eigen::Matrix<double, N, 1>& x, double y) const {
+    const double e = x(N - 1) - y;
+    if (std::abs(e) > boundary) {
+      x = (phi * x).eval() + gamma * (e > 0 ? boundary : -boundary);
+    } else {
+      x = (phi_cl * x).eval() + gamma_cl * y;
+    }
   }
+};
+
+// Calls fn.template operator()<N>() for the model's order n = 2, 4, .., kMaxOrder.
+template <typename Fn>
+auto WithOrder(int n, Fn&& fn) {
+  static_assert(kMaxOrder == 10, "one case per order");
+  switch (n) {
+    case 2: return fn.template operator()<2>();
+    case 4: return fn.template operator()<4>();
+    case 6: return fn.template operator()<6>();
+    case 8: return fn.template operator()<8>();
+    default: return fn.template operator()<10>();
+  }
+}
+
+}  // namespace
+
+void SmopaPredictor::Step(const SmoModel& m, Vec& x, double y) {
+  WithOrder(m.n, [&]<int N>() {
+    Eigen::Matrix<double, N, 1> xf = x;
+    FixedObserver<N>(m).Step(xf, y);
+    x = xf;
+    return 0;
+  });
 }
 
 double SmopaPredictor::History(long i) const {
@@ -257,27 +295,32 @@ double SmopaPredictor::WindowError(const SmoModel& m, long settle, double* resid
   // settles, then each prediction is compared with the measurement H later (linear
   // interpolation between samples); that measurement's noise is independent of the prediction,
   // so it only adds a constant. Returns the mean square; residuals past the end are zero.
-  const long have = std::min<long>(history_.size(), count_);
-  const long first = count_ - have;
-  const double lead = p_.horizon * p_.sample_rate;
-  const long lead_i = static_cast<long>(std::floor(lead));
-  const double frac = lead - lead_i;
-  Vec x = Vec::Zero(m.n);
-  x(m.n - 1) = History(first);
-  double sse = 0;
-  long r = 0;
-  for (long k = first; k + lead_i + 1 < count_; ++k) {
-    Step(m, x, History(k));
-    if (k - first < settle) continue;
-    double w = 0;  // first row of exp(A_z H) times z = reverse(xhat)
-    for (int j = 0; j < m.n; ++j) w += m.predict(0, j) * x(m.n - 1 - j);
-    const double e = w - ((1 - frac) * History(k + lead_i) + frac * History(k + lead_i + 1));
-    if (residuals && r < rows) residuals[r] = e;
-    sse += e * e;
-    ++r;
-  }
-  for (; residuals && r < rows; ++r) residuals[r] = 0;
-  return r > 0 ? sse / r : std::numeric_limits<double>::infinity();
+  return WithOrder(m.n, [&]<int N>() {
+    const long have = std::min<long>(history_.size(), count_);
+    const long first = count_ - have;
+    const double lead = p_.horizon * p_.sample_rate;
+    const long lead_i = static_cast<long>(std::floor(lead));
+    const double frac = lead - lead_i;
+    const FixedObserver<N> obs(m);
+    double predict_row[N];  // first row of exp(A_z H), applied to z = reverse(xhat)
+    for (int j = 0; j < N; ++j) predict_row[j] = m.predict(0, j);
+    Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();
+    x(N - 1) = History(first);
+    double sse = 0;
+    long r = 0;
+    for (long k = first; k + lead_i + 1 < count_; ++k) {
+      obs.Step(x, History(k));
+      if (k - first < settle) continue;
+      double w = 0;
+      for (int j = 0; j < N; ++j) w += predict_row[j] * x(N - 1 - j);
+      const double e = w - ((1 - frac) * History(k + lead_i) + frac * History(k + lead_i + 1));
+      if (residuals && r < rows) residuals[r] = e;
+      sse += e * e;
+      ++r;
+    }
+    for (; residuals && r < rows; ++r) residuals[r] = 0;
+    return r > 0 ? sse / r : std::numeric_limits<double>::infinity();
+  });
 }
 
 // Prediction-error refinement (PEM) of the mode frequencies and the observer poles:

@@ -130,6 +130,8 @@ struct SmoModel {
 // One SMOPA instance. Configure allocates (history, FFT buffers); Sample() allocates nothing
 // between identifications. An identification tick (every update_interval) allocates inside the
 // FFT and Levenberg-Marquardt (their work arrays, sized by the window) and builds the observer.
+// The observer steps at a compile-time order (2N = 2 .. kMaxOrder): the window scoring, ~10^6
+// steps per identification, is then unrolled products instead of general matrix-vector calls.
 class SmopaPredictor {
  public:
   explicit SmopaPredictor(const PredictorParams& p);
