@@ -25,12 +25,10 @@
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
 #include "src/app/study.h"
+#include "src/app/version.h"
 #include "src/app/predict_cmd.h"
 #include "src/core/params.h"
 
-#ifndef AHC_VERSION
-#define AHC_VERSION "unknown"
-#endif
 
 namespace {
 
@@ -355,8 +353,8 @@ enum ExitCode {
 int main(int argc, char** argv) {
   CLI::App app{"ahc: active heave compensation in MuJoCo"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("ahc ") + AHC_VERSION + ", MuJoCo " +
-                                        mj_versionString());
+  app.set_version_flag("--version", std::string("ahc ") + ahc::app::AhcVersion() +
+                                        ", MuJoCo " + mj_versionString());
   app.footer(
       "Examples:\n"
       "  ahc run models/scenarios/default.yaml --out out/demo\n"

@@ -18,13 +18,11 @@
 #include "src/app/renderer.h"
 #include "src/app/resolved.h"
 #include "src/app/roles.h"
+#include "src/app/version.h"
 #include "src/core/params.h"
 #include "src/core/sea_state.h"
 
 
-#ifndef AHC_VERSION
-#define AHC_VERSION "unknown"
-#endif
 
 namespace ahc::app {
 namespace {
@@ -167,7 +165,7 @@ nlohmann::json RunMetrics(const Metrics& metrics, const Case& c, const RunOption
   j["wall_time"] = wall;
   j["realtime_factor"] = wall > 0 ? s.duration / wall : 0.0;
   j["frames"] = frames;
-  j["ahc_version"] = AHC_VERSION;
+  j["ahc_version"] = AhcVersion();
   j["mujoco_version"] = mj_versionString();
   j["scenario"] = s.path.empty() ? nlohmann::json() : nlohmann::json(s.path);
   j["command_line"] =
