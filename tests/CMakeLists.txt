@@ -45,4 +45,10 @@ endfunction()
 if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   ahc_python_test(Python.Example python/examples/quickstart.py)
   ahc_python_test(Python.PluginLoading tests/python/test_loading.py)
+  ahc_python_test(Python.Report tests/python/test_report.py)
+  # The viewers need a display: a virtual one (Debian's xvfb; scripts/bootstrap installs it).
+  add_test(NAME Python.Viewer COMMAND xvfb-run -a -s "-screen 0 1920x1080x24"
+           ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tests/python/test_viewer.py)
+  set_tests_properties(Python.Viewer PROPERTIES ENVIRONMENT
+    "AHC_PLUGIN_LIB=$<TARGET_FILE:ahc_plugin>;AHC_BIN=$<TARGET_FILE:ahc>" TIMEOUT 600)
 endif()

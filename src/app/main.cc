@@ -33,10 +33,12 @@
 namespace {
 
 int Run(const std::string& scenario_path, const std::string& out,
-        const std::vector<std::string>& sets, bool no_render, const std::string& command_line) {
+        const std::vector<std::string>& sets, bool no_render, bool no_report,
+        const std::string& command_line) {
   const ahc::app::Scenario s = ahc::app::LoadScenario(scenario_path, sets);
   ahc::app::RunOptions options;
   options.render = !no_render;
+  options.report = !no_report;
   options.progress = true;
   options.command_line = command_line;
   const ahc::app::RunResult r = ahc::app::RunScenario(s, out, options);
@@ -50,9 +52,10 @@ int Run(const std::string& scenario_path, const std::string& out,
   std::printf("scenario        %s\n", scenario_path.c_str());
   std::error_code ec;
   const bool video = std::filesystem::exists(std::filesystem::path(out) / "run.mp4", ec);
+  const bool report = std::filesystem::exists(std::filesystem::path(out) / "report.html", ec);
   std::printf("output          %s (timeseries.csv, columns.json, metrics.json, "
-              "scenario.resolved.yaml, model.xml%s%s)\n", out.c_str(),
-              r.frames ? ", frames/" : "", video ? ", run.mp4" : "");
+              "scenario.resolved.yaml, model.xml%s%s%s)\n", out.c_str(),
+              r.frames ? ", frames/" : "", video ? ", run.mp4" : "", report ? ", report.html" : "");
   std::printf("simulated       %s s in %s s wall (%s x real time)\n",
               num("sim_time", 1, "%.1f").c_str(), num("wall_time", 1, "%.1f").c_str(),
               num("realtime_factor", 1, "%.1f").c_str());
@@ -74,8 +77,8 @@ int Run(const std::string& scenario_path, const std::string& out,
 }
 
 int View(const std::string& model) {
-  // MuJoCo's interactive viewer (Python package in .venv), the plugins loaded once through
-  // python/ahc_mujoco (a no-op where `import mujoco` has loaded them already).
+  // MuJoCo's passive viewer with the live figures and keys of python/ahc_mujoco/viewer.py, the
+  // plugins loaded once (a no-op where `import mujoco` has loaded them already).
   const std::string lib = ahc::app::PluginLibraryPath();
   setenv("AHC_PLUGIN_LIB", lib.c_str(), 1);
   const std::string python = ahc::app::PythonPath();
@@ -83,9 +86,8 @@ int View(const std::string& model) {
   const char* script =
       "import sys\n"
       "sys.path.insert(0, sys.argv[1])\n"
-      "import mujoco, mujoco.viewer, ahc_mujoco\n"
-      "ahc_mujoco.load_plugin()\n"
-      "mujoco.viewer.launch_from_path(sys.argv[2])\n";
+      "from ahc_mujoco import viewer\n"
+      "sys.exit(viewer.main(sys.argv[2:]))\n";
   execlp(python.c_str(), python.c_str(), "-c", script, package.c_str(), model.c_str(),
          static_cast<char*>(nullptr));
   std::fprintf(stderr, "ahc view: cannot start %s (set AHC_PYTHON)\n", python.c_str());
@@ -96,7 +98,7 @@ int View(const std::string& model) {
 struct RunCommand {
   std::string scenario, out;
   std::vector<std::string> sets;
-  bool no_render = false;
+  bool no_render = false, no_report = false;
   std::string command_line;  // as typed, for the run's provenance
   CLI::App* cmd = nullptr;
   void Add(CLI::App& app) {
@@ -105,8 +107,9 @@ struct RunCommand {
     cmd->add_option("--out", out, "output folder")->required();
     cmd->add_option("--set", sets, "override a scenario key: key=value (repeatable)");
     cmd->add_flag("--no-render", no_render, "skip frames and video");
+    cmd->add_flag("--no-report", no_report, "skip report.html (figures, metrics, provenance)");
   }
-  int Exec() const { return Run(scenario, out, sets, no_render, command_line); }
+  int Exec() const { return Run(scenario, out, sets, no_render, no_report, command_line); }
 };
 
 struct ParamsCommand {

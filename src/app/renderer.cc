@@ -234,12 +234,12 @@ FrameWriter::FrameWriter(const mjModel* m, const RenderSettings& s, int threads,
   }
   if (!video.empty()) {
     // Raw RGB straight from the canvas: no PNG decoding, and the video is done with the frames.
+    // x264 on one thread at "veryfast": a third of its default CPU, beside the drawing workers.
     video_pid_ = SpawnWithInput(
         {"ffmpeg", "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s",
          std::to_string(s.width) + "x" + std::to_string(s.height), "-framerate",
-         FormatNumber(fps), "-i", "pipe:0", "-c:v", "libx264", "-preset", "veryfast", "-threads", "1", "-pix_fmt",
-         "yuv420p", "-vf",
-         "pad=ceil(iw/2)*2:ceil(ih/2)*2", video},
+         FormatNumber(fps), "-i", "pipe:0", "-c:v", "libx264", "-preset", "veryfast", "-threads",
+         "1", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", video},
         &video_fd_);
     video_failed_ = video_pid_ < 0;
   }

@@ -19,6 +19,7 @@
 #include "src/app/resolved.h"
 #include "src/app/roles.h"
 #include "src/app/version.h"
+#include "src/core/controller.h"
 #include "src/core/params.h"
 #include "src/core/sea_state.h"
 
@@ -123,6 +124,7 @@ void WriteRunFolder(const Scenario& s, const mjModel* m, const fs::path& out,
   fs::create_directories(out);
   fs::remove_all(out / "frames");
   fs::remove(out / "run.mp4");
+  fs::remove(out / "report.html");
   std::ofstream(out / "model.xml") << RelativeXml(resolved_xml, out.string());
   {
     DataPtr probe(mj_makeData(m));
@@ -152,7 +154,9 @@ std::pair<std::string, std::string> Overlay(const mjData* d, double t, bool mru,
     if (overlay_adr[i] < 0 || (line.mru && !mru)) continue;
     const double v = d->sensordata[overlay_adr[i]];
     labels.append("\n").append(line.label);
-    values.append("\n").append(FormatOverlay(line.format, v * line.scale));
+    values.append("\n").append(line.sensor == Role::kCtrlMode
+                                  ? ControllerModeName(v)
+                                  : FormatOverlay(line.format, v * line.scale));
   }
   return {labels, values};
 }
@@ -297,6 +301,11 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
     std::fprintf(stderr, "warning: ffmpeg failed; frames are in %s\n", (out / "frames").c_str());
   }
   if (video && result.frames <= 1) fs::remove(out / "run.mp4");  // one frame is no video
+  if (options.report &&
+      RunProgram({PythonPath(), DataDir() + "/scripts/report.py", out.string()}) != 0) {
+    std::fprintf(stderr, "warning: report.html not written (scripts/report.py failed; it needs "
+                         "the .venv's matplotlib: scripts/bootstrap)\n");
+  }
   return result;
 }
 

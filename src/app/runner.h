@@ -1,4 +1,5 @@
-// `ahc run`: one headless scenario run -> timeseries.csv, metrics.json, frames/*.png, run.mp4:
+// `ahc run`: one headless scenario run -> timeseries.csv, metrics.json, frames/*.png, run.mp4,
+// report.html:
 // the case engine (case.h) with the run folder's sinks.
 #ifndef AHC_APP_RUNNER_H_
 #define AHC_APP_RUNNER_H_
@@ -20,6 +21,9 @@ struct RunOptions {
   bool video = true;      // run.mp4 when ffmpeg is on PATH
   // The command line as typed, for metrics.json (empty: not run from the command line).
   std::string command_line;
+  // report.html (scripts/report.py, with the .venv's matplotlib): figures, metrics, provenance
+  // and the video in one page. Off for library runs (campaign cases, the bench).
+  bool report = false;
   // A run that writes only its data: no frames, no progress, no video.
   static RunOptions DataOnly() { return {false, false, false, ""}; }
   // The same with frames.

@@ -6,6 +6,18 @@
 #include <numbers>
 
 namespace ahc {
+
+std::string ControllerModeName(double mode) {
+  switch (static_cast<int>(std::lround(mode))) {
+    case kTracking: return "tracking";
+    case kPositionUpper: return "upper position bound";
+    case kPositionLower: return "lower position bound";
+    case kVelocityUpper: return "upper velocity bound";
+    case kVelocityLower: return "lower velocity bound";
+    case kOffMode: return "off";
+    default: return "mode " + std::to_string(static_cast<int>(std::lround(mode)));
+  }
+}
 namespace {
 
 constexpr double kGravity = 9.81;

@@ -42,6 +42,7 @@
 #define AHC_CORE_CONTROLLER_H_
 
 #include <span>
+#include <string>
 
 #include "core/params.h"
 #include "core/planner.h"
@@ -56,6 +57,9 @@ enum class ControllerKind { kVs, kVsPublished, kBackstepping, kOff };
 // Modes reported as ctrl_mode: 0 tracking, +-1 position bound, +-2 velocity bound, 3 off.
 enum ControllerMode { kTracking = 0, kPositionUpper = 1, kPositionLower = -1,
                       kVelocityUpper = 2, kVelocityLower = -2, kOffMode = 3 };
+// The mode in words, for overlays and reports ("tracking", "upper position bound", ..., "off");
+// "mode N" for a value that is none of them.
+std::string ControllerModeName(double mode);
 
 struct ControllerParams {
   ControllerKind kind = ControllerKind::kVs;

@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""Regenerates the reference frames in renders/ from `ahc run` (look at them after):
+
+    .venv/bin/python scripts/reference_frames.py
+
+- overview_compensated_t30.png, ..._fast.png: the default scenario at t = 30 s, render.quality
+  high and fast;
+- closeup_ahc_t12.png: the default scenario at t = 12 s from the closeup camera;
+- overrange_vs_left_backstepping_right.png: the 0.4 m over-range sea at t = 14 s from the stroke
+  gauge camera, vs (left: held at its bound) beside backstepping (right: on the end stop), each
+  half titled.
+renders/viewer_t14.png is the viewer test's reference (tests/python/test_viewer.py writes the
+candidate)."""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.image as mpimg  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+
+root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ahc = os.environ.get("AHC_BIN", os.path.join(root, "build", "bin", "ahc"))
+renders = os.path.join(root, "renders")
+scenarios = os.path.join(root, "models", "scenarios")
+
+
+def frame(scenario, t, fps, *sets):
+    """The frame at time t (a multiple of 1 / fps) of a short run; its path in a temp folder."""
+    out = tempfile.mkdtemp(prefix="ahc_ref_")
+    r = subprocess.run([ahc, "run", os.path.join(scenarios, scenario), "--out", out,
+                        "--no-report", "--set", f"duration={t}", "--set", f"settle={t / 2}",
+                        "--set", f"render.fps={fps}"] + [a for s in sets for a in ("--set", s)],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"ahc run {scenario} {' '.join(sets)} failed:\n{r.stderr}")
+    return os.path.join(out, "frames", f"frame_{round(t * fps):05d}.png")  # out/frames/...
+
+
+def main():
+    shutil.copy(frame("default.yaml", 30, 1), os.path.join(renders, "overview_compensated_t30.png"))
+    shutil.copy(frame("default.yaml", 30, 1, "render.quality=fast"),
+                os.path.join(renders, "overview_compensated_t30_fast.png"))
+    shutil.copy(frame("default.yaml", 12, 1, "render.camera=closeup"),
+                os.path.join(renders, "closeup_ahc_t12.png"))
+    halves = [("vs (default, the planned reference)", "vs"),
+              ("backstepping (tracking only, no bounds)", "backstepping")]
+    fig, axs = plt.subplots(1, 2, figsize=(12.8, 4.0))
+    for ax, (title, kind) in zip(axs, halves):
+        png = frame("overrange.yaml", 14, 1, f"controller.kind={kind}", "render.camera=stroke")
+        csv = os.path.join(os.path.dirname(os.path.dirname(png)), "timeseries.csv")
+        rows = open(csv).read().split("\n")
+        header, last = rows[0].split(","), rows[-2].split(",")
+        x = float(last[header.index("piston_pos")])
+        where = "on the +0.15 m end stop" if abs(x) > 0.145 else "inside the +-0.12 m bounds"
+        ax.imshow(mpimg.imread(png))
+        ax.set_title(f"{title}: rod {x:+.3f} m, {where}", fontsize=10)
+        ax.axis("off")
+    fig.suptitle("0.4 m / 8 s over-range sea at t = 14 s, stroke gauge: orange marks = the "
+                 "controller's +-0.12 m bounds, red = the +-0.15 m end stops", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(renders, "overrange_vs_left_backstepping_right.png"), dpi=100)
+    print("wrote renders/overview_compensated_t30{,_fast}.png, closeup_ahc_t12.png, "
+          "overrange_vs_left_backstepping_right.png")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
