@@ -6,6 +6,9 @@
 - overview_compensated_t30.png, ..._fast.png: the default scenario at t = 30 s, render.quality
   high and fast;
 - closeup_ahc_t12.png: the default scenario at t = 12 s from the closeup camera;
+- overview_overrange_vs_t14.png: the 0.4 m over-range sea at t = 14 s, overview camera;
+- jonswap_overrange_stroke_t990.png: the JONSWAP over-range run at t = 990 s, stroke gauge;
+- splash_submerged_t40.png: the splash-zone lift at t = 40 s;
 - overrange_vs_left_backstepping_right.png: the 0.4 m over-range sea at t = 14 s from the stroke
   gauge camera, vs (left: held at its bound) beside backstepping (right: on the end stop), each
   half titled.
@@ -37,7 +40,10 @@ def frame(scenario, t, fps, *sets):
                        capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"ahc run {scenario} {' '.join(sets)} failed:\n{r.stderr}")
-    return os.path.join(out, "frames", f"frame_{round(t * fps):05d}.png")  # out/frames/...
+    png = os.path.join(out, "frames", f"frame_{round(t * fps):05d}.png")
+    if not os.path.exists(png):
+        sys.exit(f"ahc run {scenario} {' '.join(sets)} wrote no {png}")
+    return png
 
 
 def main():
@@ -46,6 +52,12 @@ def main():
                 os.path.join(renders, "overview_compensated_t30_fast.png"))
     shutil.copy(frame("default.yaml", 12, 1, "render.camera=closeup"),
                 os.path.join(renders, "closeup_ahc_t12.png"))
+    shutil.copy(frame("overrange.yaml", 14, 1, "render.camera=overview"),
+                os.path.join(renders, "overview_overrange_vs_t14.png"))
+    shutil.copy(frame("jonswap_overrange.yaml", 990, 0.1, "render.camera=stroke",
+                      "render.enabled=true"),
+                os.path.join(renders, "jonswap_overrange_stroke_t990.png"))
+    shutil.copy(frame("splash.yaml", 40, 1), os.path.join(renders, "splash_submerged_t40.png"))
     halves = [("vs (default, the planned reference)", "vs"),
               ("backstepping (tracking only, no bounds)", "backstepping")]
     fig, axs = plt.subplots(1, 2, figsize=(12.8, 4.0))
@@ -64,7 +76,8 @@ def main():
     fig.tight_layout()
     fig.savefig(os.path.join(renders, "overrange_vs_left_backstepping_right.png"), dpi=100)
     print("wrote renders/overview_compensated_t30{,_fast}.png, closeup_ahc_t12.png, "
-          "overrange_vs_left_backstepping_right.png")
+          "overview_overrange_vs_t14.png, jonswap_overrange_stroke_t990.png, "
+          "splash_submerged_t40.png, overrange_vs_left_backstepping_right.png")
 
 
 if __name__ == "__main__":

@@ -302,10 +302,14 @@ TEST(Campaign, ResumesAfterAKillByteIdentically) {
 // A case whose simulation diverges (a rope far too stiff for the timestep) is recorded with its
 // message; the other cases run and score.
 TEST(Campaign, FailingCaseIsRecordedNotFatal) {
+  // Case 0 diverges while it runs: a heave record that jumps 1e9 m in 1 ms. (A rope too stiff
+  // for the timestep, the earlier example, is now refused at load time, before any case runs.)
+  const fs::path spike = fs::temp_directory_path() / "ahc_campaign_spike.csv";
+  std::ofstream(spike) << "t,z\n0,0\n0.5,0\n0.501,1e9\n1,1e9\n";
   const std::string file = WriteCampaign(
-      "failing", Base("deep.yaml", 1.0, 0.2) +
-                     "sweep:\n  list:\n    - {rope.length: 20, rope.ea: 1e11, rope.segments: 200}\n"
-                     "    - {rope.length: 20}\ncriteria:\n  stops: endstop_hits == 0\n");
+      "failing", Base("deep.yaml", 1.0, 0.2) + "sweep:\n  list:\n    - {sea.kind: file, " +
+                     "sea.file: " + spike.string() + "}\n    - {rope.length: 20}\n" +
+                     "criteria:\n  stops: endstop_hits == 0\n");
   const fs::path out = TempDir("failing");
   const nlohmann::json j = RunCampaign(LoadCampaign(file), out.string(), Quiet(2));
   const Table t = ReadCsv(out / "campaign.csv");

@@ -1,4 +1,6 @@
 // Core unit tests: MuJoCo-free physics and parsing, checked against analytic values.
+#include <array>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -67,6 +69,33 @@ TEST(Rope, DerivedUnstretchedLengthCarriesTheWeight) {
     const double l0 = StaticUnstretchedLength(4e7, 39.0, w);
     const RopeParams rope{4e7, l0, 0.0};
     EXPECT_NEAR(RopeTension(rope, 39.0, 0.0), w, 1e-9 * w) << w;
+  }
+}
+
+// The explicit spring-damper's stability edge (semi-implicit Euler, as MuJoCo steps a plugin's
+// passive force): undamped 2 / omega; with damping the recurrence itself is bounded just below
+// the returned timestep and grows just above it.
+TEST(Rope, ExplicitStableTimestepIsTheEdgeOfTheRecurrence) {
+  EXPECT_DOUBLE_EQ(ExplicitStableTimestep(4e6, 0, 1.0 / 400), 2 / std::sqrt(1e4));
+  EXPECT_TRUE(std::isinf(ExplicitStableTimestep(0, 10, 1)));
+  auto growth = [](double k, double c, double w, double dt) {
+    double x = 1, v = 0, peak = 0;
+    for (int i = 0; i < 20000; ++i) {
+      v += dt * w * (-k * x - c * v);  // force, then position with the new velocity
+      x += dt * v;
+      peak = std::max(peak, std::abs(x));
+    }
+    return peak;
+  };
+  for (const auto& [k, c, w] : {std::array<double, 3>{1.3e6, 6000, 1 / 97.6},
+                                std::array<double, 3>{2e9, 2e6, 1 / 4000.0},
+                                std::array<double, 3>{1e5, 0, 1.0}}) {
+    const double dt = ExplicitStableTimestep(k, c, w);
+    const double below = growth(k, c, w, 0.98 * dt), above = growth(k, c, w, 1.02 * dt);
+    std::printf("k %g c %g w %g: dt* %.4g s; peak |x| at 0.98 dt* %.3g, at 1.02 dt* %.3g\n", k, c,
+                w, dt, below, above);
+    EXPECT_LT(below, 50);  // bounded (undamped near the edge the discrete orbit is elongated)
+    EXPECT_GT(above, 1e3);
   }
 }
 

@@ -267,6 +267,41 @@ TEST(Scene, CopiedDataStepsIdenticallyThroughTheMru) {
 // payload.mass alone: the rope length, holding pressure and nominal mass follow; a payload the
 // cylinder cannot hold is refused with its capacity; a hand-typed rope length that does not hold
 // the payload is refused with the derived one.
+// The model timestep against the stiffest explicit springs: the rope on the moving pulley and the
+// payload (ahc.cable, 103 rad/s): 10 ms is refused with its limit (7.25 ms); the rod on its oil
+// columns (ahc.cylinder, 340 rad/s) refuses 5 ms; 2 ms loads. In the deep scene a stiff rope cut
+// into short segments is refused on the payload.
+TEST(Scene, TimestepAboveTheRopesStabilityLimitIsRefused) {
+  const std::string xml = ahc::testing::Slurp(kScene);
+  auto with_dt = [&](const char* dt, const char* control_period) {
+    std::string x = xml;
+    x.replace(x.find("timestep=\"0.001\""), 17, std::string("timestep=\"") + dt + "\"");
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("ahc_dt_" + std::string(dt) + ".xml")).string();
+    std::ofstream(path) << x;
+    return LoadModel(path, {{"ahc.controller", {{"control_period", control_period}}}});
+  };
+  const std::string e = ahc::testing::ErrorOf([&] { with_dt("0.01", "0.01"); });
+  std::printf("10 ms: %s\n", e.c_str());
+  EXPECT_NE(e.find("<option timestep> = 0.01 s is too large for ahc.cable's rope"),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("allowed: timestep <= 0.00725 s"), std::string::npos) << e;
+  // 5 ms passes the rope (limit 7.25 ms) but not the rod on its oil columns (4.62e7 N/m on
+  // 400 kg, 340 rad/s: 2.94 ms allowed); 2 ms loads.
+  const std::string oil = ahc::testing::ErrorOf([&] { with_dt("0.005", "0.005"); });
+  EXPECT_NE(oil.find("\"cylinder\"'s oil columns (beta A^2 / V on the rod): 4.62e+07 N/m on an "
+                     "effective mass of 400 kg"), std::string::npos) << oil;
+  EXPECT_NE(oil.find("allowed: timestep <= 0.00294 s"), std::string::npos) << oil;
+  EXPECT_NO_THROW(with_dt("0.002", "0.002"));
+  const std::string deep = std::string(AHC_SOURCE_DIR) + "/models/deep_scene.xml";
+  const std::string r = ahc::testing::ErrorOf(
+      [&] { LoadModel(deep, {{"ahc.rope", {{"segments", "1000"}, {"ea", "1e10"}}}}); });
+  std::printf("deep, 1000 segments of a 1e10 N rope: %s\n", r.c_str());
+  EXPECT_NE(r.find("ahc.rope's bottom segment (EA / 1.001 m) on the hook body"),
+            std::string::npos) << r;
+  EXPECT_NE(r.find("Use fewer segments (rope.segments)"), std::string::npos) << r;
+}
+
 TEST(Scene, PayloadTheCylinderCannotHoldIsRefusedWithItsCapacity) {
   const std::string e =
       ahc::testing::ErrorOf([] { LoadModel(kScene, {{kPayloadOverride, {{"mass", "10000"}}}}); });

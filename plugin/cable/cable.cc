@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -32,9 +33,35 @@ ReferencePose::ReferencePose(const mjModel* m) {
   mj_kinematics(m, d_);
   mj_comPos(m, d_);
   mj_tendon(m, d_);
+  mj_crb(m, d_);  // the mass matrix at the pose, for InverseMass
+  mj_factorM(m, d_);
 }
 
 ReferencePose::~ReferencePose() { mj_deleteData(d_); }
+
+double ReferencePose::InverseMass(const mjModel* m, const mjtNum* row) const {
+  std::vector<mjtNum> x(row, row + m->nv);
+  mj_solveM(m, d_, x.data(), row, 1);
+  return mju_dot(x.data(), row, m->nv);
+}
+
+void CheckExplicitTimestep(const mjModel* m, const std::string& what, double k, double c, double w,
+                           const std::string& fix) {
+  const double limit = ExplicitStableTimestep(k, c, w);
+  const double dt = m->opt.timestep;
+  if (dt <= kTimestepMargin * limit) return;
+  const double omega = std::sqrt(k * w);
+  auto g3 = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.3g", v);
+    return std::string(buf);
+  };
+  FailConfig("<option timestep> = " + FormatNumber(dt) + " s is too large for " + what + ": " +
+             g3(k) + " N/m on an effective mass of " + g3(1 / w) + " kg, damping ratio " +
+             g3(c * w / (2 * omega)) + " (" + g3(omega) + " rad/s), stepped explicitly, is " +
+             "stable only below " + g3(limit) + " s; allowed: timestep <= " +
+             g3(kTimestepMargin * limit) + " s (half that). " + fix);
+}
 
 RopeStatics Cable::Statics(const mjModel* m, const mjData* d, int instance) {
   const ParamSet rope_set = ReadConfig(m, instance, RopeParams::Specs(), kName);
@@ -84,6 +111,18 @@ std::unique_ptr<Cable> Cable::Create(const mjModel* m, int instance) {
   }
   const ReferencePose ref(m);
   const RopeStatics st = Statics(m, ref.data(), instance);
+  // The rope's axial mode along the tendon (on the AHC's moving pulley, twice the rod's motion,
+  // and the payload): J M^-1 J^T of the tendon-length row.
+  std::vector<mjtNum> row(m->nv, 0.0);
+  const int adr = m->ten_J_rowadr[st.tendon];
+  for (int k = 0; k < m->ten_J_rownnz[st.tendon]; ++k) {
+    row[m->ten_J_colind[adr + k]] = ref.data()->ten_J[adr + k];
+  }
+  CheckExplicitTimestep(m, std::string(kName) + "'s rope (EA / L0 along tendon \"" +
+                               mj_id2name(m, mjOBJ_TENDON, st.tendon) + "\")",
+                        st.rope.ea / st.rope.unstretched_length, st.rope.damping,
+                        ref.InverseMass(m, row.data()),
+                        "Use a smaller timestep, or a softer (ea) or longer rope.");
   return std::unique_ptr<Cable>(new Cable(st.rope, st.tendon));
 }
 

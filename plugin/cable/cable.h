@@ -15,6 +15,7 @@
 #define AHC_PLUGIN_CABLE_CABLE_H_
 
 #include <memory>
+#include <string>
 
 #include <mujoco/mujoco.h>
 
@@ -42,11 +43,19 @@ class ReferencePose {
   ReferencePose(const ReferencePose&) = delete;
   ReferencePose& operator=(const ReferencePose&) = delete;
   const mjData* data() const { return d_; }
+  // J M^-1 J^T at the reference pose for one dense row J (nv): the inverse mass of the motion J
+  // measures [1/kg].
+  double InverseMass(const mjModel* m, const mjtNum* row) const;
 
  private:
   mjData* d_;
 };
 bool InReferenceScratch();
+// Refuses a model timestep above kTimestepMargin x the explicit stability limit of a spring k
+// [N/m] and damper c [N s/m] this plugin applies on a mode of inverse mass w [1/kg]: `what` names
+// the plugin and the spring for the message, `fix` says what to change.
+void CheckExplicitTimestep(const mjModel* m, const std::string& what, double k, double c, double w,
+                           const std::string& fix);
 
 class Cable {
  public:

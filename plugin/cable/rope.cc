@@ -137,6 +137,27 @@ std::unique_ptr<Rope> Rope::Create(const mjModel* m, int instance) {
   w.hook_body = m->site_bodyid[st.hook_site];
   WireRope rope(st.params, st.length, st.payload_mass, ToVec(m->opt.gravity),
                 st.water);
+  {
+    // The nodes step implicitly; the bottom segment's force on the hook body does not: its
+    // spring (EA / segment length, strain-rate damping) on the body's inverse mass along the rope
+    // (vertical at rest) must be stable at the model timestep.
+    const ReferencePose ref(m);
+    std::vector<mjtNum> jac(3 * m->nv);
+    mj_jacSite(m, ref.data(), jac.data(), nullptr, w.hook_site);
+    const Vec3 down = ToVec(m->opt.gravity).normalized();
+    std::vector<mjtNum> row(m->nv);
+    for (int j = 0; j < m->nv; ++j) {
+      row[j] = down.x() * jac[j] + down.y() * jac[m->nv + j] + down.z() * jac[2 * m->nv + j];
+    }
+    const double k = rope.params().ea / rope.segment_length();
+    CheckExplicitTimestep(
+        m, std::string(kName) + "'s bottom segment (EA / " +
+               FormatNumber(std::round(rope.segment_length() * 1e3) / 1e3) +
+               " m) on the hook body \"" +
+               (mj_id2name(m, mjOBJ_BODY, w.hook_body) ?: "?") + "\"",
+        k, k * rope.damping_time(), ref.InverseMass(m, row.data()),
+        "Use fewer segments (rope.segments), a smaller timestep, or a softer rope (rope.ea).");
+  }
   std::vector<double> initial(rope.StateSize());
   const double air_l0 =
       rope.StaticState(st.top, st.hook, st.payload_weight, st.air_length, initial.data());

@@ -203,6 +203,16 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
   }
   Cylinder cylinder(params, m->jnt_range[2 * w.joint], m->jnt_range[2 * w.joint + 1],
                     m->opt.timestep);
+  if (!scratch) {
+    // The rod on its oil columns (at mid-stroke, x = 0 on the joint), on the rod joint's inverse
+    // mass at the reference pose, against the model timestep.
+    const ReferencePose ref(m);
+    std::vector<mjtNum> row(m->nv, 0.0);
+    row[m->jnt_dofadr[w.joint]] = 1.0;
+    CheckExplicitTimestep(m, what + "'s oil columns (beta A^2 / V on the rod)",
+                          cylinder.OilColumnStiffness(0.0), 0.0, ref.InverseMass(m, row.data()),
+                          "Use a smaller timestep (or a softer oil column: bulk_modulus).");
+  }
   return std::unique_ptr<CylinderActuator>(new CylinderActuator(
       std::move(cylinder), w, m->jnt_qposadr[w.joint], m->jnt_dofadr[w.joint]));
 }

@@ -217,7 +217,13 @@ void PlaceForRopeLength(tinyxml2::XMLDocument& doc, const std::string& value,
   }
   tinyxml2::XMLPrinter printer;
   copy.Print(&printer);
-  const ModelPtr model = CompileXml(printer.CStr(), path);
+  ModelPtr model;
+  try {
+    model = CompileXml(printer.CStr(), path);
+  } catch (const ConfigError& e) {
+    FailConfig("rope.length = " + value + ": the model as written, at its own rope length (before "
+               "the payload is placed), is refused: " + e.what());
+  }
   const mjModel* m = model.get();
   int rope = -1;
   for (int i = 0; i < m->nplugin && rope < 0; ++i) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace ahc {
@@ -39,6 +40,13 @@ double RopeTension(const RopeParams& p, double length, double rate) {
   const double stretch = length - p.unstretched_length;
   if (stretch <= 0.0) return 0.0;
   return std::max(0.0, p.stiffness() * stretch + p.damping * rate);
+}
+
+double ExplicitStableTimestep(double stiffness, double damping, double inverse_mass) {
+  const double omega = std::sqrt(std::max(0.0, stiffness * inverse_mass));
+  if (omega == 0) return std::numeric_limits<double>::infinity();
+  const double zeta = damping * inverse_mass / (2 * omega);
+  return 2 * (std::sqrt(zeta * zeta + 1) - zeta) / omega;
 }
 
 }  // namespace ahc

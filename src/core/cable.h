@@ -38,6 +38,16 @@ struct AxialMode {
   double period = 0, damping_ratio = 0;
 };
 AxialMode RopeAxialMode(double stiffness, double damping, double mass);
+
+// A spring k [N/m] and damper c [N s/m] that the plugin applies as forces on a MuJoCo mode of
+// inverse mass w [1/kg] (J M^-1 J^T) are stepped explicitly (semi-implicit Euler): the recurrence
+// x+ = (2 - a - b) x + (b - 1) x-, a = (omega dt)^2, b = 2 zeta omega dt, is stable iff
+// a + 2 b < 4, i.e. omega dt < 2 (sqrt(zeta^2 + 1) - zeta), omega^2 = k w, zeta = c w / (2 omega).
+// Returns that largest stable timestep [s] (infinity for k w = 0).
+double ExplicitStableTimestep(double stiffness, double damping, double inverse_mass);
+// Models are refused above this fraction of it: other couplings (hydraulics, the controller) and
+// the accuracy of the mode (its frequency error grows as (omega dt)^2 / 24) want a margin.
+constexpr double kTimestepMargin = 0.5;
 }  // namespace ahc
 
 #endif  // AHC_CORE_CABLE_H_

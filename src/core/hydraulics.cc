@@ -197,6 +197,10 @@ CylinderState Cylinder::InitialState() const {
   return s;
 }
 
+double Cylinder::OilColumnStiffness(double x) const {
+  return p_.bulk_modulus * (a_cap_ * a_cap_ / CapVolume(x) + a_rod_ * a_rod_ / RodVolume(x));
+}
+
 double Cylinder::CapVolume(double x) const {
   return std::max(0.1 * p_.dead_volume_cap, p_.dead_volume_cap + a_cap_ * (x - x_min_));
 }

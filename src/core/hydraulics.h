@@ -120,6 +120,9 @@ class Cylinder {
   CylinderState InitialState() const;
   double CapVolume(double x) const;
   double RodVolume(double x) const;
+  // The oil columns' spring on the rod at x, beta (A_cap^2 / V_cap + A_rod^2 / V_rod) [N/m]: the
+  // rod force follows the pressures of the step's start, so this spring is stepped explicitly.
+  double OilColumnStiffness(double x) const;
   ChamberFlows Flows(const CylinderState& s, double p_cap, double p_rod, double spool) const;
   double HydraulicForce(const CylinderState& s) const;  // A_cap p_cap - A_rod p_rod [N]
   double FrictionForce(const CylinderState& s, double v) const;  // [N], opposes v
