@@ -93,6 +93,11 @@ def figures(data, metrics, binned):
     note = f" (min-max per {binned:.3g} s)" if binned else ""
     out = []
 
+    # A model may lack any of the signals (its own sensors): a figure draws what there is.
+    nan = tuple(np.full(len(t[0]), np.nan) for _ in t)
+    for c in COLUMNS:
+        if c not in data and c not in ("position_ref", "ctrl_mode"):
+            data[c] = nan
     fig, ax = plt.subplots(figsize=(9, 3.2))
     line(ax, t, scaled(data["crane_tip_z"], 1e3), color="C3", lw=1, label="crane-tip heave")
     line(ax, t, scaled(data["payload_z"], 1e3), color="C0", lw=1.2, label="payload heave")

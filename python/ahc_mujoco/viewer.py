@@ -70,6 +70,17 @@ class Live:
         self.actuator = mujoco.mj_name2id(self.m, mujoco.mjtObj.mjOBJ_ACTUATOR, "cylinder")
         self.signals = {n: _sensor(self.m, self.d, n)
                         for n in ("crane_tip_z", "payload_z", "piston_pos", "cable_tension")}
+        if self.signals["cable_tension"] is None:
+            # A rope with mass (ahc.rope): its sensor's first value is the tension at the sheave.
+            ropes = [p.name for p in spec.plugins if p.plugin_name == "ahc.rope" and p.name]
+            for i in range(self.m.nsensor):
+                inst = self.m.sensor_plugin[i]
+                name = mujoco.mj_id2name(self.m, mujoco.mjtObj.mjOBJ_PLUGIN, inst) if inst >= 0 \
+                    else None
+                if name in ropes:
+                    adr = self.m.sensor_adr[i]
+                    self.signals["cable_tension"] = lambda adr=adr: self.d.sensordata[adr]
+                    break
         self.history = []  # (t, crane, payload, rod, tension)
 
     @property
