@@ -286,6 +286,10 @@ TEST(Scene, TimestepAboveTheRopesStabilityLimitIsRefused) {
   EXPECT_NE(e.find("<option timestep> = 0.01 s is too large for ahc.cable's rope"),
             std::string::npos) << e;
   EXPECT_NE(e.find("allowed: timestep <= 0.00725 s"), std::string::npos) << e;
+  // The plugin's message alone, once and whole: not MuJoCo's generic "plugin->init failed"
+  // line, nor its truncated second copy.
+  EXPECT_EQ(e.find("plugin->init failed"), std::string::npos) << e;
+  EXPECT_EQ(e.find("is too large"), e.rfind("is too large")) << e;
   // 5 ms passes the rope (limit 7.25 ms) but not the rod on its oil columns (4.62e7 N/m on
   // 400 kg, 340 rad/s: 2.94 ms allowed); 2 ms loads.
   const std::string oil = ahc::testing::ErrorOf([&] { with_dt("0.005", "0.005"); });

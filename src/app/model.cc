@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -158,13 +159,42 @@ void SetPayloadMass(XMLElement* root, const std::string& value, const std::strin
 
 namespace {
 
+// MuJoCo's compile error for a plugin that refused its config leads with a generic line
+// ("Error: engine error: plugin->init failed for plugin id N") and carries the plugin's own
+// message twice, once truncated: keep the plugin's message, once and whole.
+std::string PluginErrorText(const std::string& msg) {
+  std::istringstream in(msg);
+  std::vector<std::string> kept;
+  bool generic = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("plugin->init failed for plugin id") != std::string::npos) {
+      generic = true;
+      continue;
+    }
+    // MuJoCo's error buffer also holds a truncated copy: drop a line another one begins with.
+    bool seen = line.empty();
+    for (std::string& k : kept) {
+      if (k.rfind(line, 0) == 0) seen = true;
+      if (!seen && line.rfind(k, 0) == 0) {
+        k = line;
+        seen = true;
+      }
+    }
+    if (!seen) kept.push_back(line);
+  }
+  if (!generic || kept.empty()) return msg;
+  std::string out;
+  for (const std::string& line : kept) out += (out.empty() ? "" : "\n") + line;
+  return out;
+}
+
 ModelPtr CompileXml(const std::string& xml, const std::string& path) {
   char error[2048] = "";
   mjSpec* spec = mj_parseXMLString(xml.c_str(), nullptr, error, sizeof(error));
   if (!spec) FailConfig("model \"" + path + "\": " + error);
   mjModel* m = mj_compile(spec, nullptr);
   if (!m) {
-    const std::string msg = mjs_getError(spec);
+    const std::string msg = PluginErrorText(mjs_getError(spec));
     mj_deleteSpec(spec);
     FailConfig("model \"" + path + "\": " + msg);
   }
