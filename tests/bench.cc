@@ -1,4 +1,5 @@
-// Benchmark (prints figures; not a test): cost of a scene step and of a rendered frame.
+// More benchmarks (prints figures; not a test): the rope with mass per segment, SMOPA per sample,
+// campaign throughput. The step, frame and demo figures are `ahc bench`'s (src/app/bench_cmd.h).
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -10,37 +11,12 @@
 
 #include "src/app/campaign.h"
 #include "src/app/model.h"
-#include "src/app/renderer.h"
 #include "src/core/predictor.h"
 #include "src/core/sea_state.h"
 #include "tests/rope_column.h"
 
 int main() {
   using Clock = std::chrono::steady_clock;
-  const std::string scene = std::string(AHC_SOURCE_DIR) + "/models/ahc_scene.xml";
-  for (const char* kind : {"regular", "irregular"}) {
-    ahc::app::ModelPtr model = ahc::app::LoadModel(scene, {{"ahc.vessel", {{"kind", kind}}}});
-    ahc::app::DataPtr data(mj_makeData(model.get()));
-    const int steps = 20000;
-    const auto t0 = Clock::now();
-    for (int i = 0; i < steps; ++i) mj_step(model.get(), data.get());
-    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::printf("step (%s sea): %.2f us/step, %.0f x real time at dt = %g s\n", kind,
-                1e6 * s / steps, steps * model->opt.timestep / s, model->opt.timestep);
-  }
-  {
-    // The scene through the MRU + SMOPA (identification every 10 s of simulated time).
-    ahc::app::ModelPtr model = ahc::app::LoadModel(
-        scene, {{"ahc.vessel", {{"kind", "irregular"}}},
-                {"ahc.controller", {{"heave_source", "mru"}, {"mru_delay", "0.5"}}}});
-    ahc::app::DataPtr data(mj_makeData(model.get()));
-    const int steps = 200000;
-    const auto t0 = Clock::now();
-    for (int i = 0; i < steps; ++i) mj_step(model.get(), data.get());
-    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::printf("step (irregular sea, MRU + SMOPA, 200 s): %.2f us/step, %.0f x real time\n",
-                1e6 * s / steps, steps * model->opt.timestep / s);
-  }
   for (int segments : {25, 50, 100, 200}) {
     // The rope with mass: 2000 m column, 4 t payload, no frames.
     ahc::testing::Column c;
@@ -76,18 +52,6 @@ int main() {
     std::printf("SMOPA (%s), 600 s at 20 Hz: %.1f us/sample, %.1f ms per identification "
                 "(checksum %.3g)\n", method, 1e6 * s / z.size(), 1e3 * s / 58.0, sink);
   }
-  ahc::app::ModelPtr model = ahc::app::LoadModel(scene);
-  ahc::app::DataPtr data(mj_makeData(model.get()));
-  mj_forward(model.get(), data.get());
-  ahc::app::RenderSettings settings;
-  settings.camera = "overview";
-  ahc::app::OffscreenRenderer r(model.get(), settings);
-  const int frames = 20;
-  const auto t0 = Clock::now();
-  for (int i = 0; i < frames; ++i) r.Render(data.get(), "t", "0");
-  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::printf("render 640x360 (OSMesa): %.1f frames/s\n", frames / s);
-
   // Campaign throughput: 8 JONSWAP cases of 120 s, --jobs 1 against --jobs 2.
   const std::string yaml = "base:\n  scenario: " + std::string(AHC_SOURCE_DIR) +
                            "/models/scenarios/jonswap_overrange.yaml\n  duration: 120\n"

@@ -22,6 +22,8 @@ import time
 import matplotlib.image as mpimg
 import numpy as np
 
+from ahc_mujoco.viewer import grab
+
 root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 scene = os.path.join(root, "models", "ahc_scene.xml")
 reference = os.path.join(root, "renders", "viewer_t14.png")
@@ -85,8 +87,7 @@ proc = subprocess.Popen([python, "-m", "mujoco.viewer", "--mjcf", scene])
 try:
     time.sleep(8)
     assert proc.poll() is None, "the stock viewer exited"
-    subprocess.run(["ffmpeg", "-y", "-loglevel", "error", "-f", "x11grab", "-draw_mouse", "0",
-                    "-i", os.environ["DISPLAY"], "-frames:v", "1", stock], check=True)
+    grab(stock)
 finally:
     proc.kill()
     proc.wait()
