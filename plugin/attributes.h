@@ -113,6 +113,8 @@ inline constexpr QuantitySpec kCylinderQuantities[] = {
      "SMOPA's prediction one delay ahead (heave_source = joint: heave_input)"},
 };
 inline constexpr int kCylinderQuantityCount = std::size(kCylinderQuantities);
+// The quantities the controller gives (NaN on a cylinder without one: open loop).
+constexpr bool FromController(CylinderQuantity q) { return q >= CylinderQuantity::kCtrlMode; }
 
 struct PluginAttributes {
   std::string_view plugin;                           // registered name

@@ -20,6 +20,16 @@ ParamSet ReadConfig(const mjModel* m, int instance, std::span<const ParamSpec> s
   return set;
 }
 
+void RefuseTimestepChange(const mjModel* m, int instance, double load_timestep) {
+  const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[instance]);
+  const char* name = mj_id2name(m, mjOBJ_PLUGIN, instance);
+  mju_error("%s instance \"%s\": the model timestep is now %g s, but the plugins were built for "
+            "the %g s it had at load (the hydraulics' integration, the control period in steps "
+            "and the stability limits depend on it); a new timestep needs the model compiled "
+            "again (Python: a new MjModel, e.g. ahc_mujoco.load_model, or spec.compile())",
+            p ? p->name : "ahc plugin", name ? name : "", m->opt.timestep, load_timestep);
+}
+
 int RequireId(const mjModel* m, mjtObj type, const std::string& name, const std::string& what) {
   const int id = mj_name2id(m, type, name.c_str());
   if (id < 0) FailConfig(what + " = \"" + name + "\": no such object in the model");
@@ -30,6 +40,20 @@ std::vector<const char*> AttributeNames(std::span<const ParamSpec> specs) {
   std::vector<const char*> names;
   for (const ParamSpec& s : specs) names.push_back(s.name.data());
   return names;
+}
+
+bool EmptyMeansDefault(std::string_view plugin, std::string_view key) {
+  for (const PluginAttributes& pa : AllPluginAttributes()) {
+    if (pa.plugin != plugin) continue;
+    for (const auto& table : pa.tables) {
+      for (const ParamSpec& spec : table) {
+        if (spec.name == key) {
+          return spec.kind == ParamKind::kText && spec.default_text.empty() && !spec.required;
+        }
+      }
+    }
+  }
+  return false;
 }
 
 std::vector<const char*> PluginAttributeNames(std::string_view plugin) {

@@ -21,6 +21,11 @@ ParamSet ReadConfig(const mjModel* m, int instance, std::span<const ParamSpec> s
 // Id of the named object, or ConfigError naming the attribute.
 int RequireId(const mjModel* m, mjtObj type, const std::string& name, const std::string& what);
 
+// Whether an empty value of `plugin`'s attribute `key` is its declared default (a text whose
+// default is "", such as the cylinder's `controller`: open loop). Any other empty value is refused
+// by the loaders (ahc, ahc_mujoco), since MuJoCo compiles it as the default, silently.
+bool EmptyMeansDefault(std::string_view plugin, std::string_view key);
+
 // The attribute names of specs, for mjpPlugin::attributes (pointers into the static tables).
 std::vector<const char*> AttributeNames(std::span<const ParamSpec> specs);
 // All attribute names of a registered plugin, from its tables in plugin/attributes.h.

@@ -5,6 +5,7 @@
 #define AHC_PLUGIN_LIFECYCLE_H_
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -16,9 +17,28 @@ namespace ahc::plugin {
 
 bool InReferenceScratch();  // plugin/cable/cable.h: inside the load-time scratch mjData
 
+// What init leaves in plugin_data: the instance and the timestep it was built for (the hydraulics'
+// integration, the control period in steps and the stability checks all depend on it).
+template <typename T>
+struct Held {
+  std::unique_ptr<T> instance;
+  double timestep = 0;
+};
+
 template <typename T>
 const T& InstanceOf(const mjData* d, int instance) {
-  return *reinterpret_cast<const T*>(d->plugin_data[instance]);
+  return *reinterpret_cast<const Held<T>*>(d->plugin_data[instance])->instance;
+}
+
+// A timestep changed after load (m->opt.timestep set from Python or the viewer) is refused through
+// mju_error, by plugin and both values, instead of stepping the plant on the old one silently.
+void RefuseTimestepChange(const mjModel* m, int instance, double load_timestep);
+
+template <typename T>
+const T& CheckedInstance(const mjModel* m, const mjData* d, int instance) {
+  const Held<T>& held = *reinterpret_cast<const Held<T>*>(d->plugin_data[instance]);
+  if (m->opt.timestep != held.timestep) RefuseTimestepChange(m, instance, held.timestep);
+  return *held.instance;
 }
 
 template <typename T>
@@ -26,7 +46,10 @@ void BindLifecycle(mjpPlugin* plugin) {
   plugin->nstate = +[](const mjModel*, int) { return 0; };
   plugin->init = +[](const mjModel* m, mjData* d, int instance) {
     try {
-      d->plugin_data[instance] = reinterpret_cast<uintptr_t>(T::Create(m, instance).release());
+      auto held = std::make_unique<Held<T>>();
+      held->instance = T::Create(m, instance);
+      held->timestep = m->opt.timestep;
+      d->plugin_data[instance] = reinterpret_cast<uintptr_t>(held.release());
       return 0;
     } catch (const ConfigError& e) {
       // In the reference-pose scratch (cable.h) the instance is left out instead: failing there
@@ -38,12 +61,13 @@ void BindLifecycle(mjpPlugin* plugin) {
     }
   };
   plugin->destroy = +[](mjData* d, int instance) {
-    delete reinterpret_cast<T*>(d->plugin_data[instance]);
+    delete reinterpret_cast<Held<T>*>(d->plugin_data[instance]);
     d->plugin_data[instance] = 0;
   };
   plugin->reset = +[](const mjModel*, mjtNum*, void*, int) {};  // (data is null if left out)
   plugin->compute = +[](const mjModel* m, mjData* d, int instance, int capability) {
-    InstanceOf<T>(d, instance).Compute(m, d, instance, capability);
+    if (!d->plugin_data[instance]) return;  // left out in the reference-pose scratch
+    CheckedInstance<T>(m, d, instance).Compute(m, d, instance, capability);
   };
 }
 
@@ -68,13 +92,13 @@ mjpPlugin NewPlugin(const char* name, int capabilities, int needstage = -1) {
 template <typename T>
 void BindReset(mjpPlugin* plugin) {
   plugin->reset = +[](const mjModel*, mjtNum* state, void* data, int) {
-    if (data) reinterpret_cast<const T*>(data)->Reset(state);
+    if (data) reinterpret_cast<const Held<T>*>(data)->instance->Reset(state);
   };
 }
 template <typename T>
 void BindAdvance(mjpPlugin* plugin) {
   plugin->advance = +[](const mjModel* m, mjData* d, int instance) {
-    if (d->plugin_data[instance]) InstanceOf<T>(d, instance).Advance(m, d, instance);
+    if (d->plugin_data[instance]) CheckedInstance<T>(m, d, instance).Advance(m, d, instance);
   };
 }
 

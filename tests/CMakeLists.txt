@@ -27,6 +27,7 @@ ahc_mujoco_test(startup_test)
 ahc_mujoco_test(rope_test)
 ahc_mujoco_test(hydro_test)
 ahc_mujoco_test(campaign_test)
+ahc_mujoco_test(hardening_test)
 
 # Benchmark: prints figures, never a pass/fail test. Run: build/bin/ahc_bench
 add_executable(ahc_bench bench.cc)

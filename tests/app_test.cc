@@ -32,6 +32,7 @@ const std::string kSource = AHC_SOURCE_DIR;
 const std::string kScenarios = kSource + "/models/scenarios";
 
 using ahc::testing::ErrorOf;
+using ahc::testing::Shell;
 using ahc::testing::Slurp;
 
 fs::path TempDir(const std::string& name) {
@@ -496,20 +497,6 @@ TEST(Scenario, SettleDefaultsToAThirdOfAShortRun) {
   EXPECT_DOUBLE_EQ(Parse(base, {"duration=3"}).settle, 1.0);
 }
 
-// The command line's exit codes, as `ahc --help` documents them, and --version.
-int Shell(const std::string& command, std::string* out = nullptr) {
-  const fs::path log = fs::temp_directory_path() / ("ahc_cli_" + std::to_string(getpid()));
-  const int status = std::system((command + " > " + log.string() + " 2>&1").c_str());
-  if (out) {
-    std::ifstream in(log);
-    std::stringstream s;
-    s << in.rdbuf();
-    *out = s.str();
-  }
-  fs::remove(log);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 // With ffmpeg on PATH the frames stream into run.mp4 as they are drawn: it has every frame.
 // An ffmpeg that fails (here one that exits at once) costs the video, not the run: every frame
 // is still written, with a warning, and no SIGPIPE.
@@ -579,6 +566,7 @@ TEST(Cli, BenchJsonHasEveryKey) {
   EXPECT_EQ(Shell(ahc + " bench --rounds 0", &out), 64) << out;
 }
 
+// The command line's exit codes, as `ahc --help` documents them, and --version.
 TEST(Cli, ExitCodesAreTheDocumentedOnes) {
   const std::string ahc = std::string(AHC_BINARY_DIR) + "/bin/ahc";
   const std::string scenario = kSource + "/models/scenarios/default.yaml";

@@ -302,13 +302,15 @@ TEST(Campaign, ResumesAfterAKillByteIdentically) {
 // A case whose simulation diverges (a rope far too stiff for the timestep) is recorded with its
 // message; the other cases run and score.
 TEST(Campaign, FailingCaseIsRecordedNotFatal) {
-  // Case 0 diverges while it runs: a heave record that jumps 1e9 m in 1 ms. (A rope too stiff
-  // for the timestep, the earlier example, is now refused at load time, before any case runs.)
+  // Case 0 diverges while it runs: a heave record that jumps 1e9 m in 1 ms, its plausibility
+  // checks switched off. (A rope too stiff for the timestep, the earlier example, is now refused
+  // at load time, before any case runs; so is the record with the checks on.)
   const fs::path spike = fs::temp_directory_path() / "ahc_campaign_spike.csv";
   std::ofstream(spike) << "t,z\n0,0\n0.5,0\n0.501,1e9\n1,1e9\n";
   const std::string file = WriteCampaign(
       "failing", Base("deep.yaml", 1.0, 0.2) + "sweep:\n  list:\n    - {sea.kind: file, " +
-                     "sea.file: " + spike.string() + "}\n    - {rope.length: 20}\n" +
+                     "sea.file: " + spike.string() +
+                     ", sea.file_max_velocity: 1e12, sea.file_max_acceleration: 1e15}\n    - {rope.length: 20}\n" +
                      "criteria:\n  stops: endstop_hits == 0\n");
   const fs::path out = TempDir("failing");
   const nlohmann::json j = RunCampaign(LoadCampaign(file), out.string(), Quiet(2));

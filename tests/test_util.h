@@ -2,6 +2,10 @@
 #ifndef AHC_TESTS_TEST_UTIL_H_
 #define AHC_TESTS_TEST_UTIL_H_
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -20,6 +24,23 @@ inline std::string ErrorOf(const std::function<void()>& fn) {
     return e.what();
   }
   return "";
+}
+
+// Runs `command` through the shell, its stdout and stderr into *out; returns its exit status
+// (-1 where it did not exit).
+inline int Shell(const std::string& command, std::string* out = nullptr) {
+  const std::filesystem::path log = std::filesystem::temp_directory_path() /
+                                    ("ahc_shell_" + std::to_string(getpid()) + "_" +
+                                     std::to_string(std::hash<std::string>{}(command)));
+  const int status = std::system((command + " > " + log.string() + " 2>&1").c_str());
+  if (out) {
+    std::ifstream in(log);
+    std::stringstream s;
+    s << in.rdbuf();
+    *out = s.str();
+  }
+  std::filesystem::remove(log);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 // A file's whole content ("" where it cannot be read).

@@ -109,6 +109,22 @@ ControllerBlock::Wiring ControllerBlock::Wire(const mjModel* m, int instance,
   const ParamSet map = ReadConfig(m, instance, kControllerMapping, kName);
   if (!map.Text("heave_joint").empty()) {
     const int hj = RequireId(m, mjOBJ_JOINT, map.Text("heave_joint"), Attr("heave_joint"));
+    // The heave the law compensates is the one an ahc.vessel prescribes: any other joint (the
+    // rod's, the payload's) would be compensated as if it were the sea.
+    std::vector<std::string> driven;
+    for (int i = 0; i < m->nplugin; ++i) {
+      const mjpPlugin* pl = mjp_getPluginAtSlot(m->plugin[i]);
+      if (!pl || std::string(pl->name) != "ahc.vessel") continue;
+      driven.push_back(ReadConfig(m, i, kVesselMapping, "ahc.vessel").Text("joint"));
+    }
+    if (std::find(driven.begin(), driven.end(), map.Text("heave_joint")) == driven.end()) {
+      std::string vessels;
+      for (const std::string& j : driven) vessels += (vessels.empty() ? "\"" : ", \"") + j + "\"";
+      FailConfig(Attr("heave_joint") + " = \"" + map.Text("heave_joint") + "\": no ahc.vessel " +
+                 "drives it, so the controller would compensate a heave that is not the vessel's; " +
+                 (driven.empty() ? std::string("the model has no ahc.vessel")
+                                 : "allowed: the joint an ahc.vessel drives (" + vessels + ")"));
+    }
     w.heave_qpos = m->jnt_qposadr[hj];
     w.heave_dof = m->jnt_dofadr[hj];
   }

@@ -70,11 +70,38 @@ def _entry_point():
         pass
 
 
+def _empty_means_default(plugin, key):
+    """The plugin library's own answer (its declarations): is "" this attribute's default?"""
+    import ctypes
+    lib = ctypes.CDLL(plugin_path())
+    return bool(lib.ahc_empty_means_default(plugin.encode(), key.encode()))
+
+
 def load_model(path):
-    """A mujoco.MjModel of an MJCF that uses the AHC plugins."""
+    """A mujoco.MjModel of an MJCF that uses the AHC plugins.
+
+    Checked as `ahc run` checks it: an AHC plugin attribute given an empty value is refused
+    (MuJoCo would compile it as the default), and a relative `file` attribute resolves against
+    the model's folder, as MuJoCo's own file attributes do."""
     import mujoco
     load_plugin()
-    return mujoco.MjModel.from_xml_path(os.fspath(path))
+    path = os.fspath(path)
+    spec = mujoco.MjSpec.from_file(path)
+    folder = os.path.dirname(os.path.abspath(path))
+    for plugin in spec.plugins:
+        if not plugin.plugin_name.startswith("ahc."):
+            continue
+        config = dict(plugin.config)
+        for key, value in config.items():
+            if value == "" and not _empty_means_default(plugin.plugin_name, key):
+                raise ValueError(
+                    f'model "{path}": {plugin.plugin_name} instance "{plugin.name}" attribute '
+                    f"'{key}' = \"\": an empty value would silently be the default; give a value "
+                    "or leave the key out")
+        if config.get("file") and not os.path.isabs(config["file"]):
+            config["file"] = os.path.normpath(os.path.join(folder, config["file"]))
+            plugin.config = config
+    return spec.compile()
 
 
 def _key(name):

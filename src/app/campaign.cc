@@ -253,11 +253,8 @@ void ReadBase(const YAML::Node& base, const std::string& dir, Campaign* c) {
   auto file = [&](const std::string& name, const std::string& where) {
     fs::path p = name;
     if (p.is_relative()) p = fs::path(dir) / p;
-    std::error_code ec;
-    if (!fs::is_regular_file(p, ec)) {
-      FailConfig(where + " = \"" + name + "\": file not found (looked for " +
-                 p.lexically_normal().string() + ")");
-    }
+    RequireInputFile(p.string(), where + " = \"" + name + "\"", kMaxScenarioBytes,
+                     p.lexically_normal().string());
     c->base_file = fs::absolute(p).lexically_normal().string();
     c->base_text = Slurp(p);
     c->base_dir = fs::path(c->base_file).parent_path().string();
@@ -811,6 +808,7 @@ Campaign ParseCampaign(const std::string& yaml_text, const std::string& dir) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
+    RejectDuplicateKeys(root, "");
   } catch (const YAML::Exception& e) {
     FailConfig(std::string("campaign YAML: ") + e.what());
   }
@@ -869,6 +867,7 @@ Campaign ParseCampaign(const std::string& yaml_text, const std::string& dir) {
 }
 
 Campaign LoadCampaign(const std::string& path) {
+  RequireInputFile(path, "campaign \"" + path + "\"", kMaxScenarioBytes);
   std::ifstream in(path);
   if (!in) FailConfig("campaign \"" + path + "\": cannot be opened");
   Campaign c = ParseCampaign(Slurp(path), fs::absolute(path).parent_path().string());
@@ -901,6 +900,8 @@ nlohmann::json RunCampaign(const Campaign& c, const std::string& out_dir,
   if (options.engine == "ray") {
     for (size_t i = 0; i < c.cases.size(); ++i) RequireSingleFile(CaseScenario(c, i).model);
   }
+  RequireOutputApartFromInputs(dir.string(), "--out", {{"campaign", c.path},
+                                                       {"base scenario", c.base_file}});
   ClaimFolder(c, dir);
   std::vector<nlohmann::json> records = ReadRecords(c, dir);
   std::vector<size_t> pending;

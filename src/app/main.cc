@@ -326,6 +326,7 @@ struct CaseCommand {
     if (pack == "-") {
       text << std::cin.rdbuf();
     } else {
+      ahc::RequireInputFile(pack, "ahc case: pack \"" + pack + "\"");
       std::ifstream in(pack);
       if (!in) throw ahc::ConfigError("ahc case: cannot open " + pack);
       text << in.rdbuf();

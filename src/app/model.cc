@@ -71,13 +71,45 @@ void AbsolutizePaths(XMLElement* root, const fs::path& dir) {
       !compiler->Attribute("texturedir")) {
     compiler->SetAttribute("assetdir", dir.string().c_str());
   }
-  // <include file=...> anywhere in the tree.
+  // <include file=...> anywhere in the tree; a plugin's `file` attribute (the vessel's heave
+  // record) like MuJoCo's own file attributes: against the model's folder, not the working one.
   std::vector<XMLElement*> stack{root};
   while (!stack.empty()) {
     XMLElement* e = stack.back();
     stack.pop_back();
     if (std::string(e->Name()) == "include") Absolutize(e, "file", dir);
+    const char* key = e->Attribute("key");
+    if (std::string(e->Name()) == "config" && key && std::string(key) == "file" &&
+        e->Attribute("value") && e->Attribute("value")[0] != '\0') {
+      Absolutize(e, "value", dir);
+    }
     for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+  }
+}
+
+// MuJoCo compiles an empty config value as if the key were absent (the default): a value the
+// user meant to give is lost. Refused here, by plugin, instance and key.
+void RejectEmptyConfig(XMLElement* root, const std::string& path) {
+  for (std::vector<XMLElement*> todo{root}; !todo.empty();) {
+    XMLElement* e = todo.back();
+    todo.pop_back();
+    for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) todo.push_back(c);
+    const char* value = e->Attribute("value");
+    if (std::string(e->Name()) != "config" || (value && value[0] != '\0')) continue;
+    const XMLElement* owner = e->Parent() ? e->Parent()->ToElement() : nullptr;
+    const XMLElement* plugin = owner;
+    if (owner && std::string(owner->Name()) == "instance" && owner->Parent()) {
+      plugin = owner->Parent()->ToElement();
+    }
+    const char* key = e->Attribute("key");
+    const char* pname = plugin ? plugin->Attribute("plugin") : nullptr;
+    const char* iname = owner ? owner->Attribute("name") : nullptr;
+    // Where the declared default is itself empty ("controller": open loop), "" is that default.
+    if (pname && key && plugin::EmptyMeansDefault(pname, key)) continue;
+    FailConfig("model \"" + path + "\" line " + std::to_string(e->GetLineNum()) + ": " +
+               (pname ? pname : "plugin") + (iname ? " instance \"" + std::string(iname) + "\"" : "") +
+               " attribute '" + (key ? key : "") + "' = \"\": an empty value would silently be the "
+               "default; give a value or leave the key out");
   }
 }
 
@@ -426,6 +458,21 @@ void LoadPlugins() {
   }
 }
 
+void RequireOutputApartFromInputs(
+    const std::string& out_dir, const std::string& flag,
+    const std::vector<std::pair<std::string, std::string>>& inputs) {
+  std::error_code ec;
+  if (!fs::exists(out_dir, ec)) return;  // a new folder holds no input
+  for (const auto& [label, path] : inputs) {
+    if (path.empty()) continue;
+    const fs::path folder = fs::absolute(path).parent_path();
+    if (fs::equivalent(folder, out_dir, ec)) {
+      FailConfig(flag + " \"" + out_dir + "\": is the folder of the " + label + " \"" + path +
+                 "\"; the outputs written there could overwrite it; give another folder");
+    }
+  }
+}
+
 std::string RelativeXml(const std::string& xml, const std::string& dir) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) return xml;
@@ -443,6 +490,9 @@ std::string RelativeXml(const std::string& xml, const std::string& dir) {
       for (const char* a : {"assetdir", "meshdir", "texturedir"}) relative(e, a);
     }
     if (name == "include") relative(e, "file");
+    if (name == "config" && e->Attribute("key") && std::string(e->Attribute("key")) == "file") {
+      relative(e, "value");
+    }
     for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) todo.push_back(c);
   }
   tinyxml2::XMLPrinter printer;
@@ -453,7 +503,7 @@ std::string RelativeXml(const std::string& xml, const std::string& dir) {
 ModelPtr LoadModel(const std::string& path, const std::vector<PluginOverride>& overrides,
                    std::string* resolved_xml) {
   LoadPlugins();
-  if (!fs::is_regular_file(path)) FailConfig("model \"" + path + "\": file not found");
+  RequireInputFile(path, "model \"" + path + "\"", kMaxScenarioBytes);
   tinyxml2::XMLDocument doc;
   if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
     FailConfig("model \"" + path + "\": " + doc.ErrorStr());
@@ -462,6 +512,7 @@ ModelPtr LoadModel(const std::string& path, const std::vector<PluginOverride>& o
   if (!root || std::string(root->Name()) != "mujoco") {
     FailConfig("model \"" + path + "\": root element is not <mujoco>");
   }
+  RejectEmptyConfig(root, path);
   for (const PluginOverride& o : overrides) {
     if (o.attributes.empty()) continue;
     if (o.plugin == kRopeLengthOverride) continue;  // below, on the compiled model

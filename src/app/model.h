@@ -65,6 +65,12 @@ ModelPtr LoadModel(const std::string& path, const std::vector<PluginOverride>& o
 
 // A resolved MJCF (LoadModel's) with its asset folders and includes relative to dir: the run
 // folder's model.xml.
+// Refuses an output folder (`flag`: "--out") that is the folder of one of `inputs` (label, path):
+// the files written there (model.xml, timeseries.csv, plan.json, ...) could overwrite the input.
+void RequireOutputApartFromInputs(
+    const std::string& out_dir, const std::string& flag,
+    const std::vector<std::pair<std::string, std::string>>& inputs);
+
 std::string RelativeXml(const std::string& xml, const std::string& dir);
 
 // The model's ahc.water, read from its config (as the plugins read it).

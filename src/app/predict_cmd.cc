@@ -31,6 +31,13 @@ nlohmann::json Predict(const std::string& input, double horizon, const std::stri
                  FormatNumber(rec.t[i]) + " breaks the step " + FormatNumber(dt) + " s");
     }
   }
+  // The predictor runs at the record's rate, within the range an MRU output may have (the
+  // identification window and the FFT are sized by it; the modes searched need several samples
+  // a period).
+  if (!(dt >= 1e-3 && dt <= 1.0)) {
+    FailConfig("input \"" + input + "\": sample period " + FormatNumber(dt) +
+               " s is out of range; allowed: [0.001, 1] s (1 to 1000 Hz, the MRU's output rates)");
+  }
   ParamSet set(PredictorParams::Specs(), "");
   PredictorParams p = PredictorParams::From(set);
   p.horizon = horizon;

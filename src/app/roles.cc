@@ -5,6 +5,7 @@
 #include <string>
 
 #include "plugin/attributes.h"
+#include "plugin/config.h"
 #include "src/core/params.h"
 
 namespace ahc::app {
@@ -56,6 +57,22 @@ std::vector<std::string> QuantityNames(const mjModel* m, int sensor) {
   return names;
 }
 
+// An ahc.cylinder_sensor on a cylinder without a controller (open loop): its controller
+// quantities are NaN by construction and are not logged.
+bool OpenLoopCylinderSensor(const mjModel* m, int sensor) {
+  if (m->sensor_type[sensor] != mjSENS_PLUGIN) return false;
+  const int inst = m->sensor_plugin[sensor];
+  const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[inst]);
+  if (!p || std::strcmp(p->name, "ahc.cylinder_sensor") != 0) return false;
+  const std::string actuator =
+      plugin::ReadConfig(m, inst, plugin::kCylinderSensorAttributes, p->name).Text("actuator");
+  const int a = mj_name2id(m, mjOBJ_ACTUATOR, actuator.c_str());
+  if (a < 0 || m->actuator_plugin[a] < 0) return false;
+  return plugin::ReadConfig(m, m->actuator_plugin[a], plugin::kCylinderMapping, "ahc.cylinder")
+      .Text("controller")
+      .empty();
+}
+
 }  // namespace
 
 std::vector<Column> Columns(const mjModel* m) {
@@ -77,7 +94,9 @@ std::vector<Column> Columns(const mjModel* m) {
     if (!name || !*name) continue;
     const int dim = m->sensor_dim[i];
     const std::vector<std::string> quantities = QuantityNames(m, i);
+    const bool open_loop = OpenLoopCylinderSensor(m, i) && !quantities.empty();
     for (int k = 0; k < dim; ++k) {
+      if (open_loop && plugin::FromController(plugin::kCylinderQuantities[k].id)) continue;
       std::string col = dim == 1 ? std::string(name) : std::string(name) + "_" + std::to_string(k);
       if (!quantities.empty()) {
         col = (same[i] > 1 ? std::string(name) + "." : std::string()) + quantities[k];
@@ -180,6 +199,18 @@ void RequireScoredRoles(const mjModel* m, const char* model_name) {
     if (s.scored && RoleSensor(m, s.role) < 0) {
       missing += std::string(missing.empty() ? "" : ", ") + s.name;
     }
+  }
+  // The heave the metrics score against is the one an ahc.vessel prescribes; without one a
+  // vessel on a slide joint falls freely and the run would score that.
+  bool vessel = false;
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    vessel = vessel || (p && std::strcmp(p->name, "ahc.vessel") == 0);
+  }
+  if (!vessel) {
+    FailConfig(std::string("model \"") + model_name + "\": has no ahc.vessel, so nothing " +
+               "prescribes the vessel's heave (a vessel on a free joint would fall) and there is " +
+               "no sea to compensate; add an ahc.vessel instance on the vessel's joint");
   }
   if (missing.empty()) return;
   FailConfig(std::string("model \"") + model_name + "\": no sensor for the role(s) " + missing +

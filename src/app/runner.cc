@@ -266,6 +266,12 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   // Everything that can be refused is checked before the output folder is touched.
   if (out_dir.empty()) FailConfig("--out \"\": give the run's output folder");
   const fs::path out(out_dir);
+  std::vector<std::pair<std::string, std::string>> inputs = {{"scenario", s.path},
+                                                             {"model", s.model}};
+  for (const auto& [key, value] : s.sea) {
+    if (key == "file") inputs.emplace_back("sea.file", value);
+  }
+  RequireOutputApartFromInputs(out_dir, "--out", inputs);
   const Case c(s);
   const bool render = options.render && s.render;
   // A missing camera or too small an offscreen buffer is refused before the folder is written.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <map>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -74,6 +75,32 @@ constexpr ParamSpec kScenarioSpecs[] = {
     Real("valve.frequency", "Hz", 0.5, 0.0, 200.0, "valve command: frequency of the sine/square"),
 };
 
+}  // namespace
+
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& prefix) {
+  if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) {
+      RejectDuplicateKeys(node[i], prefix + "[" + std::to_string(i) + "].");
+    }
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, YAML::Mark> seen;
+  for (const auto& kv : node) {
+    const std::string key = prefix + (kv.first.IsScalar() ? kv.first.Scalar() : "?");
+    const YAML::Mark mark = kv.first.Mark();
+    if (const auto [it, fresh] = seen.emplace(key, mark); !fresh) {
+      auto at = [](const YAML::Mark& m) {
+        return std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+      };
+      FailConfig(key + ": given twice (line:column " + at(it->second) + " and " + at(mark) +
+                 "); give each key once");
+    }
+    RejectDuplicateKeys(kv.second, key + ".");
+  }
+}
+
+namespace {
+
 // Flattens nested YAML maps into dotted keys; every leaf must be a scalar.
 void Flatten(const YAML::Node& node, const std::string& prefix,
              std::vector<std::pair<std::string, std::string>>* out) {
@@ -104,6 +131,13 @@ std::string KnownKeys() {
     known += ", payload." + std::string(s.name);
   }
   return known;
+}
+
+std::vector<std::string> SplitKnownKeys() {
+  std::vector<std::string> keys;
+  std::stringstream in(KnownKeys());
+  for (std::string k; std::getline(in, k, ',');) keys.push_back(k.substr(k.find_first_not_of(' ')));
+  return keys;
 }
 
 }  // namespace
@@ -144,7 +178,9 @@ using Entries = std::vector<std::pair<std::string, std::string>>;
 Entries CollectEntries(const std::string& yaml_text, const std::vector<std::string>& overrides) {
   Entries entries;
   try {
-    Flatten(YAML::Load(yaml_text), "", &entries);
+    const YAML::Node root = YAML::Load(yaml_text);
+    RejectDuplicateKeys(root, "");
+    Flatten(root, "", &entries);
   } catch (const YAML::Exception& e) {
     FailConfig(std::string("scenario YAML: ") + e.what());
   }
@@ -164,11 +200,8 @@ std::string ModelPath(const ParamSet& top, const std::string& base_dir) {
   }
   fs::path model = top.Text("model");
   if (model.is_relative()) model = fs::path(base_dir) / model;
-  std::error_code ec;
-  if (!fs::is_regular_file(model, ec)) {
-    FailConfig("model = \"" + top.Text("model") + "\": file not found (looked for " +
-               model.lexically_normal().string() + ")");
-  }
+  RequireInputFile(model.string(), "model = \"" + top.Text("model") + "\"", kMaxScenarioBytes,
+                   model.lexically_normal().string());
   return fs::absolute(model).lexically_normal().string();
 }
 
@@ -236,10 +269,8 @@ void ReadSea(const ParamSet& sea, const std::string& base_dir, Scenario* s) {
     if (spec.name == "file") {
       fs::path f = value;
       if (f.is_relative()) f = fs::path(base_dir) / f;
-      if (!fs::is_regular_file(f, ec)) {
-        FailConfig("sea.file = \"" + value + "\": file not found (looked for " +
-                   f.lexically_normal().string() + ")");
-      }
+      RequireInputFile(f.string(), "sea.file = \"" + value + "\"", kMaxRecordBytes,
+                       f.lexically_normal().string());
       value = fs::absolute(f).lexically_normal().string();
       sea_params.file = value;
     }
@@ -247,6 +278,8 @@ void ReadSea(const ParamSet& sea, const std::string& base_dir, Scenario* s) {
   }
   if (sea_params.kind == SeaStateParams::Kind::kFile && sea.IsSet("file")) {
     const HeaveRecord rec = HeaveRecord::Read(sea_params.file, "sea.file");  // malformed rows
+    rec.CheckPlausible(sea.Text("file"), "sea.file", sea_params.file_max_velocity,
+                       sea_params.file_max_acceleration);
     if (rec.t.back() < s->duration) {
       FailConfig("sea.file = \"" + sea.Text("file") + "\": record ends at t = " +
                  FormatNumber(rec.t.back()) + " s, before duration = " +
@@ -275,6 +308,20 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
     } else if (top.Has(key)) {
       top.Set(key, value);
     } else {
+      // A section given a value ("sea: 5"), or a value given a mapping ("sea.kind: {..}").
+      const std::string section = key + ".";
+      std::string members;
+      for (const std::string& k : SplitKnownKeys()) {
+        if (k.rfind(section, 0) == 0) members += (members.empty() ? "" : ", ") + k;
+        if (key.rfind(k + ".", 0) == 0) {
+          FailConfig(k + ": expected a single value, not a mapping (it has no key \"" +
+                     key.substr(k.size() + 1) + "\")");
+        }
+      }
+      if (!members.empty()) {
+        FailConfig(key + " = \"" + value + "\": " + key + " is a section, not a value; give a " +
+                   "mapping of its keys (" + members + ")");
+      }
       FailConfig(key + ": unknown scenario key (known: " + KnownKeys() + ")");
     }
   }
@@ -293,6 +340,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
 }
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  RequireInputFile(path, "scenario \"" + path + "\"", kMaxScenarioBytes);
   std::ifstream in(path);
   if (!in) FailConfig("scenario \"" + path + "\": cannot be opened");
   std::stringstream text;

@@ -10,6 +10,10 @@
 
 #include "src/core/params.h"
 
+namespace YAML {
+class Node;
+}
+
 namespace ahc::app {
 
 // Keys outside the sea section, declared once like every other parameter.
@@ -57,6 +61,10 @@ struct Scenario {
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides);
 
 // Same, from YAML text; paths resolve against base_dir.
+// YAML keys are unique, but yaml-cpp keeps both copies of a repeated one and a lookup silently
+// takes one: refuses a repeated key anywhere in the tree, naming it and both positions.
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& prefix);
+
 Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir,
                        const std::vector<std::string>& overrides);
 

@@ -104,6 +104,7 @@ namespace {
 
 void ReadSignal(const std::string& path, const std::string& column, std::vector<double>* t,
                 std::vector<double>* z) {
+  RequireInputFile(path, "--input \"" + path + "\"", kMaxRecordBytes);
   std::ifstream in(path);
   if (!in) FailConfig("--input \"" + path + "\": cannot be opened");
   std::string header;

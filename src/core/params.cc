@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 namespace ahc {
@@ -43,6 +44,23 @@ bool ParseReal(std::string_view text, double* value) {
   return true;
 }
 
+std::string WhyNotReal(std::string_view text) {
+  std::string s(Trim(text));
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size()) return "not a number";
+  if (std::isnan(v)) return "not a number (NaN)";
+  if (std::isinf(v) || (errno == ERANGE && std::abs(v) > 1)) {
+    return "not finite (beyond the largest double, 1.8e308)";
+  }
+  if (errno == ERANGE) {
+    return "below the smallest normal double (2.2e-308), where precision is lost; give 0 or a "
+           "larger magnitude";
+  }
+  return "not a number";
+}
+
 bool ParseInteger(std::string_view text, int64_t* value) {
   std::string_view s = Trim(text);
   if (s.empty()) return false;
@@ -59,6 +77,12 @@ std::string FormatNumber(double value) {
     std::snprintf(buf, sizeof(buf), "%.*g", precision, value);
     if (std::strtod(buf, nullptr) == value) break;
   }
+  return buf;
+}
+
+std::string FormatFigure(double value, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.*g", digits, value);
   return buf;
 }
 
@@ -132,7 +156,7 @@ void ParamSet::Set(std::string_view name, std::string_view text) {
   switch (spec.kind) {
     case ParamKind::kReal: {
       double v;
-      if (!ParseReal(text, &v)) FailConfig(shown + "not a number; " + allowed);
+      if (!ParseReal(text, &v)) FailConfig(shown + WhyNotReal(text) + "; " + allowed);
       if (!(v >= spec.min && v <= spec.max)) FailConfig(shown + "out of range; " + allowed);
       numbers_[i] = v;
       break;
@@ -182,6 +206,26 @@ std::string ParamSet::ValueText(std::string_view name) const {
       return FormatNumber(numbers_[i]);
     default:
       return texts_[i];
+  }
+}
+
+void RequireInputFile(const std::string& path, const std::string& what, uintmax_t max_bytes,
+                      const std::string& looked_for) {
+  namespace fs = std::filesystem;
+  const std::string where = looked_for.empty() ? "" : " (looked for " + looked_for + ")";
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) FailConfig(what + ": file not found" + where);
+  if (fs::is_directory(st)) FailConfig(what + ": is a folder, not a file" + where);
+  if (!fs::is_regular_file(st)) {
+    FailConfig(what + ": is not a regular file (a device, pipe or socket), which could be read "
+               "without end; give a file" + where);
+  }
+  const uintmax_t size = fs::file_size(path, ec);
+  if (ec || size > max_bytes) {
+    FailConfig(what + ": " + (ec ? std::string("its size cannot be read") :
+               std::to_string(size) + " bytes, over the " + std::to_string(max_bytes >> 20) +
+               " MiB an input of this kind may have") + where);
   }
 }
 

@@ -58,6 +58,9 @@ constexpr ParamSpec Text(std::string_view name, std::string_view def, std::strin
 // number; "2.0x", "", "nan", "1e999" are rejected.
 bool ParseReal(std::string_view text, double* value);
 bool ParseInteger(std::string_view text, int64_t* value);
+// Why ParseReal refused `text`, for a message: "not a number", "not finite (...)", or "below the
+// smallest normal double (...)" for a denormal such as 1e-310.
+std::string WhyNotReal(std::string_view text);
 
 // "[0, 20] m" style description of what a spec allows.
 std::string AllowedRange(const ParamSpec& spec);
@@ -65,6 +68,9 @@ std::string AllowedRange(const ParamSpec& spec);
 std::string DefaultText(const ParamSpec& spec);
 // A number formatted the shortest way that reads back to the same double.
 std::string FormatNumber(double value);
+// A computed figure for a message, to `digits` significant digits (a value the user gave is
+// echoed with FormatNumber, exactly).
+std::string FormatFigure(double value, int digits = 4);
 
 // Values of one table. Built with the defaults; Set() parses and validates one value.
 class ParamSet {
@@ -99,6 +105,16 @@ class ParamSet {
 
 // A check that combines parameters (e.g. rod < bore). Throws ConfigError with the message.
 [[noreturn]] void FailConfig(const std::string& message);
+
+// An input file is read only when it is a regular file of at most max_bytes: a folder, a device
+// (/dev/zero), a pipe or an oversized file is refused by name instead of read without end.
+// `what` names it in the message ("scenario \"x.yaml\"", "sea.file = \"...\"").
+// `looked_for` (the resolved path, where it differs from the one given) follows the problem.
+void RequireInputFile(const std::string& path, const std::string& what,
+                      uintmax_t max_bytes = uintmax_t{256} << 20,
+                      const std::string& looked_for = "");
+inline constexpr uintmax_t kMaxScenarioBytes = uintmax_t{16} << 20;  // scenario, campaign, MJCF
+inline constexpr uintmax_t kMaxRecordBytes = uintmax_t{4} << 30;     // t,z records, run CSVs
 
 }  // namespace ahc
 

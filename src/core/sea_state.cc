@@ -36,6 +36,12 @@ constexpr ParamSpec kSeaSpecs[] = {
     Real("swell_gamma", "1", 3.3, 1.0, 10.0, "irregular: peak enhancement of the swell system"),
     Real("ramp", "s", 10.0, 0.0, 600.0, "start-up ramp time (C2 smootherstep)"),
     Text("file", "", "file: path of a t,z CSV of crane-tip heave [s, m]"),
+    // A vessel's heave stays far inside these; a record beyond them is a unit or logging error.
+    // The upper ends switch the checks off, for a deliberately violent record.
+    Real("file_max_velocity", "m/s", 10.0, 0.01, 1e12,
+         "file: largest heave rate between samples accepted as plausible"),
+    Real("file_max_acceleration", "m/s^2", 20.0, 0.01, 1e15,
+         "file: largest heave acceleration (second difference) accepted as plausible"),
 };
 
 }  // namespace
@@ -81,6 +87,8 @@ SeaStateParams SeaStateParams::From(const ParamSet& set) {
   p.swell_gamma = set.Real("swell_gamma");
   p.ramp = set.Real("ramp");
   p.file = set.Text("file");
+  p.file_max_velocity = set.Real("file_max_velocity");
+  p.file_max_acceleration = set.Real("file_max_acceleration");
   if (p.kind == Kind::kFile && p.file.empty()) {
     FailConfig(set.prefix() + "file = \"\": kind is file, so a path to a t,z CSV is required");
   }
@@ -92,6 +100,7 @@ SeaStateParams SeaStateParams::From(const ParamSet& set) {
 }
 
 HeaveRecord HeaveRecord::Read(const std::string& path, const std::string& what) {
+  RequireInputFile(path, what + " \"" + path + "\"", kMaxRecordBytes);
   std::ifstream in(path);
   if (!in) FailConfig(what + " \"" + path + "\": cannot be opened");
   HeaveRecord rec;
@@ -134,6 +143,34 @@ HeaveRecord HeaveRecord::Read(const std::string& path, const std::string& what) 
   return rec;
 }
 
+void HeaveRecord::CheckPlausible(const std::string& path, const std::string& what,
+                                 double max_velocity, double max_acceleration) const {
+  const std::string file = what + " \"" + path + "\": ";
+  double v_prev = 0;
+  for (size_t i = 1; i < t.size(); ++i) {
+    const double v = (z[i] - z[i - 1]) / (t[i] - t[i - 1]);
+    if (!(std::abs(v) <= max_velocity)) {
+      FailConfig(file + "heave rate " + FormatFigure(v) + " m/s between t = " +
+                 FormatFigure(t[i - 1], 8) + " and " + FormatFigure(t[i], 8) + " s (z " +
+                 FormatFigure(z[i - 1], 8) + " -> " + FormatFigure(z[i], 8) + " m) exceeds " +
+                 what.substr(0, what.find('.') + 1) + "file_max_velocity = " +
+                 FormatNumber(max_velocity) + " m/s: not a vessel's heave (a unit or logging "
+                 "error?); raise the bound if the record is right");
+    }
+    if (i >= 2) {
+      const double a = 2.0 * (v - v_prev) / (t[i] - t[i - 2]);
+      if (!(std::abs(a) <= max_acceleration)) {
+        FailConfig(file + "heave acceleration " + FormatFigure(a) + " m/s^2 around t = " +
+                   FormatFigure(t[i - 1], 8) + " s exceeds " + what.substr(0, what.find('.') + 1) +
+                   "file_max_acceleration = " + FormatNumber(max_acceleration) +
+                   " m/s^2: not a vessel's heave (a step, spike or noise?); smooth the record "
+                   "or raise the bound");
+      }
+    }
+    v_prev = v;
+  }
+}
+
 SeaState::SeaState(const SeaStateParams& params) : params_(params) {
   switch (params_.kind) {
     case SeaStateParams::Kind::kRegular:
@@ -165,6 +202,8 @@ SeaState::SeaState(const SeaStateParams& params) : params_(params) {
     }
     case SeaStateParams::Kind::kFile: {
       record_ = HeaveRecord::Read(params_.file, "sea.file");
+      record_.CheckPlausible(params_.file, "sea.file", params_.file_max_velocity,
+                             params_.file_max_acceleration);
       // Natural cubic spline moments (Thomas algorithm on the tridiagonal system).
       const auto& t = record_.t;
       const auto& z = record_.z;

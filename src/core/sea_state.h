@@ -38,6 +38,8 @@ struct SeaStateParams {
   double swell_gamma = 0;      // [1]
   double ramp = 0;             // [s]
   std::string file;
+  double file_max_velocity = 10;       // [m/s] plausibility of a file record
+  double file_max_acceleration = 20;   // [m/s^2]
 
   static std::span<const ParamSpec> Specs();
   static SeaStateParams From(const ParamSet& set);  // also checks cross-parameter rules
@@ -62,6 +64,10 @@ struct HeaveRecord {
   std::vector<double> t, z;
   // `what` names the file in errors ("sea.file", "--input").
   static HeaveRecord Read(const std::string& path, const std::string& what);
+  // Refuses a record whose heave rate or acceleration (first and second differences) is beyond
+  // the bounds: a step, a spike or a unit error, which would otherwise run as garbage.
+  void CheckPlausible(const std::string& path, const std::string& what, double max_velocity,
+                      double max_acceleration) const;
 };
 
 // Immutable once built: Heave() and WaveElevation() are const and allocate nothing, so one
