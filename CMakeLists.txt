@@ -3,6 +3,7 @@ project(ahc VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+option(AHC_FUZZ "build the tests/fuzz targets as libFuzzer binaries (clang; scripts/fuzz)" OFF)
 set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)

@@ -12,6 +12,7 @@
 #include "src/core/cable.h"
 #include "src/core/controller.h"
 #include "src/core/friction.h"
+#include "src/core/faults.h"
 #include "src/core/hydrodynamics.h"
 #include "src/core/hydraulics.h"
 #include "src/core/params.h"
@@ -86,7 +87,7 @@ inline constexpr ParamSpec kCylinderSensorAttributes[] = {
 // sensor's compute, the app's column names and the README read it).
 enum class CylinderQuantity { kPCap, kPRod, kValveCmd, kSpool, kCylinderForce, kFrictionForce,
                               kCtrlMode, kFrictionEst, kPositionRef, kVelocityRef, kHeaveInput,
-                              kHeaveMeasured, kHeavePred };
+                              kHeaveMeasured, kHeavePred, kFault };
 struct QuantitySpec {
   CylinderQuantity id;
   const char* name;
@@ -102,7 +103,8 @@ inline constexpr QuantitySpec kCylinderQuantities[] = {
     {CylinderQuantity::kFrictionForce, "friction_force", "N",
      "the LuGre force (opposes the rod's motion; plant truth)"},
     {CylinderQuantity::kCtrlMode, "ctrl_mode", "1",
-     "controller mode: 0 tracking, +-1 position bound, +-2 velocity bound, 3 off (NaN: open loop)"},
+     "controller mode: 0 tracking, +-1 position bound, +-2 velocity bound, 3 off; after a fault "
+     "4 stopping, 5 holding, 6 locked (NaN: open loop)"},
     {CylinderQuantity::kFrictionEst, "friction_est", "N", "the observer's friction estimate"},
     {CylinderQuantity::kPositionRef, "position_ref", "m", "the position reference x_d"},
     {CylinderQuantity::kVelocityRef, "velocity_ref", "m/s", "phi2, the velocity the law asks for"},
@@ -111,6 +113,9 @@ inline constexpr QuantitySpec kCylinderQuantities[] = {
      "the MRU output, delayed and noisy (heave_source = joint: heave_input)"},
     {CylinderQuantity::kHeavePred, "heave_pred", "m",
      "SMOPA's prediction one delay ahead (heave_source = joint: heave_input)"},
+    {CylinderQuantity::kFault, "fault", "1",
+     "detected fault: 0 none, 1 supply lost, 2 valve stuck, 3 MRU frozen, 4 MRU lost, "
+     "5 tension sensor lost (src/core/faults.h)"},
 };
 inline constexpr int kCylinderQuantityCount = std::size(kCylinderQuantities);
 // The quantities the controller gives (NaN on a cylinder without one: open loop).
@@ -136,10 +141,11 @@ inline std::vector<PluginAttributes> AllPluginAttributes() {
       {"ahc.winch", "storage winch: pays the rope out or hauls it in, acceleration-limited",
        {WinchParams::Specs(), kWinchMapping}},
       {"ahc.cylinder", "servo valve + differential cylinder + LuGre rod friction (the plant)",
-       {CylinderParams::Specs(), LuGreParams::Specs(), kCylinderMapping}},
+       {CylinderParams::Specs(), LuGreParams::Specs(), PlantFaultParams::Specs(),
+        kCylinderMapping}},
       {"ahc.controller", "state-constrained VS controller: its own nominal model, gains, bounds",
        {ControllerParams::Specs(), kControllerMapping, MruParams::Specs(),
-        PredictorParams::Specs()}},
+        PredictorParams::Specs(), FaultDetectionParams::Specs(), SensorFaultParams::Specs()}},
       {"ahc.cylinder_sensor", "sensor: every quantity of an ahc.cylinder actuator and its controller",
        {kCylinderSensorAttributes}},
       {"ahc.heave", "sensor: vertical displacement of a site from its reference pose", {}},

@@ -28,6 +28,7 @@ ahc_mujoco_test(rope_test)
 ahc_mujoco_test(hydro_test)
 ahc_mujoco_test(campaign_test)
 ahc_mujoco_test(hardening_test)
+ahc_mujoco_test(fault_test)
 
 # Benchmark: prints figures, never a pass/fail test. Run: build/bin/ahc_bench
 add_executable(ahc_bench bench.cc)
@@ -52,4 +53,27 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
            ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tests/python/test_viewer.py)
   set_tests_properties(Python.Viewer PROPERTIES ENVIRONMENT
     "AHC_PLUGIN_LIB=$<TARGET_FILE:ahc_plugin>;AHC_BIN=$<TARGET_FILE:ahc>" TIMEOUT 600)
+  set_tests_properties(Python.Viewer Python.Report PROPERTIES LABELS slow)
 endif()
+
+# After every gtest_discover_tests above: their include files define the tests this one labels.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/slow_labels.cmake)
+
+# Fuzz targets (tests/fuzz): in every build, replayed over their seed corpus and the crashing
+# inputs found (Fuzz.Replay.*); with AHC_FUZZ=ON (scripts/fuzz, clang), libFuzzer binaries.
+foreach(t scenario heave_csv plugin_config)
+  if(AHC_FUZZ)
+    add_executable(fuzz_${t} fuzz/fuzz_${t}.cc)
+    target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(fuzz_${t} fuzz/fuzz_${t}.cc fuzz/replay_main.cc)
+    add_test(NAME Fuzz.Replay.${t} COMMAND fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${t}
+             ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/crashes/${t})
+  endif()
+  target_link_libraries(fuzz_${t} PRIVATE ahc_app)
+  target_include_directories(fuzz_${t} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(fuzz_${t} PRIVATE AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             AHC_PLUGIN_LIBRARY="$<TARGET_FILE:ahc_plugin>")
+  add_dependencies(fuzz_${t} ahc_plugin)
+endforeach()

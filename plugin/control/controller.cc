@@ -24,6 +24,8 @@ constexpr StateField<ControllerOutputs> kOutputFields[] = {
     {"position_ref", &ControllerOutputs::position_ref, 0.0, "m"},
     {"phi2_out", &ControllerOutputs::phi2, 0.0, "m/s"},
     {"heave", &ControllerOutputs::heave, 0.0, "m"},
+    {"fault", &ControllerOutputs::fault, 0.0, "1"},
+    {"block", &ControllerOutputs::block, 1.0, "1"},
 };
 static_assert(std::size(kOutputFields) == ControllerLayout::kMru - ControllerLayout::kOutputs);
 
@@ -35,6 +37,8 @@ constexpr StateField<MruSample> kMruFields[] = {
     {"mru_pred_rate", &MruSample::pred_rate, 0.0, "m/s"},
     {"mru_pred_accel", &MruSample::pred_accel, 0.0, "m/s^2"},
     {"mru_locked", &MruSample::locked, 0.0, "1"},
+    {"mru_accepted", &MruSample::accepted, 0.0, "m"},
+    {"mru_accepted_time", &MruSample::accepted_time, -1.0, "s"},
 };
 
 std::string Attr(const char* name) { return std::string(kName) + " attribute '" + name + "'"; }
@@ -55,7 +59,9 @@ std::span<const StateField<ControllerOutputs>> ControllerOutputs::Fields() { ret
 std::span<const StateField<MruSample>> MruSample::Fields() { return kMruFields; }
 
 ControllerParams ControllerBlock::Parse(const mjModel* m, int instance) {
-  return ControllerParams::From(ReadConfig(m, instance, ControllerParams::Specs(), kName));
+  ControllerParams p = ControllerParams::From(ReadConfig(m, instance, ControllerParams::Specs(), kName));
+  p.faults = FaultDetectionParams::From(ReadConfig(m, instance, FaultDetectionParams::Specs(), kName));
+  return p;
 }
 
 ControllerLayout ControllerLayout::Of(const mjModel* m, int instance) {
@@ -63,6 +69,7 @@ ControllerLayout ControllerLayout::Of(const mjModel* m, int instance) {
   const ParamSet map = ReadConfig(m, instance, kControllerMapping, kName);
   l.mru_enabled = map.Text("heave_source") == "mru";
   l.mru = MruParams::From(ReadConfig(m, instance, MruParams::Specs(), kName));
+  l.sensor_faults = SensorFaultParams::From(ReadConfig(m, instance, SensorFaultParams::Specs(), kName));
   l.predictor = PredictorParams::From(ReadConfig(m, instance, PredictorParams::Specs(), kName));
   l.predictor.sample_rate = l.mru.sample_rate;
   l.predictor.horizon = map.Text("prediction") == "on" ? l.mru.delay : 0.0;
@@ -72,6 +79,12 @@ ControllerLayout ControllerLayout::Of(const mjModel* m, int instance) {
     FailConfig(std::string(kName) + " attribute mru_delay = " + FormatNumber(l.mru.delay) +
                " s: must be a multiple of the MRU sample period " +
                FormatNumber(1.0 / l.mru.sample_rate) + " s");
+  }
+  if (!l.mru_enabled && l.mru.fault != 0) {
+    FailConfig(std::string(kName) + " attribute mru_fault = " +
+               ReadConfig(m, instance, MruParams::Specs(), kName).Text("mru_fault") +
+               ": the controller's heave_source is joint (the true heave, no MRU to fail); an MRU "
+               "fault needs heave_source = mru (in a scenario: give an mru.* key)");
   }
   if (!l.mru_enabled) return l;
   l.line = kMru + static_cast<int>(std::size(kMruFields));
@@ -224,14 +237,28 @@ void ControllerBlock::SampleMru(const mjModel*, mjData* d, mjtNum* state, long s
     const long k = static_cast<long>(s.count);
     const double measured = layout_.mru.Sample(state + layout_.line, layout_.delay, k,
                                                d->qpos[wiring_.heave_qpos], d->time, s.measured);
-    double* smopa = state + layout_.smopa;
-    predictor_->Load(smopa);
-    const Prediction pr = predictor_->Sample(measured);
-    predictor_->Save(smopa);
-    s = {static_cast<double>(k + 1), d->time, measured, pr.w, pr.w_rate, pr.w_accel,
-         pr.locked ? 1.0 : 0.0};
+    // The receiver's checks (src/core/faults.h): a NaN sample (dropout) and a spike (a step from
+    // the last accepted sample faster than fault_mru_max_rate) do not reach SMOPA.
+    const double since = s.accepted_time < 0 ? INFINITY : d->time - s.accepted_time;
+    const FaultDetectionParams& f = law_.params().faults;
+    const bool accepted = std::isfinite(measured) &&
+                          (!f.enabled || !(std::abs(measured - s.accepted) > f.mru_max_rate * since));
+    s.count = static_cast<double>(k + 1);
+    s.measured = measured;
+    if (accepted) {
+      double* smopa = state + layout_.smopa;
+      predictor_->Load(smopa);
+      const Prediction pr = predictor_->Sample(measured);
+      predictor_->Save(smopa);
+      in->heave_raw_period = s.accepted_time < 0 ? 1.0 / layout_.mru.sample_rate : since;
+      s = {s.count, d->time, measured, pr.w, pr.w_rate, pr.w_accel, pr.locked ? 1.0 : 0.0,
+           measured, d->time};
+    }
+    in->heave_raw_new = accepted || !std::isfinite(measured);
+    in->heave_raw = measured;
+    if (!std::isfinite(measured)) in->heave_raw_period = 1.0 / layout_.mru.sample_rate;
     SaveFields(MruSample::Fields(), s, state + ControllerLayout::kMru);
-    if (forecast_) {
+    if (forecast_ && accepted) {
       predictor_->Forecast(forecast_->data(), static_cast<int>(forecast_->size()));
       in->forecast = *forecast_;
     }
@@ -258,7 +285,13 @@ void ControllerBlock::Advance(const mjModel* m, mjData* d, int instance) const {
   in.v = d->qvel[wiring_.rod_dof];
   in.p_cap = cyl.p_cap;
   in.p_rod = cyl.p_rod;
-  in.tension = wiring_.tension_adr >= 0 ? d->sensordata[wiring_.tension_adr] : 0.0;
+  if (wiring_.tension_adr >= 0) {
+    in.tension = layout_.sensor_faults.Tension(d->time, d->sensordata[wiring_.tension_adr]);
+    in.tension_measured = true;
+  }
+  // The supply-line transducer and the spool's LVDT (the plant's own values, as measured).
+  in.p_supply = InstanceOf<CylinderActuator>(d, wiring_.cylinder).SupplyPressure(d->time);
+  in.spool = cyl.spool;
   if (layout_.mru_enabled) {
     SampleMru(m, d, state, step, &in);
   } else if (wiring_.heave_qpos >= 0) {
@@ -271,8 +304,9 @@ void ControllerBlock::Advance(const mjModel* m, mjData* d, int instance) const {
   const ControlOutput out =
       law_.Update(ControllerState::Load(state + ControllerLayout::kLaw), in, &next, planner_.get());
   next.Save(state + ControllerLayout::kLaw);
-  const ControllerOutputs o{out.u, static_cast<double>(out.mode), out.friction_est, out.x_ref,
-                            out.phi2, in.heave};
+  const ControllerOutputs o{out.u,     static_cast<double>(out.mode), out.friction_est,
+                            out.x_ref, out.phi2, in.heave, static_cast<double>(out.fault),
+                            out.block};
   SaveFields(ControllerOutputs::Fields(), o, state + ControllerLayout::kOutputs);
 }
 

@@ -44,6 +44,8 @@ struct ControllerOutputs {
   double position_ref = 0;  // x_d [m]
   double phi2 = 0;          // [m/s]
   double heave = 0;         // the heave input w [m]
+  double fault = 0;         // the detected fault (src/core/faults.h)
+  double block = 1;         // blocking valves' opening command (1 open, 0 shut)
   static std::span<const StateField<ControllerOutputs>> Fields();
 };
 
@@ -53,6 +55,8 @@ struct MruSample {
   double time = 0;   // of the last sample [s]
   double measured = 0, pred = 0, pred_rate = 0, pred_accel = 0;  // [m], [m], [m/s], [m/s^2]
   double locked = 0;  // SMOPA has locked on
+  // The last sample the receiver accepted (not NaN, not a rejected spike) and its time [m, s].
+  double accepted = 0, accepted_time = -1;
   static std::span<const StateField<MruSample>> Fields();
 };
 
@@ -63,10 +67,11 @@ struct ControllerLayout {
   bool mru_enabled = false;
   MruParams mru;
   PredictorParams predictor;
+  SensorFaultParams sensor_faults;  // the tension signal's injected fault
   int delay = 0;  // MRU delay in samples
   static constexpr int kLaw = 0;
   static constexpr int kOutputs = ControllerState::kSize;
-  static constexpr int kMru = kOutputs + 6;
+  static constexpr int kMru = kOutputs + 8;
   int line = 0, line_size = 0;            // the delay line
   int smopa = 0, smopa_size = 0;          // SMOPA's state
   int size = kMru;

@@ -213,8 +213,10 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
                           cylinder.OilColumnStiffness(0.0), 0.0, ref.InverseMass(m, row.data()),
                           "Use a smaller timestep (or a softer oil column: bulk_modulus).");
   }
+  const PlantFaultParams fault =
+      PlantFaultParams::From(ReadConfig(m, instance, PlantFaultParams::Specs(), kName));
   return std::unique_ptr<CylinderActuator>(new CylinderActuator(
-      std::move(cylinder), w, m->jnt_qposadr[w.joint], m->jnt_dofadr[w.joint]));
+      std::move(cylinder), w, m->jnt_qposadr[w.joint], m->jnt_dofadr[w.joint], fault));
 }
 
 void CylinderActuator::Reset(mjtNum* plugin_state) const {
@@ -238,8 +240,18 @@ void CylinderActuator::Compute(const mjModel* m, mjData* d, int instance, int) c
 void CylinderActuator::Advance(const mjModel* m, mjData* d, int instance) const {
   // The command held over the step just taken; the controller (advanced after this instance)
   // then computes the next one from the new state.
-  const CylinderInput in{d->qpos[qpos_adr_], d->qvel[dof_adr_], ValveCommand(m, d, wiring_)};
+  CylinderInput in{d->qpos[qpos_adr_], d->qvel[dof_adr_], ValveCommand(m, d, wiring_)};
+  // The plant's faults at the step's start time, and the blocking valves the controller commands.
+  const double t = d->time - m->opt.timestep;
+  if (fault_.PumpTripped(t)) in.supply_pressure = SupplyPressure(t);
+  in.spool_stuck = fault_.SpoolStuck(t);
+  if (wiring_.closed_loop) in.block = ControllerBlock::Outputs(m, d, wiring_.controller).block;
   cylinder_.Step(ReadState(m, d, instance), in).Save(d->plugin_state + m->plugin_stateadr[instance]);
+}
+
+double CylinderActuator::SupplyPressure(double t) const {
+  const CylinderParams& p = cylinder_.params();
+  return fault_.SupplyPressure(t, p.supply_pressure, p.tank_pressure);
 }
 
 void CylinderActuator::RegisterPlugin() {

@@ -33,6 +33,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "src/core/faults.h"
 #include "src/core/hydraulics.h"
 
 namespace ahc::plugin {
@@ -73,14 +74,20 @@ class CylinderActuator {
   void Reset(mjtNum* plugin_state) const;
   void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
   void Advance(const mjModel* m, mjData* d, int instance) const;
+  // The supply pressure at the valve at time t: the nominal, or after a pump trip its decay
+  // (src/core/faults.h) [Pa].
+  double SupplyPressure(double t) const;
 
  private:
-  CylinderActuator(Cylinder cylinder, CylinderWiring wiring, int qpos_adr, int dof_adr)
-      : cylinder_(std::move(cylinder)), wiring_(wiring), qpos_adr_(qpos_adr), dof_adr_(dof_adr) {}
+  CylinderActuator(Cylinder cylinder, CylinderWiring wiring, int qpos_adr, int dof_adr,
+                   PlantFaultParams fault)
+      : cylinder_(std::move(cylinder)), wiring_(wiring), qpos_adr_(qpos_adr), dof_adr_(dof_adr),
+        fault_(fault) {}
 
   Cylinder cylinder_;
   CylinderWiring wiring_;
   int qpos_adr_, dof_adr_;
+  PlantFaultParams fault_;  // the plant's injected fault
 };
 
 }  // namespace ahc::plugin

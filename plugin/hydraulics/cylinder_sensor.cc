@@ -61,6 +61,7 @@ void CylinderSensor::Compute(const mjModel* m, mjData* d, int, int) const {
       case CylinderQuantity::kHeaveInput: v = ctrl ? out.heave : nan; break;
       case CylinderQuantity::kHeaveMeasured: v = ctrl ? mru.measured : nan; break;
       case CylinderQuantity::kHeavePred: v = ctrl ? mru.pred : nan; break;
+      case CylinderQuantity::kFault: v = ctrl ? out.fault : nan; break;
     }
     value[i] = v;
   }

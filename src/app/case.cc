@@ -92,6 +92,7 @@ std::vector<PluginOverride> ScenarioOverrides(const Scenario& s) {
   return {{"ahc.vessel", s.sea},         {"ahc.controller", s.controller},
           {kPayloadOverride, s.payload}, {"ahc.rope", rope_attrs},
           {"ahc.winch", s.winch},        {"ahc.water", s.water},
+          {"ahc.cylinder", s.cylinder},
           {kRopeLengthOverride, placement}};
 }
 

@@ -26,6 +26,7 @@ constexpr RoleSpec kRoles[] = {
     {Role::kHeavePred, "heave_pred", false, "predicted heave [m]"},
     {Role::kPayloadTension, "payload_tension", false, "rope tension at the payload [N] (ahc.rope)"},
     {Role::kPaidOut, "paid_out", false, "paid-out rope length [m] (ahc.rope)"},
+    {Role::kFault, "fault", false, "the detected fault (src/core/faults.h)"},
 };
 
 const RoleSpec& Spec(Role role) {

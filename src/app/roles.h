@@ -20,7 +20,7 @@ namespace ahc::app {
 enum class Role {
   kCraneTip, kPayload, kPistonPos, kPistonVel, kTension,  // scored: required by ahc run
   kValveCmd, kCapPressure, kCtrlMode, kHeaveMeasured, kHeavePred,  // drawn where present
-  kPayloadTension, kPaidOut,
+  kPayloadTension, kPaidOut, kFault,
 };
 
 struct RoleSpec {

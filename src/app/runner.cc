@@ -51,6 +51,7 @@ constexpr OverlayLine kOverlay[] = {
     {"payload tension", Role::kPayloadTension, 1e-3, "%.1f kN"},
     {"paid out", Role::kPaidOut, 1.0, "%.1f m"},
     {"controller mode", Role::kCtrlMode, 1.0, "%.0f"},
+    {"fault", Role::kFault, 1.0, "%.0f"},
 };
 
 // Whether an ahc.controller in the model reads the MRU (heave_source = mru).
@@ -154,9 +155,9 @@ std::pair<std::string, std::string> Overlay(const mjData* d, double t, bool mru,
     if (overlay_adr[i] < 0 || (line.mru && !mru)) continue;
     const double v = d->sensordata[overlay_adr[i]];
     labels.append("\n").append(line.label);
-    values.append("\n").append(line.sensor == Role::kCtrlMode
-                                  ? ControllerModeName(v)
-                                  : FormatOverlay(line.format, v * line.scale));
+    values.append("\n").append(line.sensor == Role::kCtrlMode ? ControllerModeName(v)
+                                : line.sensor == Role::kFault  ? FaultName(v)
+                                                               : FormatOverlay(line.format, v * line.scale));
   }
   return {labels, values};
 }

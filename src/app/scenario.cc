@@ -73,6 +73,13 @@ constexpr ParamSpec kScenarioSpecs[] = {
     Real("valve.offset", "1", 0.0, -1.0, 1.0, "valve command: constant part"),
     Real("valve.amplitude", "1", 0.0, -1.0, 1.0, "valve command: amplitude of the sine/square"),
     Real("valve.frequency", "Hz", 0.5, 0.0, 200.0, "valve command: frequency of the sine/square"),
+    Choice("fault.kind", "none",
+           "none|pump_trip|stuck_valve|mru_freeze|mru_dropout|mru_spike|tension_sensor",
+           "injected hardware fault (src/core/faults.h): the controller detects it and goes to its "
+           "safe state"),
+    Real("fault.time", "s", 0.0, 0.0, 1.0e6, "when the fault starts"),
+    Real("fault.duration", "s", 2.0, 0.0, 1.0e6, "MRU freeze and dropout: how long"),
+    Real("fault.size", "m", 0.5, -10.0, 10.0, "MRU spike: its offset"),
 };
 
 }  // namespace
@@ -247,6 +254,27 @@ void ReadOverrides(const ParamSet& top, Scenario* s) {
   for (const char* key : {"speed", "start", "stop_length", "acceleration"}) {
     const std::string name = std::string("winch.") + key;
     if (top.IsSet(name)) s->winch.emplace_back(key, top.ValueText(name));
+  }
+  // fault.*: the plant's own faults on the cylinder, the MRU's and the tension signal's on the
+  // controller (which measures through them).
+  const std::string& fault = top.Text("fault.kind");
+  const std::string time = top.ValueText("fault.time");
+  if (fault == "pump_trip" || fault == "stuck_valve") {
+    s->cylinder = {{"fault", fault}, {"fault_time", time}};
+  } else if (fault.rfind("mru_", 0) == 0) {
+    s->controller.emplace_back("mru_fault", fault.substr(4));
+    s->controller.emplace_back("mru_fault_time", time);
+    if (top.IsSet("fault.duration")) {
+      s->controller.emplace_back("mru_fault_duration", top.ValueText("fault.duration"));
+    }
+    if (top.IsSet("fault.size")) s->controller.emplace_back("mru_fault_size", top.ValueText("fault.size"));
+  } else if (fault == "tension_sensor") {
+    s->controller.emplace_back("tension_fault", "lost");
+    s->controller.emplace_back("tension_fault_time", time);
+  }
+  if (fault == "none" && (top.IsSet("fault.time") || top.IsSet("fault.duration") ||
+                          top.IsSet("fault.size"))) {
+    FailConfig("fault.time/duration/size given without fault.kind: name the fault to inject");
   }
   const std::string& valve = top.Text("valve.kind");
   s->valve.kind = valve == "none"       ? ValveCommand::Kind::kNone

@@ -54,6 +54,8 @@ struct Scenario {
   std::vector<std::pair<std::string, std::string>> water;
   // controller.* keys given explicitly, as ahc.controller attributes.
   std::vector<std::pair<std::string, std::string>> controller;
+  // fault.* keys of the plant's faults, as ahc.cylinder attributes.
+  std::vector<std::pair<std::string, std::string>> cylinder;
 };
 
 // Parses a scenario file, then applies "key=value" overrides (same keys, same checks).

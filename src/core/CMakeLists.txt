@@ -10,6 +10,7 @@ add_library(ahc_core STATIC
   hydrodynamics.cc
   fatigue.cc
   friction.cc
+  faults.cc
   hydraulics.cc
   controller.cc
   predictor.cc

@@ -15,12 +15,20 @@ std::string ControllerModeName(double mode) {
     case kVelocityUpper: return "upper velocity bound";
     case kVelocityLower: return "lower velocity bound";
     case kOffMode: return "off";
+    case kStopping: return "fault: stopping";
+    case kHolding: return "fault: holding";
+    case kLocking: return "fault: locked";
     default: return "mode " + std::to_string(static_cast<int>(std::lround(mode)));
   }
 }
 namespace {
 
 constexpr double kGravity = 9.81;
+// A tension residual this many times fault_tension_error trips the tension fault at once.
+constexpr double kGrossTension = 2.5;
+// The safe state's stop decelerates at this fraction of the acceleration bound (or harder, up to
+// the bound, where the position bound ahead needs it).
+constexpr double kStopFraction = 0.7;
 
 constexpr ParamSpec kControllerSpecs[] = {
     Choice("kind", "vs", "vs|vs_published|backstepping|off",
@@ -153,6 +161,21 @@ constexpr ControllerState::Field kStateFields[] = {
     {"shaper_due13", &ControllerState::shaper_due13, 0.0, "1"},
     {"shaper_due14", &ControllerState::shaper_due14, 0.0, "1"},
     {"shaper_due15", &ControllerState::shaper_due15, 0.0, "1"},
+    {"fault", &ControllerState::fault, 0.0, "1"},
+    {"supply_timer", &ControllerState::supply_timer, 0.0, "s"},
+    {"spool_timer", &ControllerState::spool_timer, 0.0, "s"},
+    {"tension_timer", &ControllerState::tension_timer, 0.0, "s"},
+    {"u_last", &ControllerState::u_last, 0.0, "1"},
+    {"u_lag", &ControllerState::u_lag, 0.0, "1"},
+    {"mru_last", &ControllerState::mru_last, 0.0, "m"},
+    {"mru_same", &ControllerState::mru_same, 0.0, "s"},
+    {"mru_healthy", &ControllerState::mru_healthy, 0.0, "s"},
+    {"stop_x", &ControllerState::stop_x, 0.0, "m"},
+    {"stop_v", &ControllerState::stop_v, 0.0, "m/s"},
+    {"stop_time", &ControllerState::stop_time, 0.0, "s"},
+    {"lock_elapsed", &ControllerState::lock_elapsed, -1.0, "s"},
+    {"friction_last", &ControllerState::friction_last, 0.0, "N"},
+    {"v_last", &ControllerState::v_last, 0.0, "m/s"},
 };
 static_assert(std::size(kStateFields) == ControllerState::kSize);
 // The shaper's queue: the accelerations to come and the ticks until each applies.
@@ -614,12 +637,113 @@ double VsController::ValveCommand(const ControlInput& in, double x3, double phi3
   return std::clamp(u, -1.0, 1.0);
 }
 
-ControlOutput VsController::Update(const ControllerState& s, const ControlInput& in,
+double VsController::BalanceTension(const ControllerState& s, const ControlInput& in,
+                                    double x3) const {
+  // m_rod (x'' + w'') = x3 - F_f - 2T - m_rod g; x'' from the measured velocity's last step.
+  const double accel = s.primed_tension > 0 ? (in.v - s.v_last) / p_.control_period : 0.0;
+  return 0.5 * (x3 - s.friction_last - p_.rod_mass * (kGravity + in.heave_accel + accel));
+}
+
+int VsController::MonitorFaults(const ControllerState& s, const ControlInput& in, double x3,
+                                ControllerState* next) const {
+  const FaultDetectionParams& f = p_.faults;
+  const double tc = p_.control_period;
+  // The command the spool should follow: the last one through the nominal valve's lag.
+  next->u_lag = f.spool_lag > 0 ? s.u_lag + (s.u_last - s.u_lag) * tc / (f.spool_lag + tc)
+                                : s.u_last;
+  // Watched while the law commands the valve (off, the valve and the rod are someone else's).
+  const bool commands = p_.kind != ControllerKind::kOff && in.enabled;
+  int fault = static_cast<int>(s.fault);
+  if (!f.enabled) return kNoFault;
+  if (LatchingFault(fault) || !commands) return LatchingFault(fault) ? fault : kNoFault;
+  auto persists = [&](bool bad, double timer, double* next_timer) {
+    *next_timer = bad ? timer + tc : 0.0;
+    return bad && *next_timer >= f.confirm_time - 1e-9;
+  };
+  const bool supply_low =
+      std::isfinite(in.p_supply) && in.p_supply < f.supply_fraction * p_.supply_pressure;
+  if (persists(supply_low, s.supply_timer, &next->supply_timer)) return kSupplyLost;
+  const bool spool_off = std::isfinite(in.spool) && std::abs(next->u_lag - in.spool) > f.spool_error;
+  if (persists(spool_off, s.spool_timer, &next->spool_timer)) return kValveStuck;
+  // The force balance misses an end stop's force: not checked within 5 mm of the stroke's ends.
+  if (in.tension_measured && in.x > x_min_ + 0.005 && in.x < x_max_ - 0.005) {
+    const double static_tension = 0.25 * (p_.mass - p_.rod_mass) * kGravity;
+    const double residual = std::abs(in.tension - BalanceTension(s, in, x3));
+    const bool off = residual > f.tension_error * static_tension;
+    // A gross mismatch (a lost signal reads 0) trips at once, before the law acts on it.
+    const bool gross = s.primed_tension > 0 && residual > kGrossTension * f.tension_error *
+                                                             static_tension;
+    if (persists(off, s.tension_timer, &next->tension_timer) || gross) return kTensionSensorLost;
+  }
+  if (!in.heave_raw_new) return fault;
+  // The MRU: a sample that is NaN (dropout) or, while the sea moves, repeats exactly for
+  // freeze_time (frozen) is a fault; healthy samples for recovery_time clear it.
+  const bool lost = !std::isfinite(in.heave_raw);
+  const bool same = !lost && in.heave_raw == s.mru_last;
+  next->mru_same = same ? s.mru_same + in.heave_raw_period : 0.0;
+  if (!lost) next->mru_last = in.heave_raw;
+  const bool frozen = next->mru_same >= f.freeze_time - 1e-9 && s.heave_peak > 0.01;
+  if (lost || frozen) {
+    next->mru_healthy = 0;
+    return lost ? kMruLost : kMruFrozen;
+  }
+  next->mru_healthy = same ? 0.0 : s.mru_healthy + in.heave_raw_period;
+  if (fault != kNoFault && next->mru_healthy >= f.recovery_time - 1e-9) fault = kNoFault;
+  return fault;
+}
+
+VsController::Reference VsController::StopReference(const ControllerState& s, int fault,
+                                                    ControllerState* next,
+                                                    ControlOutput* out) const {
+  // Decelerate at kStopFraction of the bound (tracking adds its overshoot), harder only as the
+  // position bound ahead needs, never beyond the bound.
+  const double tc = p_.control_period, a_bound = p_.acceleration_max;
+  const double v0 = next->stop_v;
+  const double room = v0 > 0 ? p_.position_max - next->stop_x : next->stop_x - p_.position_min;
+  const double needed = room > 0 ? v0 * v0 / (2 * room) : a_bound;
+  const double a_stop = std::clamp(needed, kStopFraction * a_bound, a_bound);
+  const double t_stop = std::abs(v0) / a_stop;
+  const double a = v0 > 0 ? -a_stop : a_stop;
+  if (s.fault == fault) next->stop_time = s.stop_time + tc;
+  const double tau = std::min(next->stop_time, t_stop);
+  Reference r{next->stop_x + v0 * tau + 0.5 * a * tau * tau, v0 + a * tau,
+              next->stop_time < t_stop ? a : 0.0};
+  // The blocking valves: at once for a stuck valve (it cannot stop the rod), at rest after a
+  // lost supply (nothing left to move the rod with).
+  if (next->lock_elapsed >= 0) {
+    next->lock_elapsed = s.lock_elapsed >= 0 ? s.lock_elapsed + tc : 0.0;
+  } else if (fault == kValveStuck || (fault == kSupplyLost && next->stop_time >= t_stop)) {
+    next->lock_elapsed = 0.0;
+  }
+  // The valves close over fault_lock_time, sooner where the rod (still moving: a stuck valve)
+  // would pass the position bound, but not so soon that it decelerates beyond the bound.
+  const double speed = std::abs(v0);
+  const double lock =
+      speed > 0 ? std::clamp(2 * std::max(room, 0.0) / speed, speed / a_bound, p_.faults.lock_time)
+                : p_.faults.lock_time;
+  out->block = next->lock_elapsed < 0 ? 1.0
+               : lock > 0            ? std::max(0.0, 1.0 - next->lock_elapsed / lock)
+                                     : 0.0;
+  out->mode = next->lock_elapsed >= 0 ? kLocking : next->stop_time < t_stop ? kStopping : kHolding;
+  return r;
+}
+
+ControlOutput VsController::Update(const ControllerState& s, const ControlInput& measured,
                                    ControllerState* next, ReferencePlanner* planner) const {
   *next = s;
   ControlOutput out;
   const double m = p_.mass, tc = p_.control_period;
-  const double x3 = a_cap_ * in.p_cap - a_rod_ * in.p_rod;
+  const double x3 = a_cap_ * measured.p_cap - a_rod_ * measured.p_rod;
+  const int fault = MonitorFaults(s, measured, x3, next);
+  next->fault = fault;
+  next->v_last = measured.v;
+  out.fault = fault;
+  // What a fault leaves trustworthy: a lost tension signal is replaced by the force balance's;
+  // a lost or frozen MRU gives no heave (the safe state does not use it) nor deck acceleration.
+  ControlInput in = measured;
+  if (fault == kTensionSensorLost) in.tension = BalanceTension(s, measured, x3);
+  const bool mru_fault = fault == kMruFrozen || fault == kMruLost;
+  if (mru_fault) in.heave = in.heave_rate = in.heave_accel = 0.0;
   // Measured tension, optionally low-passed (state), and the rod's own weight and deck accel.
   double tension = in.tension;
   if (p_.tension_filter_time > 0) {
@@ -631,28 +755,44 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   next->primed_tension = 1;
   const double f2 = -2.0 * tension - p_.rod_mass * (kGravity + in.heave_accel);
   const double friction = ObserveFriction(s, in, x3, f2, next);
+  next->friction_last = friction;
   out.friction_est = friction;
-  WatchSea(s, in, next);
+  if (!mru_fault) WatchSea(s, in, next);
   if (p_.kind == ControllerKind::kOff || !in.enabled) {
     out.mode = kOffMode;
     next->mode = kOffMode;
     next->primed = 0;
     next->engaged = 0;      // switched on again, it fades in again
     next->plan_ticks = -1;  // and plans from where the rod is then
+    next->u_last = 0;
     return out;
   }
 
-  // Start-up: hold mid-stroke (x_d = 0) until the heave estimate is valid, then fade in.
-  next->engaged = in.heave_valid ? s.engaged + tc : 0.0;
-  const double fade = p_.engage_time > 0 ? next->engaged / p_.engage_time : 1.0;
-  const double g = Smooth(fade);
-  const double g_dot = p_.engage_time > 0 ? SmoothRate(fade) / p_.engage_time : 0.0;
-  out.engagement = g;
-  const Reference ref = MakeReference(s, in, g, g_dot, next, planner, &out.plan_failed);
+  Reference ref;
+  if (fault != kNoFault) {
+    // The safe state (faults.h): from where the fault found the rod, to rest and held.
+    if (s.fault != fault) {
+      next->stop_x = in.x;
+      next->stop_v = in.v;
+      next->stop_time = 0;
+      if (!LatchingFault(fault)) next->lock_elapsed = -1;
+    }
+    ref = StopReference(s, fault, next, &out);
+    next->engaged = 0;      // after an MRU fault compensation fades in again
+    next->plan_ticks = -1;  // and plans from where the rod is then
+  } else {
+    // Start-up: hold mid-stroke (x_d = 0) until the heave estimate is valid, then fade in.
+    next->engaged = in.heave_valid ? s.engaged + tc : 0.0;
+    const double fade = p_.engage_time > 0 ? next->engaged / p_.engage_time : 1.0;
+    const double g = Smooth(fade);
+    const double g_dot = p_.engage_time > 0 ? SmoothRate(fade) / p_.engage_time : 0.0;
+    out.engagement = g;
+    ref = MakeReference(s, in, g, g_dot, next, planner, &out.plan_failed);
+  }
   out.x_ref = ref.x;
   const Velocity w = BoundedVelocity(s, in, ref);
   next->phi2 = w.phi2;
-  out.mode = w.mode;
+  if (fault == kNoFault) out.mode = w.mode;
   out.phi2 = w.phi2;
 
   // Force level, eq. (36).
@@ -669,6 +809,8 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   next->mode = w.mode;
   next->primed = 1;
   out.u = ValveCommand(in, x3, phi3, phi3_rate, alpha2, -f2);
+  if (fault == kValveStuck) out.u = 0.0;  // centred: the blocking valves hold the rod
+  next->u_last = out.u;
   return out;
 }
 

@@ -41,9 +41,11 @@
 #ifndef AHC_CORE_CONTROLLER_H_
 #define AHC_CORE_CONTROLLER_H_
 
+#include <cmath>
 #include <span>
 #include <string>
 
+#include "core/faults.h"
 #include "core/params.h"
 #include "core/planner.h"
 #include "core/state_fields.h"
@@ -54,9 +56,11 @@ namespace ahc {
 // paper's law as published, tracking x_d = -w/2; backstepping: tracking only, no bounds.
 enum class ControllerKind { kVs, kVsPublished, kBackstepping, kOff };
 
-// Modes reported as ctrl_mode: 0 tracking, +-1 position bound, +-2 velocity bound, 3 off.
+// Modes reported as ctrl_mode: 0 tracking, +-1 position bound, +-2 velocity bound, 3 off; after
+// a fault (faults.h) 4 stopping, 5 holding, 6 locking (the blocking valves closing or shut).
 enum ControllerMode { kTracking = 0, kPositionUpper = 1, kPositionLower = -1,
-                      kVelocityUpper = 2, kVelocityLower = -2, kOffMode = 3 };
+                      kVelocityUpper = 2, kVelocityLower = -2, kOffMode = 3,
+                      kStopping = 4, kHolding = 5, kLocking = 6 };
 // The mode in words, for overlays and reports ("tracking", "upper position bound", ..., "off");
 // "mode N" for a value that is none of them.
 std::string ControllerModeName(double mode);
@@ -93,6 +97,8 @@ struct ControllerParams {
   double rope_period = 0;         // undamped period [s]; 0: none known (no shaper)
   double rope_damping_ratio = 0;  // [1]
   bool shaper = true;
+  // Fault detection and the safe state (faults.h).
+  FaultDetectionParams faults;
 
   bool plans() const { return kind == ControllerKind::kVs; }
   PlannerParams PlannerConfig() const;  // the planner with this controller's bounds
@@ -114,6 +120,15 @@ struct ControlInput {
   std::span<const double> forecast;
   bool forecast_expected = false;
   bool enabled = true;             // compensation switch
+  // Measured for fault detection (faults.h); NaN where not measured.
+  double p_supply = NAN;           // supply-line pressure transducer [Pa]
+  double spool = NAN;              // the valve's spool position (LVDT) [1]
+  bool tension_measured = false;   // `tension` comes from a sensor that can fail
+  // A new MRU sample this tick (accepted: not a rejected spike), NaN when the MRU gave none
+  // (dropout), and the time since the previous one [s].
+  bool heave_raw_new = false;
+  double heave_raw = NAN;
+  double heave_raw_period = 0;
 };
 
 // Discrete state, changed only at control ticks. Its layout in a flat array (a host's
@@ -145,10 +160,21 @@ struct ControllerState {
   double shaper_due5 = 0, shaper_due6 = 0, shaper_due7 = 0, shaper_due8 = 0, shaper_due9 = 0;
   double shaper_due10 = 0, shaper_due11 = 0, shaper_due12 = 0, shaper_due13 = 0, shaper_due14 = 0;
   double shaper_due15 = 0;
+  // Fault monitor (faults.h) and the safe state's stop: the fault code, persistence timers, the
+  // command through the valve's lag, the MRU's last sample and how long it repeated, the time
+  // the MRU has been healthy since a fault, the stop's start (x, v), the time since, the
+  // blocking valves' closing time (-1: open), the last friction estimate.
+  double fault = 0;
+  double supply_timer = 0, spool_timer = 0, tension_timer = 0;
+  double u_last = 0, u_lag = 0;
+  double mru_last = 0, mru_same = 0, mru_healthy = 0;
+  double stop_x = 0, stop_v = 0, stop_time = 0, lock_elapsed = -1;
+  double friction_last = 0;
+  double v_last = 0;  // the rod velocity of the last tick [m/s]
 
   using Field = StateField<ControllerState>;
   static std::span<const Field> Fields();
-  static constexpr int kSize = 23 + 2 * 16;
+  static constexpr int kSize = 23 + 2 * 16 + 15;
   static constexpr int kShaperSlots = 16;
   void Save(double* out) const;
   static ControllerState Load(const double* in);
@@ -163,6 +189,8 @@ struct ControlOutput {
   double phi2 = 0;          // velocity the law asks for [m/s]
   double engagement = 0;    // fade-in factor g in [0, 1]
   bool plan_failed = false; // the planner found no feasible plan this tick (it braked)
+  int fault = kNoFault;     // the detected fault (faults.h)
+  double block = 1;         // blocking valves' opening command: 1 open, 0 shut
 };
 
 class VsController {
@@ -199,6 +227,15 @@ class VsController {
   };
   double ObserveFriction(const ControllerState& s, const ControlInput& in, double x3, double f2,
                          ControllerState* next) const;
+  // The fault monitor (faults.h): updates its timers in next, returns the fault in effect.
+  int MonitorFaults(const ControllerState& s, const ControlInput& in, double x3,
+                    ControllerState* next) const;
+  // The rope tension the rod's force balance gives from the pressures [N].
+  double BalanceTension(const ControllerState& s, const ControlInput& in, double x3) const;
+  // The safe state's reference: to rest at the acceleration bound from the fault's (x, v), then
+  // held; sets the mode and the blocking valves' command in out.
+  Reference StopReference(const ControllerState& s, int fault, ControllerState* next,
+                          ControlOutput* out) const;
   void WatchSea(const ControllerState& s, const ControlInput& in, ControllerState* next) const;
   Velocity BoundedVelocity(const ControllerState& s, const ControlInput& in,
                            const Reference& ref) const;

@@ -216,16 +216,19 @@ double Cylinder::OrificeSlope(double dp) const {
   return (0.5 * dp * dp + p_.laminar_pressure * p_.laminar_pressure) / std::pow(q, 1.25);
 }
 
-ChamberFlows Cylinder::Flows(const CylinderState&, double p_cap, double p_rod,
-                             double spool) const {
+ChamberFlows Cylinder::Flows(const CylinderState&, double p_cap, double p_rod, double spool,
+                             double supply) const {
   ChamberFlows f;
+  const double ps = supply > 0 ? supply : p_.supply_pressure;
   if (spool >= 0) {
-    f.valve_cap = k_ * spool * Orifice(p_.supply_pressure - p_cap);
+    f.valve_cap = k_ * spool * Orifice(ps - p_cap);
     f.valve_rod = -k_ * spool * Orifice(p_rod - p_.tank_pressure);
   } else {
     f.valve_cap = k_ * spool * Orifice(p_cap - p_.tank_pressure);
-    f.valve_rod = -k_ * spool * Orifice(p_.supply_pressure - p_rod);
+    f.valve_rod = -k_ * spool * Orifice(ps - p_rod);
   }
+  if (supply > 0 && spool >= 0 && p_cap > ps) f.valve_cap = 0.0;  // the check valve
+  if (supply > 0 && spool < 0 && p_rod > ps) f.valve_rod = 0.0;
   f.internal = p_.internal_leakage * (p_cap - p_rod);
   f.external_cap = p_.external_leakage * (p_cap - p_.tank_pressure);
   f.external_rod = p_.external_leakage * (p_rod - p_.tank_pressure);
@@ -258,20 +261,27 @@ CylinderState Cylinder::Step(const CylinderState& s, const CylinderInput& in,
   CylinderState n = s;
   // Spool: exact for a command held over the step; the stops at +-1 absorb its motion.
   const double u = std::clamp(in.u, -1.0, 1.0);
-  const Eigen::Vector2d spool =
-      spool_phi_ * Eigen::Vector2d(s.spool, s.spool_rate) + spool_gamma_ * u;
-  n.spool = spool(0);
-  n.spool_rate = spool(1);
-  if (std::abs(n.spool) > 1.0) {
-    n.spool = std::clamp(n.spool, -1.0, 1.0);
-    n.spool_rate = 0.0;
+  if (in.spool_stuck) {
+    n.spool_rate = 0.0;  // frozen where it is
+  } else {
+    const Eigen::Vector2d spool =
+        spool_phi_ * Eigen::Vector2d(s.spool, s.spool_rate) + spool_gamma_ * u;
+    n.spool = spool(0);
+    n.spool_rate = spool(1);
+    if (std::abs(n.spool) > 1.0) {
+      n.spool = std::clamp(n.spool, -1.0, 1.0);
+      n.spool_rate = 0.0;
+    }
   }
   n.bristle = lugre_.StepBristle(s.bristle, in.v, dt_);
 
   // Pressures: backward Euler, Newton on the 2x2 system (diagonally dominant: converges fast).
-  const double beta = p_.bulk_modulus, ps = p_.supply_pressure, pt = p_.tank_pressure;
+  const double beta = p_.bulk_modulus, pt = p_.tank_pressure;
+  const bool tripped = in.supply_pressure > 0;
+  const double ps = tripped ? in.supply_pressure : p_.supply_pressure;
   const double hc = dt_ * beta / CapVolume(in.x), hr = dt_ * beta / RodVolume(in.x);
-  const double ci = p_.internal_leakage, ce = p_.external_leakage, xv = n.spool;
+  const double ci = p_.internal_leakage, ce = p_.external_leakage;
+  const double xv = n.spool * std::clamp(in.block, 0.0, 1.0);  // the blocking valves in series
   const double prel = p_.relief_pressure, grel = p_.relief_conductance;
   double pc = s.p_cap, pr = s.p_rod;
   for (int it = 0; it < 30; ++it) {
@@ -287,6 +297,9 @@ CylinderState Cylinder::Step(const CylinderState& s, const CylinderInput& in,
       qr = -k_ * xv * Orifice(ps - pr);
       dqr = k_ * xv * OrificeSlope(ps - pr);
     }
+    // After a pump trip the pressure line's check valve opens only toward the chamber.
+    if (tripped && xv >= 0 && pc > ps) qc = dqc = 0.0;
+    if (tripped && xv < 0 && pr > ps) qr = dqr = 0.0;
     const double gc = pc > prel ? grel : 0.0, gr = pr > prel ? grel : 0.0;
     const double rc = pc - s.p_cap - hc * (qc - a_cap_ * in.v - ci * (pc - pr) - ce * (pc - pt) -
                                            gc * (pc - prel));
@@ -304,7 +317,7 @@ CylinderState Cylinder::Step(const CylinderState& s, const CylinderInput& in,
   }
   n.p_cap = pc;
   n.p_rod = pr;
-  if (flows) *flows = Flows(n, pc, pr, xv);
+  if (flows) *flows = Flows(n, pc, pr, xv, ps);
   return n;
 }
 

@@ -101,6 +101,12 @@ struct CylinderInput {
   double x = 0;  // rod position [m]
   double v = 0;  // rod velocity [m/s]
   double u = 0;  // valve command [-1, 1]
+  // Faults (faults.h): the supply pressure at the valve after a pump trip (0: the nominal, no
+  // trip; with a trip a check valve keeps the chambers from draining into the pressure line),
+  // a spool frozen where it is, and the blocking valves' opening (1 open, 0 shut: no valve flow).
+  double supply_pressure = 0;
+  bool spool_stuck = false;
+  double block = 1;
 };
 
 struct ChamberFlows {
@@ -123,7 +129,9 @@ class Cylinder {
   // The oil columns' spring on the rod at x, beta (A_cap^2 / V_cap + A_rod^2 / V_rod) [N/m]: the
   // rod force follows the pressures of the step's start, so this spring is stepped explicitly.
   double OilColumnStiffness(double x) const;
-  ChamberFlows Flows(const CylinderState& s, double p_cap, double p_rod, double spool) const;
+  // supply: the supply pressure after a pump trip (0: nominal, no trip; see CylinderInput).
+  ChamberFlows Flows(const CylinderState& s, double p_cap, double p_rod, double spool,
+                     double supply = 0) const;
   double HydraulicForce(const CylinderState& s) const;  // A_cap p_cap - A_rod p_rod [N]
   double FrictionForce(const CylinderState& s, double v) const;  // [N], opposes v
   double Force(const CylinderState& s, double v) const;  // on the rod, up positive [N]

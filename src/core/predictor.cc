@@ -25,10 +25,11 @@ constexpr ParamSpec kMruSpecs[] = {
     Real("mru_bias", "m", 0.0, -1.0, 1.0, "constant measurement bias"),
     Real("mru_sample_rate", "Hz", 20.0, 1.0, 1000.0, "MRU output rate"),
     Integer("mru_seed", 1, 0, 4294967295.0, "noise seed"),
-    Choice("mru_fault", "none", "none|dropout|spike",
-           "fault injection: output frozen (dropout) or one sample offset (spike)"),
+    Choice("mru_fault", "none", "none|dropout|spike|freeze",
+           "fault injection: no output (dropout: NaN, the status bit), one sample offset (spike), "
+           "or the last output repeated (freeze)"),
     Real("mru_fault_time", "s", 0.0, 0.0, 1.0e6, "when the fault starts"),
-    Real("mru_fault_duration", "s", 2.0, 0.0, 600.0, "dropout length"),
+    Real("mru_fault_duration", "s", 2.0, 0.0, 1.0e6, "dropout and freeze length"),
     Real("mru_fault_size", "m", 0.5, -10.0, 10.0, "spike offset"),
     Choice("mru_kind", "position", "position|accelerometer",
            "heave as measured (position) or integrated from acceleration through a high-pass"),
@@ -66,7 +67,7 @@ MruParams MruParams::From(const ParamSet& s) {
   MruParams p{s.Real("mru_delay"), s.Real("mru_noise"), s.Real("mru_bias"),
               s.Real("mru_sample_rate"), static_cast<uint64_t>(s.Integer("mru_seed"))};
   const std::string& f = s.Text("mru_fault");
-  p.fault = f == "none" ? 0 : f == "dropout" ? 1 : 2;
+  p.fault = f == "none" ? 0 : f == "dropout" ? 1 : f == "spike" ? 2 : 3;
   p.fault_time = s.Real("mru_fault_time");
   p.fault_duration = s.Real("mru_fault_duration");
   p.fault_size = s.Real("mru_fault_size");
@@ -80,7 +81,9 @@ MruParams MruParams::From(const ParamSet& s) {
 }
 
 double MruParams::Output(double delayed_heave, uint64_t index, double t, double previous) const {
-  if (fault == 1 && t >= fault_time && t < fault_time + fault_duration) return previous;
+  const bool during = t >= fault_time && t < fault_time + fault_duration;
+  if (fault == 1 && during) return std::numeric_limits<double>::quiet_NaN();
+  if (fault == 3 && during) return previous;
   double y = delayed_heave + bias + noise * GaussianNoise(seed, index);
   if (fault == 2 && t >= fault_time && t < fault_time + 1.0 / sample_rate) y += fault_size;
   return y;

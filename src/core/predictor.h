@@ -54,14 +54,14 @@ struct MruParams {
   double bias = 0;         // [m]
   double sample_rate = 0;  // [Hz]
   uint64_t seed = 0;
-  int fault = 0;  // 0 none, 1 dropout (output frozen), 2 spike (one sample offset)
+  int fault = 0;  // 0 none, 1 dropout (NaN), 2 spike (one sample offset), 3 freeze (repeated)
   double fault_time = 0, fault_duration = 0, fault_size = 0;
   bool accelerometer = false;
   double highpass_period = 100;  // T_c [s]
   static std::span<const ParamSpec> Specs();  // names prefixed "mru_"
   static MruParams From(const ParamSet& set);
   // The MRU output at time t for sample `index`, from the heave measured `delay` ago; previous
-  // is the last output (what a frozen MRU repeats).
+  // is the last output (what a frozen MRU repeats); NaN during a dropout.
   double Output(double delayed_heave, uint64_t index, double t, double previous) const;
   // One MRU sample k at time t: stores the (filtered) heave in the delay line (length
   // LineSize(delay), kept by the caller, zero at the start) and returns the output, from the

@@ -103,6 +103,11 @@ HeaveRecord HeaveRecord::Read(const std::string& path, const std::string& what) 
   RequireInputFile(path, what + " \"" + path + "\"", kMaxRecordBytes);
   std::ifstream in(path);
   if (!in) FailConfig(what + " \"" + path + "\": cannot be opened");
+  return Parse(in, path, what);
+}
+
+HeaveRecord HeaveRecord::Parse(std::istream& in, const std::string& path,
+                               const std::string& what) {
   HeaveRecord rec;
   std::string line;
   int number = 0;

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <span>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,8 @@ struct HeaveRecord {
   std::vector<double> t, z;
   // `what` names the file in errors ("sea.file", "--input").
   static HeaveRecord Read(const std::string& path, const std::string& what);
+  // The same from a stream (`path` only names it in errors).
+  static HeaveRecord Parse(std::istream& in, const std::string& path, const std::string& what);
   // Refuses a record whose heave rate or acceleration (first and second differences) is beyond
   // the bounds: a step, a spike or a unit error, which would otherwise run as garbage.
   void CheckPlausible(const std::string& path, const std::string& what, double max_velocity,

@@ -1,0 +1,2 @@
+duration: 2
+duration: 3

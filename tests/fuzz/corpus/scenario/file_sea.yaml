@@ -1,0 +1,3 @@
+model: ../ahc_scene.xml
+duration: 2
+sea: {kind: file, file: x.csv}
