@@ -11,7 +11,9 @@
 - splash_submerged_t40.png: the splash-zone lift at t = 40 s;
 - overrange_vs_left_backstepping_right.png: the 0.4 m over-range sea at t = 14 s from the stroke
   gauge camera, vs (left: held at its bound) beside backstepping (right: on the end stop), each
-  half titled.
+  half titled;
+- faults_safe_state.png: each injected hardware fault (src/core/faults.h) 3 s after it starts,
+  closeup camera, the controller mode and the detected fault in the overlay.
 renders/viewer_t14.png is the viewer test's reference (tests/python/test_viewer.py writes the
 candidate)."""
 import os
@@ -75,9 +77,28 @@ def main():
                  "controller's +-0.12 m bounds, red = the +-0.15 m end stops", fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(renders, "overrange_vs_left_backstepping_right.png"), dpi=100)
+    faults = [("pump trip (regular 0.2 m / 8 s)", "default.yaml", "pump_trip", 30),
+              ("stuck valve (over range, moving)", "overrange.yaml", "stuck_valve", 33),
+              ("tension signal lost", "default.yaml", "tension_sensor", 30),
+              ("MRU frozen (MRU, 0.5 s delay)", "mru.yaml", "mru_freeze", 120),
+              ("MRU dropout, 3 s", "mru.yaml", "mru_dropout", 120),
+              ("MRU spike 0.5 m (rejected)", "mru.yaml", "mru_spike", 120)]
+    fig, axs = plt.subplots(2, 3, figsize=(12.8, 5.6))
+    for ax, (title, scenario, kind, t) in zip(axs.flat, faults):
+        png = frame(scenario, t + 3, 1, f"fault.kind={kind}", f"fault.time={t}",
+                    "fault.duration=3" if kind == "mru_dropout" else "fault.size=0.5",
+                    "render.camera=closeup", "render.enabled=true")
+        ax.imshow(mpimg.imread(png))
+        ax.set_title(f"{title}, t = fault + 3 s", fontsize=9)
+        ax.axis("off")
+    fig.suptitle("Injected faults: the controller's mode and the detected fault in the overlay "
+                 "(src/core/faults.h)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(renders, "faults_safe_state.png"), dpi=100)
     print("wrote renders/overview_compensated_t30{,_fast}.png, closeup_ahc_t12.png, "
           "overview_overrange_vs_t14.png, jonswap_overrange_stroke_t990.png, "
-          "splash_submerged_t40.png, overrange_vs_left_backstepping_right.png")
+          "splash_submerged_t40.png, overrange_vs_left_backstepping_right.png, "
+          "faults_safe_state.png")
 
 
 if __name__ == "__main__":

@@ -107,8 +107,8 @@ Outcome RunFault(const std::string& scenario, const std::string& kind, double t_
   return o;
 }
 
-void Row(const char* name, const Outcome& o) {
-  std::printf("| %-16s | %-20s | %8.3f s | %.3f | %.2f | %d | %s |\n", name,
+void Row(const char* name, const char* where, const Outcome& o) {
+  std::printf("| `%s` | %s | %s | %.2f s | %.3f | %.2f | %d | %s |\n", name, where,
               FaultName(o.code).c_str(), o.detected, o.x_max / kBound, o.a_stop / kAccelBound,
               o.hits, ControllerModeName(o.final_mode).c_str());
 }
@@ -120,12 +120,13 @@ void Row(const char* name, const Outcome& o) {
 // locked inside the position bound; a lost tension signal is caught on its first tick by the
 // force balance and the rod stops and holds.
 TEST(Fault, HardwareFaultsAreDetectedAndEndInTheSafeState) {
-  std::printf("| fault | detected | after | max |x| / bound | max |a| / bound after | hits | "
-              "final mode |\n");
+  std::printf("| fault | sea, start | detected as | after | max \\|x\\| / bound (whole run) | "
+              "max \\|a\\| / bound (safe state) | end-stop hits | mode at the end |\n"
+              "|---|---|---|---|---|---|---|---|\n");
   const double ps = 21e6, pt = 0.3e6;
   const double analytic = 2.0 * std::log((ps - pt) / (0.9 * ps - pt)) + 0.05;
   const Outcome pump = RunFault("default", "pump_trip", 30, 60);
-  Row("pump_trip", pump);
+  Row("pump_trip", "regular 0.2 m / 8 s, 30 s", pump);
   EXPECT_EQ(pump.code, kSupplyLost);
   EXPECT_NEAR(pump.detected, analytic, kLog + 1e-9);
   EXPECT_EQ(pump.final_mode, kLocking);
@@ -133,7 +134,8 @@ TEST(Fault, HardwareFaultsAreDetectedAndEndInTheSafeState) {
   EXPECT_LE(pump.a_stop, kAccelBound);
   for (const double t : {31.0, 33.0, 35.0, 37.0}) {  // moving fast, toward either bound
     const Outcome valve = RunFault("overrange", "stuck_valve", t, 50);
-    Row("stuck_valve", valve);
+    const std::string where = "over range 0.4 m, " + FormatNumber(t) + " s";
+    Row("stuck_valve", where.c_str(), valve);
     EXPECT_EQ(valve.code, kValveStuck);
     EXPECT_LE(valve.detected, 0.5);
     EXPECT_EQ(valve.hits, 0);
@@ -142,7 +144,7 @@ TEST(Fault, HardwareFaultsAreDetectedAndEndInTheSafeState) {
     EXPECT_EQ(valve.final_mode, kLocking);
     EXPECT_LT(valve.final_speed, 1e-3);
     const Outcome tension = RunFault("overrange", "tension_sensor", t, 50);
-    Row("tension_sensor", tension);
+    Row("tension_sensor", where.c_str(), tension);
     EXPECT_EQ(tension.code, kTensionSensorLost);
     EXPECT_LE(tension.detected, kLog);
     EXPECT_EQ(tension.hits, 0);
@@ -160,7 +162,7 @@ TEST(Fault, HardwareFaultsAreDetectedAndEndInTheSafeState) {
 TEST(Fault, MruFaultsStopHoldAndRecover) {
   for (const char* kind : {"mru_freeze", "mru_dropout", "mru_spike"}) {
     const Outcome o = RunFault("mru", kind, 120, 170, {"fault.duration=3"});
-    Row(kind, o);
+    Row(kind, "MRU (0.5 s delay), regular, 120 s", o);
     EXPECT_EQ(o.hits, 0) << kind;
     EXPECT_LE(o.x_max, kBound) << kind;
     EXPECT_EQ(o.final_fault, kNoFault) << kind;

@@ -61,6 +61,7 @@ Metrics::Metrics(const mjModel* m, double settle) : settle_(settle), dt_(m->opt.
     }
     rod_weight_ = m->body_mass[m->jnt_bodyid[j]] * mju_norm3(m->opt.gravity);
   }
+  fault_adr_ = RoleColumn(m, Role::kFault).adr;
   ReadBounds(m);
   ReadCapacity(m);
   velocity_ring_.assign(std::max(1L, std::lround(kAccelerationWindow / dt_)), 0.0);
@@ -139,6 +140,10 @@ void Metrics::Add(double t, const mjtNum* sensordata) {
     if (residual) c.Residual(v);
   };
   sample(crane_);
+  if (fault_adr_ >= 0 && fault_time_ < 0 && sensordata[fault_adr_] > 0) {
+    fault_code_ = static_cast<int>(sensordata[fault_adr_]);
+    fault_time_ = t;
+  }
   if (paid_out_adr_ >= 0) {
     paid_out_ = sensordata[paid_out_adr_];
     if (samples_ == 0) paid_out_start_ = paid_out_;
@@ -274,6 +279,8 @@ nlohmann::json Metrics::Finish() const {
   j["overload_times"] = overload_times_;
   j["endstop_hits_after_overload"] = overload ? nlohmann::json(hits_after_overload_)
                                               : nlohmann::json();
+  j["fault"] = fault_adr_ >= 0 ? nlohmann::json(FaultName(fault_code_)) : nlohmann::json();
+  j["fault_detected_time"] = OrNull(fault_time_ >= 0, fault_time_);
   j["samples"] = crane_.count;
   return j;
 }

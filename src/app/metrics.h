@@ -81,6 +81,9 @@ class Metrics {
   long samples_ = 0;
   double acceleration_max_ = 0;
   std::vector<double> hit_times_, overload_times_;
+  // The detected fault (src/core/faults.h): the first one and when.
+  int fault_adr_ = -1, fault_code_ = 0;
+  double fault_time_ = -1;
 };
 
 }  // namespace ahc::app
