@@ -156,7 +156,8 @@ TEST(Runner, RenamedSceneGivesTheSameMetrics) {
     // No snap in this run: no snap peak either; built in code: no scenario file, no command line.
     const bool no_snap = key == "snap_tension_max" && a["snap_events"] == 0;
     const bool not_cli = key == "command_line" || key == "scenario";
-    EXPECT_EQ(value.is_null(), rope_only || no_snap || not_cli) << key;
+    const bool no_fault = key == "fault_detected_time" && a["fault"] == "none";
+    EXPECT_EQ(value.is_null(), rope_only || no_snap || not_cli || no_fault) << key;
     EXPECT_EQ(b[key], value) << key;
     ++compared;
   }

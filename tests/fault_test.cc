@@ -12,8 +12,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/mujoco_test_util.h"
 #include "tests/test_util.h"
 
+#include "src/app/model.h"
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
 #include "src/core/controller.h"
@@ -71,8 +73,8 @@ struct Outcome {
   Series series;
 };
 
-Outcome RunFault(const std::string& scenario, const std::string& kind, double t_fault, double duration,
-            std::vector<std::string> extra = {}) {
+Outcome RunFault(const std::string& scenario, const std::string& kind, double t_fault,
+                 double duration, std::vector<std::string> extra = {}) {
   std::vector<std::string> sets = {"duration=" + FormatNumber(duration), "settle=10",
                                    "fault.kind=" + kind, "fault.time=" + FormatNumber(t_fault),
                                    "render.enabled=false"};
@@ -203,6 +205,29 @@ TEST(Fault, WithoutDetectionALostTensionSignalHitsTheStop) {
   std::printf("tension signal lost at 30 s, detection off: %d end-stop hits\n",
               m["endstop_hits"].get<int>());
   EXPECT_GT(m["endstop_hits"].get<int>(), 0);
+}
+
+// A latched fault is state like any other: mj_resetData clears it, a rerun after reset and two
+// mjData stepped in parallel repeat the first run bit for bit (pump trip at 0.5 s, through the
+// lock; an MRU dropout through the stop and the recovery).
+TEST(Fault, ResetClearsALatchedFaultAndRerunsBitIdentically) {
+  const std::string scene = std::string(AHC_SOURCE_DIR) + "/models/ahc_scene.xml";
+  ModelPtr pump = LoadModel(scene, {{"ahc.cylinder", {{"fault", "pump_trip"},
+                                                      {"fault_time", "0.5"}}}});
+  bool identical = false;
+  std::vector<double> last;
+  ahc::testing::ResetAndParallel(pump.get(), 3000, &identical, &last);
+  EXPECT_TRUE(identical);
+  EXPECT_EQ(last[ahc::testing::SignalAdr(pump.get(), "fault")], kSupplyLost);
+  ModelPtr mru = LoadModel(scene, {{"ahc.controller", {{"heave_source", "mru"},
+                                                       {"mru_fault", "dropout"},
+                                                       {"mru_fault_time", "0.5"},
+                                                       {"mru_fault_duration", "0.5"},
+                                                       {"fault_recovery_time", "1"},
+                                                       {"prediction", "off"}}}});
+  ahc::testing::ResetAndParallel(mru.get(), 4000, &identical, &last);
+  EXPECT_TRUE(identical);
+  EXPECT_EQ(last[ahc::testing::SignalAdr(mru.get(), "fault")], kNoFault);  // recovered
 }
 
 }  // namespace

@@ -61,6 +61,22 @@ std::string EditedScene(const fs::path& dir, const std::string& name, const std:
   return p.string();
 }
 
+// The scene's text without the extension block of `plugin`.
+std::string WithoutPlugin(std::string xml, const std::string& plugin) {
+  const size_t a = xml.find("<plugin plugin=\"" + plugin + "\">");
+  EXPECT_NE(a, std::string::npos) << plugin;
+  if (a != std::string::npos) xml.erase(a, xml.find("</plugin>", a) + 9 - a);
+  return xml;
+}
+
+// Without its controller: the ahc.controller block gone, the cylinder's `controller` attribute
+// replaced by `attribute` ("" drops it).
+std::string WithoutController(const std::string& xml, const std::string& attribute) {
+  return std::regex_replace(WithoutPlugin(xml, "ahc.controller"),
+                            std::regex("<config key=\"controller\" value=\"controller\"/>"),
+                            attribute);
+}
+
 std::string Scenario(const fs::path& dir, const std::string& name, const std::string& yaml) {
   const fs::path p = dir / name;
   std::ofstream(p) << yaml;
@@ -146,20 +162,15 @@ TEST(Hardening, ControllerHeaveJointMustBeTheVessels) {
   EXPECT_NE(e.find("allowed: the joint an ahc.vessel drives (\"vessel_heave\")"),
             std::string::npos) << e;
   // No vessel: the extension's ahc.vessel block and the sensor that reads it removed.
-  std::string xml = Slurp(kScene);
-  const size_t a = xml.find("<plugin plugin=\"ahc.vessel\">");
-  xml.erase(a, xml.find("</plugin>", a) + 9 - a);
-  xml = std::regex_replace(xml, std::regex("<plugin name=\"heave_ref\"[^>]*/>"), "");
+  std::string xml = std::regex_replace(WithoutPlugin(Slurp(kScene), "ahc.vessel"),
+                                       std::regex("<plugin name=\"heave_ref\"[^>]*/>"), "");
   std::ofstream(dir / "no_vessel.xml") << xml;
   const std::string nv = ErrorOf([&] { LoadModel((dir / "no_vessel.xml").string()); });
   EXPECT_NE(nv.find("'heave_joint' = \"vessel_heave\": no ahc.vessel drives it"),
             std::string::npos) << nv;
   EXPECT_NE(nv.find("the model has no ahc.vessel"), std::string::npos) << nv;
   // ... and without the controller as well: the runner refuses to score a falling vessel.
-  const size_t c = xml.find("<plugin plugin=\"ahc.controller\">");
-  xml.erase(c, xml.find("</plugin>", c) + 9 - c);
-  xml = std::regex_replace(xml, std::regex("<config key=\"controller\" value=\"controller\"/>"), "");
-  std::ofstream(dir / "bare.xml") << xml;
+  std::ofstream(dir / "bare.xml") << WithoutController(xml, "");
   const std::string scenario =
       Scenario(dir, "bare.yaml", "model: bare.xml\nduration: 2\nrender: {enabled: false}\n");
   const std::string bare = ErrorOf([&] {
@@ -174,12 +185,8 @@ TEST(Hardening, ControllerHeaveJointMustBeTheVessels) {
 // logs no controller columns: they would be NaN on every row (1407 NaN cells before).
 TEST(Hardening, OpenLoopModelLogsNoNanColumns) {
   const fs::path dir = Temp("open_loop");
-  std::string xml = Slurp(kScene);
-  const size_t c = xml.find("<plugin plugin=\"ahc.controller\">");
-  xml.erase(c, xml.find("</plugin>", c) + 9 - c);
-  xml = std::regex_replace(xml, std::regex("<config key=\"controller\" value=\"controller\"/>"),
-                           "<config key=\"controller\" value=\"\"/>");
-  std::ofstream(dir / "open.xml") << xml;
+  std::ofstream(dir / "open.xml")
+      << WithoutController(Slurp(kScene), "<config key=\"controller\" value=\"\"/>");
   const std::string scenario =
       Scenario(dir, "open.yaml", "model: open.xml\nduration: 2\nrender: {enabled: false}\n");
   RunScenario(LoadScenario(scenario, {}), (dir / "out").string(), RunOptions::DataOnly());

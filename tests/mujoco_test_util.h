@@ -2,6 +2,7 @@
 #ifndef AHC_TESTS_MUJOCO_TEST_UTIL_H_
 #define AHC_TESTS_MUJOCO_TEST_UTIL_H_
 
+#include <cstring>
 #include <string>
 #include <thread>
 #include <vector>
@@ -50,7 +51,11 @@ inline std::vector<double> ResetAndParallel(const mjModel* m, int steps, bool* i
     });
   }
   for (std::thread& t : threads) t.join();
-  *identical = first == again && parallel[0] == first && parallel[1] == first;
+  // Bit for bit (a NaN, such as an MRU dropout's sample, equals itself here).
+  auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  };
+  *identical = same(first, again) && same(parallel[0], first) && same(parallel[1], first);
   return first;
 }
 

@@ -59,8 +59,10 @@ std::span<const StateField<ControllerOutputs>> ControllerOutputs::Fields() { ret
 std::span<const StateField<MruSample>> MruSample::Fields() { return kMruFields; }
 
 ControllerParams ControllerBlock::Parse(const mjModel* m, int instance) {
-  ControllerParams p = ControllerParams::From(ReadConfig(m, instance, ControllerParams::Specs(), kName));
-  p.faults = FaultDetectionParams::From(ReadConfig(m, instance, FaultDetectionParams::Specs(), kName));
+  ControllerParams p =
+      ControllerParams::From(ReadConfig(m, instance, ControllerParams::Specs(), kName));
+  p.faults =
+      FaultDetectionParams::From(ReadConfig(m, instance, FaultDetectionParams::Specs(), kName));
   return p;
 }
 
@@ -69,7 +71,8 @@ ControllerLayout ControllerLayout::Of(const mjModel* m, int instance) {
   const ParamSet map = ReadConfig(m, instance, kControllerMapping, kName);
   l.mru_enabled = map.Text("heave_source") == "mru";
   l.mru = MruParams::From(ReadConfig(m, instance, MruParams::Specs(), kName));
-  l.sensor_faults = SensorFaultParams::From(ReadConfig(m, instance, SensorFaultParams::Specs(), kName));
+  l.sensor_faults =
+      SensorFaultParams::From(ReadConfig(m, instance, SensorFaultParams::Specs(), kName));
   l.predictor = PredictorParams::From(ReadConfig(m, instance, PredictorParams::Specs(), kName));
   l.predictor.sample_rate = l.mru.sample_rate;
   l.predictor.horizon = map.Text("prediction") == "on" ? l.mru.delay : 0.0;
@@ -134,7 +137,8 @@ ControllerBlock::Wiring ControllerBlock::Wire(const mjModel* m, int instance,
       std::string vessels;
       for (const std::string& j : driven) vessels += (vessels.empty() ? "\"" : ", \"") + j + "\"";
       FailConfig(Attr("heave_joint") + " = \"" + map.Text("heave_joint") + "\": no ahc.vessel " +
-                 "drives it, so the controller would compensate a heave that is not the vessel's; " +
+                 "drives it, so the controller would compensate a heave that is not the " +
+                 "vessel's; " +
                  (driven.empty() ? std::string("the model has no ahc.vessel")
                                  : "allowed: the joint an ahc.vessel drives (" + vessels + ")"));
     }
@@ -241,8 +245,8 @@ void ControllerBlock::SampleMru(const mjModel*, mjData* d, mjtNum* state, long s
     // the last accepted sample faster than fault_mru_max_rate) do not reach SMOPA.
     const double since = s.accepted_time < 0 ? INFINITY : d->time - s.accepted_time;
     const FaultDetectionParams& f = law_.params().faults;
-    const bool accepted = std::isfinite(measured) &&
-                          (!f.enabled || !(std::abs(measured - s.accepted) > f.mru_max_rate * since));
+    const bool spike = f.enabled && std::abs(measured - s.accepted) > f.mru_max_rate * since;
+    const bool accepted = std::isfinite(measured) && !spike;
     s.count = static_cast<double>(k + 1);
     s.measured = measured;
     if (accepted) {

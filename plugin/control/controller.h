@@ -13,9 +13,13 @@
 //     timestep) the law reads what a real controller measures: the rod's position and velocity
 //     (its joint), both chamber pressures (the cylinder's state), the `tension_sensor`, the
 //     `heave_joint` (true heave, or through the MRU model and SMOPA), and the cylinder's ctrl as
-//     the compensation switch (<= -0.5 off). It never reads the plant's parameters.
-//   Output channel: the valve command u, held until the next tick, in this instance's state
-//     (ValveCommand()). The cylinder reads it there; no plugin writes another's state.
+//     the compensation switch (<= -0.5 off). For fault detection (src/core/faults.h) it also
+//     reads the supply-line pressure and the spool position, as a transducer and an LVDT would
+//     (the cylinder's own values), and its MRU and tension inputs carry their injected faults
+//     (mru_fault, tension_fault). It never reads the plant's parameters.
+//   Output channel: the valve command u, held until the next tick, and the blocking valves'
+//     opening (1 open, 0 shut; the safe state's lock), in this instance's state
+//     (ControllerOutputs). The cylinder reads them there; no plugin writes another's state.
 //   plugin_state: ControllerLayout below, declared once; Reset writes every block's declared
 //     reset, so a reset run repeats the first bit for bit.
 //   Derived at load (reference pose): nominal_mass = 0 is m_rod + sum (dL/dx)^2 m_payload,

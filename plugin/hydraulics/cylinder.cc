@@ -246,7 +246,8 @@ void CylinderActuator::Advance(const mjModel* m, mjData* d, int instance) const 
   if (fault_.PumpTripped(t)) in.supply_pressure = SupplyPressure(t);
   in.spool_stuck = fault_.SpoolStuck(t);
   if (wiring_.closed_loop) in.block = ControllerBlock::Outputs(m, d, wiring_.controller).block;
-  cylinder_.Step(ReadState(m, d, instance), in).Save(d->plugin_state + m->plugin_stateadr[instance]);
+  cylinder_.Step(ReadState(m, d, instance), in)
+      .Save(d->plugin_state + m->plugin_stateadr[instance]);
 }
 
 double CylinderActuator::SupplyPressure(double t) const {

@@ -11,6 +11,9 @@
 //     step's start.
 //   advance: after MuJoCo integrates the rod, Cylinder::Step advances the spool (exact), the
 //     bristle state (exact) and the pressures (backward Euler) to the new rod position and velocity.
+//   Faults (src/core/faults.h; `fault`, `fault_time`): a pump trip decays the supply pressure
+//     (pump_trip_time_constant) behind a check valve; a stuck valve freezes the spool. The
+//     controller's blocking-valve command scales the valve's flows (1 open, 0 shut).
 //   plugin_state (5): CylinderState::Fields(): p_cap [Pa], p_rod [Pa], spool [1], spool rate
 //     [1/s], LuGre z [m]; reset to the initial pressures with the spool centred. plugin_data holds
 //     config only.

@@ -156,8 +156,9 @@ std::pair<std::string, std::string> Overlay(const mjData* d, double t, bool mru,
     const double v = d->sensordata[overlay_adr[i]];
     labels.append("\n").append(line.label);
     values.append("\n").append(line.sensor == Role::kCtrlMode ? ControllerModeName(v)
-                                : line.sensor == Role::kFault  ? FaultName(v)
-                                                               : FormatOverlay(line.format, v * line.scale));
+                                : line.sensor == Role::kFault
+                                    ? FaultName(v)
+                                    : FormatOverlay(line.format, v * line.scale));
   }
   return {labels, values};
 }

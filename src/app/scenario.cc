@@ -267,7 +267,9 @@ void ReadOverrides(const ParamSet& top, Scenario* s) {
     if (top.IsSet("fault.duration")) {
       s->controller.emplace_back("mru_fault_duration", top.ValueText("fault.duration"));
     }
-    if (top.IsSet("fault.size")) s->controller.emplace_back("mru_fault_size", top.ValueText("fault.size"));
+    if (top.IsSet("fault.size")) {
+      s->controller.emplace_back("mru_fault_size", top.ValueText("fault.size"));
+    }
   } else if (fault == "tension_sensor") {
     s->controller.emplace_back("tension_fault", "lost");
     s->controller.emplace_back("tension_fault_time", time);

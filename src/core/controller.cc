@@ -663,7 +663,8 @@ int VsController::MonitorFaults(const ControllerState& s, const ControlInput& in
   const bool supply_low =
       std::isfinite(in.p_supply) && in.p_supply < f.supply_fraction * p_.supply_pressure;
   if (persists(supply_low, s.supply_timer, &next->supply_timer)) return kSupplyLost;
-  const bool spool_off = std::isfinite(in.spool) && std::abs(next->u_lag - in.spool) > f.spool_error;
+  const bool spool_off =
+      std::isfinite(in.spool) && std::abs(next->u_lag - in.spool) > f.spool_error;
   if (persists(spool_off, s.spool_timer, &next->spool_timer)) return kValveStuck;
   // The force balance misses an end stop's force: not checked within 5 mm of the stroke's ends.
   if (in.tension_measured && in.x > x_min_ + 0.005 && in.x < x_max_ - 0.005) {

@@ -3,7 +3,8 @@
 //
 // Injected (the plant's truth; scenario keys fault.kind, fault.time, fault.duration, fault.size):
 //   pump_trip       the supply pump stops: the supply pressure at the valve falls from p_s to the
-//                   tank's as the accumulator discharges, p(t) = p_t + (p_s - p_t) e^{-(t-t_f)/tau},
+//                   tank's as the accumulator discharges,
+//                   p(t) = p_t + (p_s - p_t) exp(-(t - t_f) / tau),
 //                   and a check valve in the pressure line keeps the chambers from draining
 //                   into it;
 //   stuck_valve     the servo valve's spool freezes where it is at t_f;
@@ -37,9 +38,9 @@
 //                   fault_lock_time, or sooner where the rod would pass its position bound, but
 //                   not so soon that it decelerates beyond the acceleration bound: the rod is
 //                   locked where it stops;
-//   MRU frozen/lost decelerate within the acceleration bound to rest and hold there (the valve still
-//                   works); once the MRU has been healthy for fault_recovery_time, compensation
-//                   fades in again as at start-up;
+//   MRU frozen/lost decelerate within the acceleration bound to rest and hold there (the valve
+//                   still works); once the MRU has been healthy for fault_recovery_time,
+//                   compensation fades in again as at start-up;
 //   tension sensor the force balance's tension replaces the lost signal; decelerate to rest and
 //                   hold.
 // Hardware faults (supply, valve, tension sensor) latch until mj_resetData; MRU faults recover.

@@ -56,8 +56,13 @@ const char* kRig = R"(<mujoco>
       <site name="hook" pos="0 0 0"/>
     </body>
   </worldbody>
-  <tendon><spatial name="cable"><site site="sheave"/><site site="pulley"/><site site="hook"/></spatial></tendon>
-  <actuator><plugin name="cylinder" joint="rod" plugin="ahc.cylinder" instance="cylinder"/></actuator>
+  <tendon>
+    <spatial name="cable"><site site="sheave"/><site site="pulley"/><site site="hook"/></spatial>
+  </tendon>
+  <actuator>
+    <plugin name="cylinder" joint="rod" plugin="ahc.cylinder" instance="cylinder"
+            ctrllimited="true" ctrlrange="-1 1"/>
+  </actuator>
   <sensor><plugin name="cable_tension" plugin="ahc.cable" instance="cable"/></sensor>
 </mujoco>)";
 
