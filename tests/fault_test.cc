@@ -183,6 +183,22 @@ TEST(Fault, MruFaultsStopHoldAndRecover) {
   }
 }
 
+// From t = 0 (start-up, the rod at rest at mid-stroke): a pump trip is declared at its analytic
+// time and the rod locked where it is; a lost tension signal is caught on the first tick, before
+// the law acts on it (the rod does not move); a valve stuck centred holds the rod where it is and
+// is declared once the law commands it open, as the sea ramps in.
+TEST(Fault, FromTimeZeroTheRodStaysPut) {
+  for (const char* kind : {"pump_trip", "tension_sensor", "stuck_valve"}) {
+    const Outcome o = RunFault("default", kind, 0, 20);
+    Row(kind, "regular 0.2 m / 8 s, 0 s", o);
+    EXPECT_EQ(o.hits, 0) << kind;
+    EXPECT_LT(o.x_max, 1e-3) << kind;
+    EXPECT_FALSE(std::isnan(o.detected)) << kind;
+    if (std::string(kind) == "tension_sensor") EXPECT_LE(o.detected, kLog) << kind;
+    if (std::string(kind) == "pump_trip") EXPECT_LE(o.detected, 0.27) << kind;
+  }
+}
+
 // With detection off the same lost tension signal drives the rod into its end stop: the safe state
 // is what keeps it off (the test can fail).
 TEST(Fault, WithoutDetectionALostTensionSignalHitsTheStop) {

@@ -672,8 +672,8 @@ int VsController::MonitorFaults(const ControllerState& s, const ControlInput& in
     const double residual = std::abs(in.tension - BalanceTension(s, in, x3));
     const bool off = residual > f.tension_error * static_tension;
     // A gross mismatch (a lost signal reads 0) trips at once, before the law acts on it.
-    const bool gross = s.primed_tension > 0 && residual > kGrossTension * f.tension_error *
-                                                             static_tension;
+    // (On the first tick the rod is taken at rest: its acceleration is not known yet.)
+    const bool gross = residual > kGrossTension * f.tension_error * static_tension;
     if (persists(off, s.tension_timer, &next->tension_timer) || gross) return kTensionSensorLost;
   }
   if (!in.heave_raw_new) return fault;
