@@ -25,4 +25,9 @@ set_target_properties(ahc_plugin PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
-target_link_options(ahc_plugin PRIVATE -Wl,--as-needed -Wl,--no-undefined -Wl,--exclude-libs,ALL)
+target_link_options(ahc_plugin PRIVATE -Wl,--as-needed -Wl,--exclude-libs,ALL)
+# Every symbol resolved at link time; not in a clang sanitizer (fuzz) build, whose shared objects
+# take the sanitizer runtime from the executable that loads them.
+if(NOT AHC_FUZZ)
+  target_link_options(ahc_plugin PRIVATE -Wl,--no-undefined)
+endif()
