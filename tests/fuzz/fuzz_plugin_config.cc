@@ -33,6 +33,7 @@ std::string Escape(const std::string& s) {
 
 const char* kRig = R"(<mujoco>
   <option timestep="0.001" integrator="implicitfast"><flag contact="disable"/></option>
+  <size memory="256K"/>
   <extension>
     <plugin plugin="ahc.vessel"><instance name="vessel">@vessel@</instance></plugin>
     <plugin plugin="ahc.cable"><instance name="cable">@cable@</instance></plugin>
