@@ -79,7 +79,10 @@ Outcome RunFault(const std::string& scenario, const std::string& kind, double t_
                                    "fault.kind=" + kind, "fault.time=" + FormatNumber(t_fault),
                                    "render.enabled=false"};
   sets.insert(sets.end(), extra.begin(), extra.end());
-  const fs::path out = fs::temp_directory_path() / ("ahc_fault_" + kind + "_" + scenario);
+  // One folder per case (tests run in parallel: two cases of one kind and sea must not share).
+  const fs::path out = fs::temp_directory_path() /
+                       ("ahc_fault_" + kind + "_" + scenario + "_t" + FormatNumber(t_fault) +
+                        "_" + FormatNumber(duration));
   fs::remove_all(out);
   RunScenario(LoadScenario(kScenarios + scenario + ".yaml", sets), out.string(),
               RunOptions::DataOnly());
