@@ -245,8 +245,7 @@ void ControllerBlock::SampleMru(const mjModel*, mjData* d, mjtNum* state, long s
     // the last accepted sample faster than fault_mru_max_rate) do not reach SMOPA.
     const double since = s.accepted_time < 0 ? INFINITY : d->time - s.accepted_time;
     const FaultDetectionParams& f = law_.params().faults;
-    const bool spike = f.enabled && std::abs(measured - s.accepted) > f.mru_max_rate * since;
-    const bool accepted = std::isfinite(measured) && !spike;
+    const bool accepted = std::isfinite(measured) && !f.MruSpike(measured, s.accepted, since);
     s.count = static_cast<double>(k + 1);
     s.measured = measured;
     if (accepted) {

@@ -47,6 +47,7 @@
 #ifndef AHC_CORE_FAULTS_H_
 #define AHC_CORE_FAULTS_H_
 
+#include <cmath>
 #include <span>
 #include <string>
 
@@ -102,6 +103,11 @@ struct FaultDetectionParams {
   double recovery_time = 5.0;    // [s]
   static std::span<const ParamSpec> Specs();  // names prefixed "fault_"
   static FaultDetectionParams From(const ParamSet& set);
+  // An MRU sample stepping from the last accepted one (`since` seconds ago; infinite: none yet)
+  // faster than mru_max_rate: a spike, rejected before the predictor sees it.
+  bool MruSpike(double sample, double last_accepted, double since) const {
+    return enabled && std::abs(sample - last_accepted) > mru_max_rate * since;
+  }
 };
 
 }  // namespace ahc
