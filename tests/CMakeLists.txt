@@ -3,8 +3,9 @@ include(GoogleTest)
 
 # Core: MuJoCo-free, links nothing from MuJoCo.
 add_executable(core_test core_test.cc hydraulics_core_test.cc double_integrator_test.cc
-  predictor_test.cc water_test.cc)
+  predictor_test.cc water_test.cc vessel_motion_test.cc)
 target_link_libraries(core_test PRIVATE ahc_core ahc_study GTest::gtest_main)
+target_compile_definitions(core_test PRIVATE AHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(core_test PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(core_test DISCOVERY_TIMEOUT 60)
 

@@ -2,6 +2,7 @@
 add_library(ahc_core STATIC
   params.cc
   sea_state.cc
+  vessel_motion.cc
   spectrum.cc
   cable.cc
   wire_rope.cc

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <utility>
 
 #include "core/spectrum.h"
 
@@ -17,7 +18,8 @@ constexpr double kPi = std::numbers::pi;
 constexpr ParamSpec kSeaSpecs[] = {
     Choice("kind", "regular", "regular|irregular|file",
            "regular sine, irregular JONSWAP through the heave RAO, or a t,z file"),
-    Real("amplitude", "m", 0.2, 0.0, 10.0, "regular: crane-tip heave amplitude"),
+    Real("amplitude", "m", 0.2, 0.0, 10.0,
+         "regular: crane-tip heave amplitude (vessel motion six_dof: the wave amplitude)"),
     Real("period", "s", 8.0, 1.0, 60.0, "regular: heave period"),
     Real("hs", "m", 2.0, 0.0, 20.0, "irregular: significant wave height"),
     Real("tp", "s", 8.0, 2.0, 30.0, "irregular: spectral peak period"),
@@ -35,6 +37,9 @@ constexpr ParamSpec kSeaSpecs[] = {
     Real("swell_tp", "s", 11.0, 2.0, 30.0, "irregular: peak period of the swell system"),
     Real("swell_gamma", "1", 3.3, 1.0, 10.0, "irregular: peak enhancement of the swell system"),
     Real("ramp", "s", 10.0, 0.0, 600.0, "start-up ramp time (C2 smootherstep)"),
+    Real("direction", "deg", 180.0, 0.0, 360.0,
+         "vessel motion six_dof: direction the waves travel toward, in the vessel frame, "
+         "counter-clockwise from the bow (0 following, 90 beam waves from starboard, 180 head)"),
     Text("file", "", "file: path of a t,z CSV of crane-tip heave [s, m]"),
     // A vessel's heave stays far inside these; a record beyond them is a unit or logging error.
     // The upper ends switch the checks off, for a deliberately violent record.
@@ -86,6 +91,7 @@ SeaStateParams SeaStateParams::From(const ParamSet& set) {
   p.swell_tp = set.Real("swell_tp");
   p.swell_gamma = set.Real("swell_gamma");
   p.ramp = set.Real("ramp");
+  p.direction = set.Real("direction") * kPi / 180.0;
   p.file = set.Text("file");
   p.file_max_velocity = set.Real("file_max_velocity");
   p.file_max_acceleration = set.Real("file_max_acceleration");
@@ -308,29 +314,67 @@ double SeaState::WaveElevation(double t) const {
   return eta;
 }
 
+PhasorBank::PhasorBank(std::vector<double> omega, std::vector<double> phase, double dt)
+    : omega_(std::move(omega)), phase_(std::move(phase)), dt_(dt) {
+  const size_t n = omega_.size();
+  c_.resize(n);
+  s_.resize(n);
+  rc_.resize(n);
+  rs_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    rc_[i] = std::cos(omega_[i] * dt);
+    rs_[i] = std::sin(omega_[i] * dt);
+  }
+}
+
+void PhasorBank::Rotate() {
+  for (size_t i = 0; i < c_.size(); ++i) {
+    const double c = c_[i] * rc_[i] - s_[i] * rs_[i];
+    s_[i] = s_[i] * rc_[i] + c_[i] * rs_[i];
+    c_[i] = c;
+  }
+}
+
+void PhasorBank::Seek(long step) {
+  if (step == step_) return;
+  // Direct at every multiple of kResync, rotated from it otherwise.
+  const long base = step - ((step % kResync) + kResync) % kResync;
+  if (step == step_ + 1 && step != base) {
+    Rotate();
+  } else {
+    const double ts = base * dt_;
+    for (size_t i = 0; i < c_.size(); ++i) {
+      const double arg = omega_[i] * ts + phase_[i];
+      c_[i] = std::cos(arg);
+      s_[i] = std::sin(arg);
+    }
+    for (long k = base; k < step; ++k) Rotate();
+  }
+  step_ = step;
+}
+
 HeaveStepper::HeaveStepper(const SeaState* sea, double dt)
     : sea_(sea), dt_(dt),
       phasors_(sea->params().kind == SeaStateParams::Kind::kIrregular && dt > 0) {
   if (!phasors_) return;
-  const auto& comps = sea->components();
-  c_.resize(comps.size());
-  s_.resize(comps.size());
-  rc_.resize(comps.size());
-  rs_.resize(comps.size());
-  for (size_t i = 0; i < comps.size(); ++i) {
-    rc_[i] = std::cos(comps[i].omega * dt);
-    rs_[i] = std::sin(comps[i].omega * dt);
+  std::vector<double> omega, phase;
+  for (const WaveComponent& c : sea->components()) {
+    omega.push_back(c.omega);
+    phase.push_back(c.heave_phase);
   }
+  bank_ = PhasorBank(std::move(omega), std::move(phase), dt);
 }
 
 HeaveSample HeaveStepper::Sum(double t) const {
   HeaveSample raw;
   const auto& comps = sea_->components();
+  const std::vector<double>& c = bank_.c();
+  const std::vector<double>& s = bank_.s();
   for (size_t i = 0; i < comps.size(); ++i) {
     const double a = comps[i].heave_amplitude, w = comps[i].omega;
-    raw.z += a * c_[i];
-    raw.zd -= a * w * s_[i];
-    raw.zdd -= a * w * w * c_[i];
+    raw.z += a * c[i];
+    raw.zd -= a * w * s[i];
+    raw.zdd -= a * w * w * c[i];
   }
   double r, rd, rdd;
   SeaRamp(t, sea_->params().ramp, &r, &rd, &rdd);
@@ -347,33 +391,12 @@ HeaveSample HeaveStepper::At(double t) {
   }
   const long step = std::lround(t / dt_);
   if (std::abs(t - step * dt_) > 1e-6 * dt_) {
-    // Off the step grid (another timestep, an arbitrary time): directly, and resync after.
-    step_ = -2;  // no step follows on from this
+    // Off the step grid (another timestep, an arbitrary time): directly.
+    step_ = -2;
     return sea_->Heave(t);
   }
   if (step == step_) return last_;
-  const auto& comps = sea_->components();
-  auto rotate = [&] {
-    for (size_t i = 0; i < comps.size(); ++i) {
-      const double c = c_[i] * rc_[i] - s_[i] * rs_[i];
-      s_[i] = s_[i] * rc_[i] + c_[i] * rs_[i];
-      c_[i] = c;
-    }
-  };
-  // Direct at every multiple of kResync, rotated from it otherwise: the phasors at a step are
-  // a function of the step alone (a copy, a reset or a jump replays from the last multiple).
-  const long base = step - ((step % kResync) + kResync) % kResync;
-  if (step == step_ + 1 && step != base) {
-    rotate();
-  } else {
-    const double ts = base * dt_;
-    for (size_t i = 0; i < comps.size(); ++i) {
-      const double arg = comps[i].omega * ts + comps[i].heave_phase;
-      c_[i] = std::cos(arg);
-      s_[i] = std::sin(arg);
-    }
-    for (long k = base; k < step; ++k) rotate();
-  }
+  bank_.Seek(step);
   step_ = step;
   last_ = Sum(step * dt_);
   return last_;

@@ -18,6 +18,8 @@
 
 namespace ahc {
 
+inline constexpr double kHeadSea = 3.141592653589793;  // [rad]
+
 struct SeaStateParams {
   enum class Kind { kRegular, kIrregular, kFile };
   Kind kind = Kind::kRegular;
@@ -38,6 +40,7 @@ struct SeaStateParams {
   double swell_tp = 0;         // [s]
   double swell_gamma = 0;      // [1]
   double ramp = 0;             // [s]
+  double direction = kHeadSea;  // [rad] six-DOF motion: waves travel toward (vessel frame)
   std::string file;
   double file_max_velocity = 10;       // [m/s] plausibility of a file record
   double file_max_acceleration = 20;   // [m/s^2]
@@ -101,19 +104,38 @@ class SeaState {
   std::vector<double> second_derivative_;  // spline moments at the knots
 };
 
-// The heave of a sea state stepped at a fixed dt, for one user (one mjData): an irregular sea's
-// components as rotating phasors, e^{i(omega_i t + phase_i)} advanced by the precomputed
-// e^{i omega_i dt} when asked for the next step, and evaluated directly at every multiple of
-// kResync steps. The phasors at step k are those evaluated at the multiple below k rotated on to
-// k, a function of k alone: a copied or reset mjData (which builds its own) and a jump (which
-// replays from the multiple) give the values a straight run does. Steps are round(t / dt), so a
-// time whose last bits differ (d->time set from the step index, or advanced by MuJoCo) asks for
-// the same step. Rounding grows by about 1e-16 per rotation, so the heave stays within 1e-11 m
-// of SeaState::Heave (tests/water_test.cc: 9e-12 m over 3 h at 1 ms, Hs 8 m). Other kinds:
-// SeaState::Heave, memoized on the exact time. A time off the step grid is evaluated directly.
-class HeaveStepper {
+// Phasors e^{i(omega_k step dt + phase_k)} of a set of components at a fixed dt, for one user:
+// advanced by the precomputed e^{i omega_k dt} from one step to the next, and evaluated directly
+// at every multiple of kResync steps. The phasors at step k are those evaluated at the multiple
+// below k rotated on to k, a function of k alone: a copied or reset mjData (which builds its
+// own) and a jump (which replays from the multiple) give the values a straight run does.
+// Rounding grows by about 1e-16 per rotation.
+class PhasorBank {
  public:
   static constexpr int kResync = 1000;
+  PhasorBank() = default;
+  PhasorBank(std::vector<double> omega, std::vector<double> phase, double dt);
+  void Seek(long step);  // c()[k], s()[k] = cos, sin at that step
+  const std::vector<double>& c() const { return c_; }
+  const std::vector<double>& s() const { return s_; }
+
+ private:
+  void Rotate();
+  std::vector<double> omega_, phase_;
+  double dt_ = 0;
+  std::vector<double> c_, s_, rc_, rs_;  // cos, sin of each phase; of its rotation per step
+  long step_ = -2;  // the step the phasors hold (-2: none)
+};
+
+// The heave of a sea state stepped at a fixed dt, for one user (one mjData): an irregular sea's
+// components as a PhasorBank (above). Steps are round(t / dt), so a time whose last bits differ
+// (d->time set from the step index, or advanced by MuJoCo) asks for the same step. The heave
+// stays within 1e-11 m of SeaState::Heave (tests/water_test.cc: 9e-12 m over 3 h at 1 ms, Hs
+// 8 m). Other kinds: SeaState::Heave, memoized on the exact time. A time off the step grid is
+// evaluated directly.
+class HeaveStepper {
+ public:
+  static constexpr int kResync = PhasorBank::kResync;
   HeaveStepper(const SeaState* sea, double dt);
   HeaveSample At(double t);
   double dt() const { return dt_; }
@@ -123,8 +145,8 @@ class HeaveStepper {
   const SeaState* sea_;
   double dt_;
   bool phasors_;
-  std::vector<double> c_, s_, rc_, rs_;  // cos, sin of each phase; of its rotation per step
-  long step_ = -2;  // the step the phasors hold (-2: none)
+  PhasorBank bank_;
+  long step_ = -2;  // the step last_ holds (-2: none)
   double exact_t_ = -1;  // other kinds: the memo's time
   HeaveSample last_;
 };

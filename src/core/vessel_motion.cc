@@ -1,0 +1,320 @@
+#include "core/vessel_motion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <utility>
+
+namespace ahc {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180.0;
+
+constexpr ParamSpec kMotionSpecs[] = {
+    Choice("motion", "heave", "heave|six_dof",
+           "heave: the vessel only heaves (the sea's heave at the crane tip); six_dof: surge, sway, "
+           "heave, roll, pitch and yaw from the RAO table (needs a free joint)"),
+    Text("rao_file", "",
+         "six_dof: displacement-RAO table, CSV (plugin/README.md, \"RAO tables\"), relative to the "
+         "model's folder"),
+};
+
+constexpr const char* kDofNames[kDofs] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
+
+std::string Header() {
+  std::string h = "period,direction";
+  for (const char* d : kDofNames) h += std::string(",") + d + "_amp," + d + "_phase";
+  return h;
+}
+
+std::vector<std::string> SplitCommas(const std::string& line) {
+  std::vector<std::string> out;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) out.push_back(field);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+}  // namespace
+
+std::span<const ParamSpec> VesselMotionParams::Specs() { return kMotionSpecs; }
+
+VesselMotionParams VesselMotionParams::From(const ParamSet& set) {
+  VesselMotionParams p;
+  p.motion = set.Text("motion") == "six_dof" ? Motion::kSixDof : Motion::kHeave;
+  p.rao_file = set.Text("rao_file");
+  if (p.motion == Motion::kSixDof && p.rao_file.empty()) {
+    FailConfig(set.prefix() + "rao_file = \"\": motion is six_dof, so an RAO table is required "
+               "(the supply vessel's: models/rao/supply_vessel.csv)");
+  }
+  return p;
+}
+
+RaoTable RaoTable::Read(const std::string& path, const std::string& what) {
+  RequireInputFile(path, what + " \"" + path + "\"", kMaxScenarioBytes);
+  std::ifstream in(path);
+  if (!in) FailConfig(what + " \"" + path + "\": cannot be opened");
+  return Parse(in, path, what);
+}
+
+RaoTable RaoTable::Parse(std::istream& in, const std::string& path, const std::string& what) {
+  const std::string file = what + " \"" + path + "\"";
+  const std::string header = Header();
+  std::map<std::pair<double, double>, Rao6> rows;  // (period, direction deg)
+  std::string line;
+  int number = 0;
+  bool header_seen = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
+    const std::string at = file + " line " + std::to_string(number) + ": ";
+    if (!header_seen) {
+      header_seen = true;
+      std::string compact;
+      for (char c : line) {
+        if (c != ' ' && c != '\t') compact += c;
+      }
+      if (compact != header) {
+        FailConfig(at + "header \"" + line + "\"; expected \"" + header + "\"");
+      }
+      continue;
+    }
+    const std::vector<std::string> fields = SplitCommas(line);
+    if (fields.size() != 2 + 2 * kDofs) {
+      FailConfig(at + std::to_string(fields.size()) + " fields; expected " +
+                 std::to_string(2 + 2 * kDofs) + " (" + header + ")");
+    }
+    double v[2 + 2 * kDofs];
+    for (size_t k = 0; k < fields.size(); ++k) {
+      const std::string name =
+          k == 0 ? "period" : k == 1 ? "direction"
+                            : std::string(kDofNames[(k - 2) / 2]) + ((k % 2) ? "_phase" : "_amp");
+      if (!ParseReal(fields[k], &v[k])) {
+        FailConfig(at + name + " = \"" + fields[k] + "\": " + WhyNotReal(fields[k]));
+      }
+      auto range = [&](double lo, double hi, bool hi_open, const char* unit) {
+        if (v[k] >= lo && (hi_open ? v[k] < hi : v[k] <= hi)) return;
+        FailConfig(at + name + " = " + FormatNumber(v[k]) + " " + unit + ": out of range; allowed: [" +
+                   FormatNumber(lo) + ", " + FormatNumber(hi) + (hi_open ? ")" : "]") + " " + unit);
+      };
+      if (k == 0) range(0.1, 1000, false, "s");
+      else if (k == 1) range(0, 360, true, "deg");
+      else if (k % 2 == 0) range(0, 100, false, (k - 2) / 2 < 3 ? "m/m" : "deg/m");
+      else range(-360, 360, false, "deg");
+    }
+    Rao6 r;
+    for (int j = 0; j < kDofs; ++j) {
+      const double amp = v[2 + 2 * j] * (j < 3 ? 1.0 : kDeg);
+      r[j] = std::polar(amp, -v[3 + 2 * j] * kDeg);
+    }
+    if (!rows.emplace(std::make_pair(v[0], v[1]), r).second) {
+      FailConfig(at + "period " + FormatNumber(v[0]) + " s, direction " + FormatNumber(v[1]) +
+                 " deg given twice");
+    }
+  }
+  if (!header_seen) FailConfig(file + ": no header; expected \"" + header + "\"");
+  RaoTable t;
+  std::vector<double> dirs_deg;
+  for (const auto& [key, r] : rows) {
+    if (t.periods_.empty() || t.periods_.back() != key.first) t.periods_.push_back(key.first);
+    if (std::find(dirs_deg.begin(), dirs_deg.end(), key.second) == dirs_deg.end()) {
+      dirs_deg.push_back(key.second);
+    }
+  }
+  std::sort(dirs_deg.begin(), dirs_deg.end());
+  if (t.periods_.size() < 2) {
+    FailConfig(file + ": " + std::to_string(t.periods_.size()) +
+               " period(s); at least 2 are needed");
+  }
+  // A full grid: a period without a direction's row would interpolate from the wrong one.
+  for (double p : t.periods_) {
+    for (double d : dirs_deg) {
+      const auto it = rows.find({p, d});
+      if (it == rows.end()) {
+        FailConfig(file + ": no row for period " + FormatNumber(p) + " s at direction " +
+                   FormatNumber(d) + " deg; every period needs every direction of the table (" +
+                   std::to_string(dirs_deg.size()) + " directions, " +
+                   std::to_string(t.periods_.size()) + " periods)");
+      }
+      t.values_.push_back(it->second);
+    }
+  }
+  for (size_t i = 0; i < dirs_deg.size(); ++i) {
+    const double next = i + 1 < dirs_deg.size() ? dirs_deg[i + 1] : dirs_deg[0] + 360.0;
+    if (next - dirs_deg[i] > 45.0 + 1e-9) {
+      FailConfig(file + ": directions leave a gap of " + FormatFigure(next - dirs_deg[i]) +
+                 " deg between " + FormatNumber(dirs_deg[i]) + " and " +
+                 FormatNumber(std::fmod(next, 360.0)) + " deg; give directions around the whole "
+                 "circle [0, 360) deg, at most 45 deg apart (a symmetric vessel's too)");
+    }
+  }
+  for (double d : dirs_deg) t.directions_.push_back(d * kDeg);
+  return t;
+}
+
+Rao6 RaoTable::At(double period, double direction) const {
+  // Period: clamped to the table, linear between rows.
+  const size_t np = periods_.size(), nd = directions_.size();
+  size_t i = 0;
+  double fp = 0;
+  if (period >= periods_.back()) {
+    i = np - 2;
+    fp = 1;
+  } else if (period > periods_.front()) {
+    i = std::upper_bound(periods_.begin(), periods_.end(), period) - periods_.begin() - 1;
+    fp = (period - periods_[i]) / (periods_[i + 1] - periods_[i]);
+  }
+  // Direction: circular.
+  double d = std::fmod(direction, 2 * kPi);
+  if (d < 0) d += 2 * kPi;
+  size_t j = nd - 1;
+  for (size_t k = 0; k + 1 < nd; ++k) {
+    if (d < directions_[k + 1]) {
+      j = k;
+      break;
+    }
+  }
+  if (d < directions_[0]) j = nd - 1;
+  const size_t j1 = (j + 1) % nd;
+  double lo = directions_[j], hi = directions_[j1];
+  if (hi <= lo) hi += 2 * kPi;
+  if (d < lo) d += 2 * kPi;
+  const double fd = nd == 1 ? 0.0 : (d - lo) / (hi - lo);
+  Rao6 out;
+  for (int k = 0; k < kDofs; ++k) {
+    const auto v = [&](size_t p, size_t q) { return values_[p * nd + q][k]; };
+    out[k] = (1 - fp) * ((1 - fd) * v(i, j) + fd * v(i, j1)) +
+             fp * ((1 - fd) * v(i + 1, j) + fd * v(i + 1, j1));
+  }
+  return out;
+}
+
+VesselMotion::VesselMotion(const SeaState& sea, const RaoTable& raos, double direction)
+    : ramp_(sea.params().ramp) {
+  if (sea.params().kind == SeaStateParams::Kind::kFile) {
+    FailConfig("sea.kind = file with vessel motion six_dof: a t,z record gives heave only; use "
+               "kind regular or irregular (the six motions follow from the RAO table)");
+  }
+  for (const WaveComponent& w : sea.SurfaceComponents()) {
+    Component c{w.omega, w.phase, raos.At(2 * kPi / w.omega, direction)};
+    for (auto& v : c.c) v *= w.amplitude;
+    components_.push_back(c);
+  }
+}
+
+namespace {
+
+// The ramped pose from the raw sums (q, q', q'' before the ramp).
+VesselPose Ramped(const VesselPose& raw, double t, double ramp) {
+  double r, rd, rdd;
+  SeaRamp(t, ramp, &r, &rd, &rdd);
+  VesselPose p;
+  for (int j = 0; j < kDofs; ++j) {
+    p.q[j] = r * raw.q[j];
+    p.qd[j] = rd * raw.q[j] + r * raw.qd[j];
+    p.qdd[j] = rdd * raw.q[j] + 2.0 * rd * raw.qd[j] + r * raw.qdd[j];
+  }
+  return p;
+}
+
+void Accumulate(const VesselMotion::Component& c, double cs, double sn, VesselPose* raw) {
+  const double w = c.omega;
+  for (int j = 0; j < kDofs; ++j) {
+    const double re = c.c[j].real(), im = c.c[j].imag();
+    const double q = re * cs - im * sn;  // Re(c e^{i theta})
+    raw->q[j] += q;
+    raw->qd[j] += -w * (re * sn + im * cs);
+    raw->qdd[j] += -w * w * q;
+  }
+}
+
+}  // namespace
+
+VesselPose VesselMotion::At(double t) const {
+  VesselPose raw;
+  for (const Component& c : components_) {
+    const double arg = c.omega * t + c.phase;
+    Accumulate(c, std::cos(arg), std::sin(arg), &raw);
+  }
+  return Ramped(raw, t, ramp_);
+}
+
+VesselMotionStepper::VesselMotionStepper(const VesselMotion* motion, double dt)
+    : motion_(motion), dt_(dt) {
+  std::vector<double> omega, phase;
+  for (const VesselMotion::Component& c : motion->components()) {
+    omega.push_back(c.omega);
+    phase.push_back(c.phase);
+  }
+  bank_ = PhasorBank(std::move(omega), std::move(phase), dt);
+}
+
+VesselPose VesselMotionStepper::At(double t) {
+  const long step = std::lround(t / dt_);
+  if (!(dt_ > 0) || std::abs(t - step * dt_) > 1e-6 * dt_) {
+    step_ = -2;
+    return motion_->At(t);
+  }
+  if (step == step_) return last_;
+  bank_.Seek(step);
+  VesselPose raw;
+  const auto& comps = motion_->components();
+  for (size_t i = 0; i < comps.size(); ++i) Accumulate(comps[i], bank_.c()[i], bank_.s()[i], &raw);
+  step_ = step;
+  last_ = Ramped(raw, step * dt_, motion_->ramp());
+  return last_;
+}
+
+Rotation Rotation::FromEuler(double roll, double pitch, double yaw) {
+  const double cf = std::cos(roll), sf = std::sin(roll);
+  const double ct = std::cos(pitch), st = std::sin(pitch);
+  const double cp = std::cos(yaw), sp = std::sin(yaw);
+  return {{{cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf},
+           {sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf},
+           {-st, ct * sf, ct * cf}}};
+}
+
+std::array<double, 3> Rotation::Apply(const std::array<double, 3>& v) const {
+  std::array<double, 3> out{};
+  for (int i = 0; i < 3; ++i) out[i] = m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2];
+  return out;
+}
+
+void BodyRates(const VesselPose& p, std::array<double, 3>* omega, std::array<double, 3>* alpha) {
+  const double f = p.q[3], th = p.q[4];
+  const double fd = p.qd[3], thd = p.qd[4], psd = p.qd[5];
+  const double fdd = p.qdd[3], thdd = p.qdd[4], psdd = p.qdd[5];
+  const double cf = std::cos(f), sf = std::sin(f), ct = std::cos(th), st = std::sin(th);
+  // omega_body = E(phi, theta) (phi', theta', psi') for R = Rz Ry Rx; alpha its derivative.
+  *omega = {fd - psd * st, thd * cf + psd * ct * sf, -thd * sf + psd * ct * cf};
+  *alpha = {fdd - psdd * st - psd * thd * ct,
+            thdd * cf - thd * fd * sf + psdd * ct * sf - psd * thd * st * sf + psd * fd * ct * cf,
+            -thdd * sf - thd * fd * cf + psdd * ct * cf - psd * thd * st * cf - psd * fd * ct * sf};
+}
+
+std::array<double, 4> EulerQuaternion(double roll, double pitch, double yaw) {
+  const double cf = std::cos(roll / 2), sf = std::sin(roll / 2);
+  const double ct = std::cos(pitch / 2), st = std::sin(pitch / 2);
+  const double cp = std::cos(yaw / 2), sp = std::sin(yaw / 2);
+  return {cf * ct * cp + sf * st * sp, sf * ct * cp - cf * st * sp, cf * st * cp + sf * ct * sp,
+          cf * ct * sp - sf * st * cp};
+}
+
+void RollPitch(const Rotation& r, double* roll, double* pitch) {
+  *pitch = -std::asin(std::clamp(r.m[2][0], -1.0, 1.0));
+  *roll = std::atan2(r.m[2][1], r.m[2][2]);
+}
+
+double RemoteHeave(double heave, double roll, double pitch, const std::array<double, 3>& lever) {
+  const double cf = std::cos(roll), sf = std::sin(roll);
+  const double ct = std::cos(pitch), st = std::sin(pitch);
+  return heave - st * lever[0] + ct * sf * lever[1] + (ct * cf - 1.0) * lever[2];
+}
+
+}  // namespace ahc

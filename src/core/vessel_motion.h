@@ -1,0 +1,126 @@
+// Vessel motion in six degrees of freedom from displacement RAOs (issue #16), and the rigid-body
+// kinematics of a point on the vessel (the crane tip, the MRU).
+//
+// Frames: world z up, z = 0 at mean sea level. The vessel frame: x forward (bow), y to port,
+// z up, origin at the vessel's reference point (the RAO origin). Motions at that point:
+// surge, sway, heave [m] in the world frame and roll, pitch, yaw [rad] as Z-Y-X Euler angles,
+// R = Rz(yaw) Ry(pitch) Rx(roll): roll positive port up, pitch positive bow down, yaw positive
+// bow to port.
+// Waves: long-crested, travelling toward `direction` [deg] in the vessel frame, counter-clockwise
+// from the bow (0 following, 90 beam waves from starboard, 180 head), the convention of OrcaFlex
+// and WAMIT (beta: angle of propagation to the x axis).
+// Motion of DOF j from the wave components eta = sum_i a_i cos(omega_i t + phase_i) at the
+// reference point:  q_j(t) = r(t) sum_i Re(R_j(omega_i, beta) a_i e^{i(omega_i t + phase_i)}),
+// R_j = |R_j| e^{-i lag_j}, with r(t) the sea's C2 start-up ramp.
+#ifndef AHC_CORE_VESSEL_MOTION_H_
+#define AHC_CORE_VESSEL_MOTION_H_
+
+#include <array>
+#include <complex>
+#include <istream>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/params.h"
+#include "core/sea_state.h"
+
+namespace ahc {
+
+constexpr int kDofs = 6;  // surge, sway, heave, roll, pitch, yaw
+using Rao6 = std::array<std::complex<double>, kDofs>;  // translations m/m, rotations rad/m
+
+// A displacement-RAO table, read from a CSV (layout in plugin/README.md, "RAO tables"):
+//   period,direction,surge_amp,surge_phase,sway_amp,...,yaw_amp,yaw_phase
+// period [s], direction [deg, the convention above], amplitudes [m/m] and [deg/m], phases [deg,
+// lag]. A full grid: every period with every direction, directions in [0, 360) around the whole
+// circle (no gap over 45 deg).
+class RaoTable {
+ public:
+  static RaoTable Read(const std::string& path, const std::string& what);  // throws ConfigError
+  static RaoTable Parse(std::istream& in, const std::string& path, const std::string& what);
+
+  // Interpolated linearly in period and (circularly) in direction, on the complex values;
+  // periods outside the table take its end values. direction in rad.
+  Rao6 At(double period, double direction) const;
+
+  const std::vector<double>& periods() const { return periods_; }
+  const std::vector<double>& directions() const { return directions_; }  // [rad]
+
+ private:
+  std::vector<double> periods_, directions_;
+  std::vector<Rao6> values_;  // period-major
+};
+
+struct VesselMotionParams {
+  enum class Motion { kHeave, kSixDof };
+  Motion motion = Motion::kHeave;
+  std::string rao_file;  // six_dof: the RAO table
+  static std::span<const ParamSpec> Specs();
+  static VesselMotionParams From(const ParamSet& set);
+};
+
+// Position, velocity and acceleration of the six motions (surge..yaw).
+struct VesselPose {
+  std::array<double, kDofs> q{}, qd{}, qdd{};
+};
+
+// The six motions of a sea state through an RAO table: immutable, shared by threads.
+class VesselMotion {
+ public:
+  // `direction` [rad]. The sea's surface components (SeaState::SurfaceComponents(); a regular
+  // sea's amplitude is the wave amplitude here). Throws ConfigError for a file sea (heave only).
+  VesselMotion(const SeaState& sea, const RaoTable& raos, double direction);
+
+  VesselPose At(double t) const;  // ramp included
+  // The complex motion amplitude of DOF j per component (R_j a_i, before the wave phase).
+  struct Component {
+    double omega, phase;
+    Rao6 c;
+  };
+  const std::vector<Component>& components() const { return components_; }
+  double ramp() const { return ramp_; }
+
+ private:
+  std::vector<Component> components_;
+  double ramp_;
+};
+
+// The same stepped at a fixed dt as rotating phasors (HeaveStepper's scheme: exact at every
+// multiple of kResync steps, a function of the step alone).
+class VesselMotionStepper {
+ public:
+  VesselMotionStepper(const VesselMotion* motion, double dt);
+  VesselPose At(double t);
+  double dt() const { return dt_; }
+
+ private:
+  const VesselMotion* motion_;
+  double dt_;
+  PhasorBank bank_;
+  long step_ = -2;
+  VesselPose last_;
+};
+
+// Rigid-body kinematics of the vessel frame (Z-Y-X Euler angles).
+struct Rotation {
+  double m[3][3];
+  static Rotation FromEuler(double roll, double pitch, double yaw);
+  std::array<double, 3> Apply(const std::array<double, 3>& v) const;
+};
+// Body-frame angular velocity and acceleration from the Euler angles and their rates.
+void BodyRates(const VesselPose& p, std::array<double, 3>* omega, std::array<double, 3>* alpha);
+// Quaternion (w, x, y, z) of R.
+std::array<double, 4> EulerQuaternion(double roll, double pitch, double yaw);
+// Roll and pitch of a rotation, the inverse of FromEuler for |pitch| < 90 deg.
+void RollPitch(const Rotation& r, double* roll, double* pitch);
+
+// The heave of a point at `lever` (vessel frame) from the heave, roll and pitch measured at
+// another point (the MRU), lever = r_point - r_mru. Exact (no small-angle form): the vertical
+// row of R is (-sin pitch, cos pitch sin roll, cos pitch cos roll), free of yaw, so
+//   z_point = z_mru + (-sin(theta) lx + cos(theta) sin(phi) ly + (cos(theta) cos(phi) - 1) lz).
+double RemoteHeave(double heave, double roll, double pitch, const std::array<double, 3>& lever);
+
+}  // namespace ahc
+
+#endif  // AHC_CORE_VESSEL_MOTION_H_
