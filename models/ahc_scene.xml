@@ -30,6 +30,9 @@
         <config key="period" value="8"/>
         <config key="ramp" value="10"/>
         <config key="joint" value="vessel_heave"/>
+        <!-- motion heave: the vessel only heaves (its slide joint). vessel.motion = six_dof in a
+             scenario makes the joint free and drives all six motions from this RAO table. -->
+        <config key="rao_file" value="rao/supply_vessel.csv"/>
       </instance>
     </plugin>
     <plugin plugin="ahc.cable">
@@ -249,6 +252,26 @@
   <sensor>
     <plugin name="crane_tip_z" plugin="ahc.heave" objtype="site" objname="crane_tip"/>
     <plugin name="payload_z" plugin="ahc.heave" objtype="site" objname="payload_cog"/>
+    <!-- horizontal motion (world axes, from the reference pose) and the vessel's attitude: the
+         payload's swing is its offset from below the sheave, payload_x/y - crane_tip_x/y -->
+    <plugin name="crane_tip_x" plugin="ahc.heave" objtype="site" objname="crane_tip">
+      <config key="quantity" value="x"/>
+    </plugin>
+    <plugin name="crane_tip_y" plugin="ahc.heave" objtype="site" objname="crane_tip">
+      <config key="quantity" value="y"/>
+    </plugin>
+    <plugin name="payload_x" plugin="ahc.heave" objtype="site" objname="payload_cog">
+      <config key="quantity" value="x"/>
+    </plugin>
+    <plugin name="payload_y" plugin="ahc.heave" objtype="site" objname="payload_cog">
+      <config key="quantity" value="y"/>
+    </plugin>
+    <plugin name="vessel_roll" plugin="ahc.heave" objtype="site" objname="crane_tip">
+      <config key="quantity" value="roll"/>
+    </plugin>
+    <plugin name="vessel_pitch" plugin="ahc.heave" objtype="site" objname="crane_tip">
+      <config key="quantity" value="pitch"/>
+    </plugin>
     <plugin name="heave_ref" instance="vessel"/>
     <jointpos name="piston_pos" joint="rod"/>
     <jointvel name="piston_vel" joint="rod"/>

@@ -18,6 +18,7 @@
 #include "src/core/params.h"
 #include "src/core/predictor.h"
 #include "src/core/sea_state.h"
+#include "src/core/vessel_motion.h"
 #include "src/core/water.h"
 #include "src/core/winch.h"
 #include "src/core/wire_rope.h"
@@ -25,7 +26,9 @@
 namespace ahc::plugin {
 
 inline constexpr ParamSpec kVesselMapping[] = {
-    Text("joint", "vessel_heave", "the vessel's vertical slide joint"),
+    Text("joint", "vessel_heave",
+         "the vessel's joint: a vertical slide joint (motion heave) or a free joint (heave or "
+         "six_dof) of a body in the world"),
 };
 inline constexpr ParamSpec kCableMapping[] = {
     Text("tendon", "cable", "the spatial tendon along which the rope runs"),
@@ -72,12 +75,22 @@ inline constexpr ParamSpec kCylinderMapping[] = {
 };
 inline constexpr ParamSpec kControllerMapping[] = {
     Text("heave_joint", "vessel_heave",
-         "slide joint whose position, velocity, acceleration are the crane-tip heave w (empty: 0)"),
+         "an ahc.vessel's joint: a slide joint's position, velocity, acceleration are the "
+         "crane-tip heave w; a free joint's six motions give the heave of crane_tip_site "
+         "(empty: 0)"),
     Text("tension_sensor", "cable_tension", "sensor of the measured rope tension (empty: 0)"),
     Choice("heave_source", "joint", "joint|mru",
            "joint: the true heave of heave_joint; mru: the MRU model (delay, noise) + predictor"),
     Choice("prediction", "on", "on|off",
            "mru: SMOPA predicts one MRU delay ahead (off: the delayed estimate is used)"),
+    Text("crane_tip_site", "crane_tip",
+         "six-DOF vessel (heave_joint free): the site whose heave is compensated; its position in "
+         "the vessel frame at load is the controller's nominal geometry"),
+};
+inline constexpr ParamSpec kHeaveSensorAttributes[] = {
+    Choice("quantity", "z", "x|y|z|roll|pitch",
+           "x, y, z: the site's displacement from its reference pose along the world axes [m]; "
+           "roll, pitch: its frame's Z-Y-X angles from its reference orientation [rad]"),
 };
 inline constexpr ParamSpec kCylinderSensorAttributes[] = {
     Text("actuator", "cylinder", "the ahc.cylinder actuator to read"),
@@ -129,8 +142,9 @@ struct PluginAttributes {
 
 inline std::vector<PluginAttributes> AllPluginAttributes() {
   return {
-      {"ahc.vessel", "prescribed vessel heave from the sea state (regular, JONSWAP + RAO, file)",
-       {SeaStateParams::Specs(), kVesselMapping}},
+      {"ahc.vessel", "prescribed vessel motion from the sea state: heave (regular, JONSWAP + RAO, "
+       "file) or six DOF from an RAO table",
+       {SeaStateParams::Specs(), VesselMotionParams::Specs(), kVesselMapping}},
       {"ahc.cable", "tension-only elastic hoisting rope along a spatial tendon",
        {RopeParams::Specs(), kCableMapping}},
       {"ahc.rope", "wire rope with mass: lumped nodes below the sheave, a tendon above it",
@@ -145,10 +159,12 @@ inline std::vector<PluginAttributes> AllPluginAttributes() {
         kCylinderMapping}},
       {"ahc.controller", "state-constrained VS controller: its own nominal model, gains, bounds",
        {ControllerParams::Specs(), kControllerMapping, MruParams::Specs(),
+        RemoteHeaveParams::Specs(),
         PredictorParams::Specs(), FaultDetectionParams::Specs(), SensorFaultParams::Specs()}},
       {"ahc.cylinder_sensor", "sensor: every quantity of an ahc.cylinder actuator and its controller",
        {kCylinderSensorAttributes}},
-      {"ahc.heave", "sensor: vertical displacement of a site from its reference pose", {}},
+      {"ahc.heave", "sensor: displacement of a site from its reference pose, or its roll and pitch",
+       {kHeaveSensorAttributes}},
   };
 }
 

@@ -30,6 +30,7 @@ ahc_mujoco_test(hydro_test)
 ahc_mujoco_test(campaign_test)
 ahc_mujoco_test(hardening_test)
 ahc_mujoco_test(fault_test)
+ahc_mujoco_test(six_dof_test)
 
 # Benchmark: prints figures, never a pass/fail test. Run: build/bin/ahc_bench
 add_executable(ahc_bench bench.cc)

@@ -630,11 +630,14 @@ TEST(Cli, RunFolderDescribesItsRun) {
 }
 
 // scenario.resolved.yaml holds every key the run ran with (the model's values included): run
-// again from it, the rig with a --set and the splash lift (rope, winch, water), the time series
-// are byte-identical.
+// again from it, the rig with a --set, the rig in six DOF through the MRU and the splash lift
+// (rope, winch, water), the time series are byte-identical.
 TEST(Runner, ResolvedScenarioRerunsTheRun) {
   const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
       {"default.yaml", {"duration=3", "settle=1", "sea.amplitude=0.3"}},
+      {"default.yaml", {"duration=3", "settle=1", "vessel.motion=six_dof", "sea.direction=60",
+                        "mru.position=[-4.3, 0, 2.8]", "mru.angle_noise=0.0002",
+                        "controller.lever_arm_error=[0, 0.5, 0]"}},
       {"splash.yaml", {"duration=8", "settle=2", "winch.start=1", "winch.speed=1"}}};
   for (const auto& [file, sets] : cases) {
     const Scenario s = LoadScenario(kSource + "/models/scenarios/" + file, sets);
@@ -646,7 +649,9 @@ TEST(Runner, ResolvedScenarioRerunsTheRun) {
     // absolute path).
     const fs::path moved = TempDir("resolved_moved"), c = TempDir("resolved_c");
     fs::create_directories(moved);
-    for (const char* f : {"scenario.resolved.yaml", "model.xml"}) fs::copy_file(a / f, moved / f);
+    for (const char* f : {"scenario.resolved.yaml", "model.xml", "vessel_rao.csv"}) {
+      if (fs::exists(a / f)) fs::copy_file(a / f, moved / f);
+    }
     EXPECT_EQ(Slurp(a / "model.xml").find(kSource), std::string::npos);
     RunScenario(LoadScenario((moved / "scenario.resolved.yaml").string(), {}), c.string(),
                 RunOptions::DataOnly());

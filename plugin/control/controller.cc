@@ -142,8 +142,11 @@ ControllerBlock::Wiring ControllerBlock::Wire(const mjModel* m, int instance,
                  (driven.empty() ? std::string("the model has no ahc.vessel")
                                  : "allowed: the joint an ahc.vessel drives (" + vessels + ")"));
     }
+    w.heave_joint = hj;
     w.heave_qpos = m->jnt_qposadr[hj];
     w.heave_dof = m->jnt_dofadr[hj];
+    w.heave_free = m->jnt_type[hj] == mjJNT_FREE;
+    if (w.heave_free) w.heave_z0 = m->qpos0[w.heave_qpos + 2];
   }
   if (!map.Text("tension_sensor").empty()) {
     const int ts = RequireId(m, mjOBJ_SENSOR, map.Text("tension_sensor"), Attr("tension_sensor"));
@@ -187,12 +190,107 @@ std::unique_ptr<ControllerBlock> ControllerBlock::Create(const mjModel* m, int i
     p.rope_damping_ratio = st.rope_damping_ratio;
   }
   const double x_min = m->jnt_range[2 * joint], x_max = m->jnt_range[2 * joint + 1];
+  Geometry g = Locate(m, instance, w);
   return std::unique_ptr<ControllerBlock>(
-      new ControllerBlock(VsController(p, x_min, x_max), w, layout));
+      new ControllerBlock(VsController(p, x_min, x_max), w, layout, g));
 }
 
-ControllerBlock::ControllerBlock(VsController law, Wiring wiring, ControllerLayout layout)
-    : law_(std::move(law)), wiring_(wiring), layout_(std::move(layout)) {
+ControllerBlock::Geometry ControllerBlock::Locate(const mjModel* m, int instance,
+                                                  const Wiring& w) {
+  Geometry g;
+  g.remote = RemoteHeaveParams::From(ReadConfig(m, instance, RemoteHeaveParams::Specs(), kName));
+  if (!w.heave_free) return g;
+  const int vessel = m->jnt_bodyid[w.heave_joint];
+  const ParamSet map = ReadConfig(m, instance, kControllerMapping, kName);
+  const int site = RequireId(m, mjOBJ_SITE, map.Text("crane_tip_site"), Attr("crane_tip_site"));
+  // The site in the vessel frame at qpos0: the body frames composed up to the vessel's.
+  mjtNum pos[3];
+  mju_copy3(pos, m->site_pos + 3 * site);
+  int b = m->site_bodyid[site];
+  for (; b != vessel && b > 0; b = m->body_parentid[b]) {
+    mjtNum rotated[3];
+    mju_rotVecQuat(rotated, pos, m->body_quat + 4 * b);
+    mju_add3(pos, rotated, m->body_pos + 3 * b);
+  }
+  if (b != vessel) {
+    FailConfig(Attr("crane_tip_site") + " = \"" + map.Text("crane_tip_site") +
+               "\": not on the vessel (the body of heave_joint, \"" +
+               mj_id2name(m, mjOBJ_BODY, vessel) + "\", or a body below it)");
+  }
+  for (int i = 0; i < 3; ++i) {
+    g.tip[i] = pos[i] + g.remote.lever_error[i];
+    g.lever[i] = g.tip[i] - g.remote.mru_position[i];
+  }
+  // The MRU is mounted on the vessel: inside one of its body's geoms.
+  const std::array<double, 3>& r = g.remote.mru_position;
+  bool inside = false;
+  for (int k = 0; k < m->ngeom && !inside; ++k) {
+    if (m->geom_bodyid[k] != vessel) continue;
+    mjtNum rel[3] = {r[0] - m->geom_pos[3 * k], r[1] - m->geom_pos[3 * k + 1],
+                     r[2] - m->geom_pos[3 * k + 2]};
+    mjtNum local[3], inverse[4];
+    mju_negQuat(inverse, m->geom_quat + 4 * k);
+    mju_rotVecQuat(local, rel, inverse);
+    const mjtNum* box = m->geom_aabb + 6 * k;
+    inside = true;
+    for (int i = 0; i < 3; ++i) inside = inside && std::abs(local[i] - box[i]) <= box[3 + i] + 1e-9;
+  }
+  if (!inside) {
+    FailConfig(std::string(kName) + " attributes mru_x, mru_y, mru_z = (" + FormatNumber(r[0]) +
+               ", " + FormatNumber(r[1]) + ", " + FormatNumber(r[2]) +
+               ") m: outside the vessel (inside none of the geoms of body \"" +
+               mj_id2name(m, mjOBJ_BODY, vessel) + "\"); allowed: a point of the hull or the "
+               "deck, in the vessel frame");
+  }
+  return g;
+}
+
+double ControllerBlock::MruInput(const mjData* d, long k) const {
+  const mjtNum* q = d->qpos + wiring_.heave_qpos;
+  if (!wiring_.heave_free) return q[0];
+  mjtNum rot[9];
+  mju_quat2Mat(rot, q + 3);
+  const std::array<double, 3>& r = geometry_.remote.mru_position;
+  const double heave =
+      q[2] - wiring_.heave_z0 + rot[6] * r[0] + rot[7] * r[1] + (rot[8] - 1) * r[2];
+  if (!geometry_.remote.remote) return heave;
+  Rotation rr;
+  for (int i = 0; i < 9; ++i) rr.m[i / 3][i % 3] = rot[i];
+  double roll, pitch;
+  RollPitch(rr, &roll, &pitch);
+  const double sigma = geometry_.remote.angle_noise;
+  if (sigma > 0) {
+    // Its own stream: the heave's noise is drawn from (seed, k) in MruParams::Output.
+    const uint64_t seed = layout_.mru.seed ^ 0x9e3779b97f4a7c15ull;
+    roll += sigma * GaussianNoise(seed, 2 * static_cast<uint64_t>(k));
+    pitch += sigma * GaussianNoise(seed, 2 * static_cast<uint64_t>(k) + 1);
+  }
+  return RemoteHeave(heave, roll, pitch, geometry_.lever);
+}
+
+void ControllerBlock::TipHeave(const mjData* d, ControlInput* in) const {
+  const mjtNum* q = d->qpos + wiring_.heave_qpos;
+  const mjtNum* v = d->qvel + wiring_.heave_dof;
+  const mjtNum* a = d->qacc + wiring_.heave_dof;
+  const std::array<double, 3> tip =
+      geometry_.remote.remote ? geometry_.tip : std::array<double, 3>{0, 0, 0};
+  mjtNum rot[9], r[3], w[3], alpha[3], wr[3], ar[3], wwr[3];
+  mju_quat2Mat(rot, q + 3);
+  mju_mulMatVec3(r, rot, tip.data());
+  mju_mulMatVec3(w, rot, v + 3);  // body -> world
+  mju_mulMatVec3(alpha, rot, a + 3);
+  mju_cross(wr, w, r);
+  mju_cross(ar, alpha, r);
+  mju_cross(wwr, w, wr);
+  in->heave = q[2] - wiring_.heave_z0 + r[2] - tip[2];
+  in->heave_rate = v[2] + wr[2];
+  in->heave_accel = a[2] + ar[2] + wwr[2];
+}
+
+ControllerBlock::ControllerBlock(VsController law, Wiring wiring, ControllerLayout layout,
+                                 Geometry geometry)
+    : law_(std::move(law)), wiring_(wiring), layout_(std::move(layout)),
+      geometry_(geometry) {
   const ControllerParams& p = law_.params();
   if (p.plans()) planner_ = std::make_shared<ReferencePlanner>(p.PlannerConfig());
   if (!layout_.mru_enabled) return;
@@ -240,7 +338,7 @@ void ControllerBlock::SampleMru(const mjModel*, mjData* d, mjtNum* state, long s
   if (step % wiring_.mru_period_steps == 0) {
     const long k = static_cast<long>(s.count);
     const double measured = layout_.mru.Sample(state + layout_.line, layout_.delay, k,
-                                               d->qpos[wiring_.heave_qpos], d->time, s.measured);
+                                               MruInput(d, k), d->time, s.measured);
     // The receiver's checks (src/core/faults.h): a NaN sample (dropout) and a spike (a step from
     // the last accepted sample faster than fault_mru_max_rate) do not reach SMOPA.
     const double since = s.accepted_time < 0 ? INFINITY : d->time - s.accepted_time;
@@ -297,6 +395,8 @@ void ControllerBlock::Advance(const mjModel* m, mjData* d, int instance) const {
   in.spool = cyl.spool;
   if (layout_.mru_enabled) {
     SampleMru(m, d, state, step, &in);
+  } else if (wiring_.heave_free) {
+    TipHeave(d, &in);
   } else if (wiring_.heave_qpos >= 0) {
     in.heave = d->qpos[wiring_.heave_qpos];
     in.heave_rate = d->qvel[wiring_.heave_dof];

@@ -12,7 +12,8 @@
 //   No capabilities. advance: at every control tick (the control period is a multiple of the
 //     timestep) the law reads what a real controller measures: the rod's position and velocity
 //     (its joint), both chamber pressures (the cylinder's state), the `tension_sensor`, the
-//     `heave_joint` (true heave, or through the MRU model and SMOPA), and the cylinder's ctrl as
+//     `heave_joint` (true heave, or through the MRU model and SMOPA; a free joint's six motions
+//     give the heave of `crane_tip_site` through the nominal lever arm), and the cylinder's ctrl as
 //     the compensation switch (<= -0.5 off). For fault detection (src/core/faults.h) it also
 //     reads the supply-line pressure and the spool position, as a transducer and an LVDT would
 //     (the cylinder's own values), and its MRU and tension inputs carry their injected faults
@@ -28,6 +29,7 @@
 #ifndef AHC_PLUGIN_CONTROL_CONTROLLER_H_
 #define AHC_PLUGIN_CONTROL_CONTROLLER_H_
 
+#include <array>
 #include <memory>
 #include <span>
 #include <vector>
@@ -37,6 +39,7 @@
 #include "src/core/controller.h"
 #include "src/core/predictor.h"
 #include "src/core/state_fields.h"
+#include "src/core/vessel_motion.h"
 
 namespace ahc::plugin {
 
@@ -103,11 +106,26 @@ class ControllerBlock {
     int rod_qpos = -1, rod_dof = -1;  // the rod's slide joint
     int cylinder = -1;                // the ahc.cylinder instance it commands
     int ctrl = -1;                    // that actuator's ctrl (the compensation switch)
-    int heave_qpos = -1, heave_dof = -1;
+    int heave_joint = -1, heave_qpos = -1, heave_dof = -1;
+    bool heave_free = false;  // the vessel's free joint (six DOF): the crane tip's heave from it
+    double heave_z0 = 0;      // its qpos0 height [m]
     int tension_adr = -1;
     long period_steps = 1, mru_period_steps = 0;
   };
-  ControllerBlock(VsController law, Wiring wiring, ControllerLayout layout);
+  // The controller's geometry on a six-DOF vessel (vessel frame): its nominal crane tip and MRU.
+  struct Geometry {
+    RemoteHeaveParams remote;
+    std::array<double, 3> tip{};    // nominal crane tip (the site + lever_arm_error) [m]
+    std::array<double, 3> lever{};  // nominal crane tip - MRU [m]
+  };
+  ControllerBlock(VsController law, Wiring wiring, ControllerLayout layout, Geometry geometry);
+  static Geometry Locate(const mjModel* m, int instance, const Wiring& w);
+  // What the MRU senses at sample k on a six-DOF vessel: its heave, roll and pitch (with their
+  // noise) turned into the crane tip's heave with the nominal lever arm (remote_heave on), or its
+  // own heave (off). A slide joint's heave as it is.
+  double MruInput(const mjData* d, long k) const;
+  // The true crane-tip heave, rate and acceleration from the vessel's free joint (joint source).
+  void TipHeave(const mjData* d, ControlInput* in) const;
   static Wiring Wire(const mjModel* m, int instance, const ControllerParams& p,
                      const ControllerLayout& layout);
   // The MRU sample at this tick (a new one every MRU period) and the heave it gives the law.
@@ -116,6 +134,7 @@ class ControllerBlock {
   VsController law_;
   Wiring wiring_;
   ControllerLayout layout_;
+  Geometry geometry_;
   std::vector<double> predictor_initial_;  // SMOPA's state after its Reset()
   // Scratch owned by this mjData (plugin_data): SMOPA's working copy (its state is Loaded and
   // Saved around each sample), the planner's workspace (every solve starts cold) and SMOPA's

@@ -17,22 +17,90 @@ constexpr char kName[] = "ahc.vessel";
 
 std::unique_ptr<Vessel> Vessel::Create(const mjModel* m, int instance) {
   const ParamSet sea_set = ReadConfig(m, instance, SeaStateParams::Specs(), kName);
+  const ParamSet motion_set = ReadConfig(m, instance, VesselMotionParams::Specs(), kName);
   const ParamSet map_set = ReadConfig(m, instance, kVesselMapping, kName);
-  SeaState sea(SeaStateParams::From(sea_set));
+  const SeaStateParams sea_params = SeaStateParams::From(sea_set);
+  const VesselMotionParams motion = VesselMotionParams::From(motion_set);
+  SeaState sea(sea_params);
   const std::string joint_attr = std::string(kName) + " attribute 'joint'";
-  const int joint = RequireId(m, mjOBJ_JOINT, map_set.Text("joint"), joint_attr);
-  if (m->jnt_type[joint] != mjJNT_SLIDE) {
-    FailConfig(joint_attr + " = \"" + map_set.Text("joint") + "\": must be a slide joint");
+  const std::string joint_name = map_set.Text("joint");
+  const int joint = RequireId(m, mjOBJ_JOINT, joint_name, joint_attr);
+  const int body = m->jnt_bodyid[joint];
+  const bool in_world = body > 0 && m->body_parentid[body] == 0;
+  const bool six_dof = motion.motion == VesselMotionParams::Motion::kSixDof;
+  if (m->jnt_type[joint] == mjJNT_FREE) {
+    const mjtNum* q = m->body_quat + 4 * body;
+    if (q[0] != 1 || q[1] != 0 || q[2] != 0 || q[3] != 0) {
+      FailConfig(joint_attr + " = \"" + joint_name + "\": the free joint's body must not be "
+                 "rotated (its frame is the vessel frame: x forward, y to port, z up)");
+    }
+  } else {
+    if (six_dof) {
+      FailConfig(std::string(kName) + " attribute motion = six_dof: joint \"" + joint_name +
+                 "\" is a " + (m->jnt_type[joint] == mjJNT_SLIDE ? "slide" : "non-free") +
+                 " joint, which can only heave; give the vessel body a free joint "
+                 "(<freejoint name=\"" + joint_name + "\"/>), or motion = heave");
+    }
+    const mjtNum* axis = m->jnt_axis + 3 * joint;
+    if (m->jnt_type[joint] != mjJNT_SLIDE) {
+      FailConfig(joint_attr + " = \"" + joint_name + "\": must be a slide joint or a free joint");
+    }
+    if (axis[0] != 0 || axis[1] != 0 || axis[2] != 1 || !in_world) {
+      FailConfig(joint_attr + " = \"" + joint_name +
+                 "\": must be a vertical (axis 0 0 1) slide joint of a body in the world");
+    }
   }
-  const mjtNum* axis = m->jnt_axis + 3 * joint;
-  if (axis[0] != 0 || axis[1] != 0 || axis[2] != 1 || m->jnt_bodyid[joint] == 0 ||
-      m->body_parentid[m->jnt_bodyid[joint]] != 0) {
-    FailConfig(joint_attr + " = \"" + map_set.Text("joint") +
-               "\": must be a vertical (axis 0 0 1) slide joint of a body in the world");
+  std::optional<VesselMotion> six;
+  if (six_dof) {
+    const RaoTable table =
+        RaoTable::Read(motion.rao_file, std::string(kName) + " attribute rao_file");
+    six.emplace(sea, table, sea_params.direction);
   }
-  const double mass = m->body_subtreemass[m->jnt_bodyid[joint]];
-  return std::unique_ptr<Vessel>(
-      new Vessel(std::move(sea), m->jnt_qposadr[joint], m->jnt_dofadr[joint], mass));
+  return std::unique_ptr<Vessel>(new Vessel(std::move(sea), std::move(six), joint, m));
+}
+
+Vessel::Vessel(SeaState sea, std::optional<VesselMotion> motion, int joint, const mjModel* m)
+    : sea_(std::move(sea)), motion_(std::move(motion)), free_(m->jnt_type[joint] == mjJNT_FREE),
+      body_(m->jnt_bodyid[joint]), qpos_adr_(m->jnt_qposadr[joint]),
+      dof_adr_(m->jnt_dofadr[joint]), subtree_mass_(m->body_subtreemass[m->jnt_bodyid[joint]]) {
+  for (int i = 0; i < 3; ++i) origin_[i] = m->body_pos[3 * body_ + i];
+  if (!free_) return;
+  // The subtree at qpos0 in the vessel frame: every body below the vessel's, composed.
+  std::vector<std::array<mjtNum, 7>> frame(m->nbody);  // position, quaternion
+  frame[body_] = {0, 0, 0, 1, 0, 0, 0};
+  std::vector<bool> inside(m->nbody, false);
+  inside[body_] = true;
+  double com[3] = {0, 0, 0};
+  for (int b = body_; b < m->nbody; ++b) {
+    if (b != body_) {
+      const int parent = m->body_parentid[b];
+      if (!inside[parent]) continue;
+      inside[b] = true;
+      mjtNum rotated[3];
+      mju_rotVecQuat(rotated, m->body_pos + 3 * b, frame[parent].data() + 3);
+      for (int i = 0; i < 3; ++i) frame[b][i] = frame[parent][i] + rotated[i];
+      mju_mulQuat(frame[b].data() + 3, frame[parent].data() + 3, m->body_quat + 4 * b);
+    }
+    const double mass = m->body_mass[b];
+    mjtNum r[3], qi[4], rot[9];
+    mju_rotVecQuat(r, m->body_ipos + 3 * b, frame[b].data() + 3);
+    for (int i = 0; i < 3; ++i) r[i] += frame[b][i];
+    mju_mulQuat(qi, frame[b].data() + 3, m->body_iquat + 4 * b);
+    mju_quat2Mat(rot, qi);
+    const double r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    for (int i = 0; i < 3; ++i) {
+      com[i] += mass * r[i];
+      for (int j = 0; j < 3; ++j) {
+        double own = 0;
+        for (int k = 0; k < 3; ++k) {
+          own += rot[3 * i + k] * m->body_inertia[3 * b + k] * rot[3 * j + k];
+        }
+        inertia_.about_origin[i][j] += own + mass * ((i == j ? r2 : 0.0) - r[i] * r[j]);
+      }
+    }
+    inertia_.mass += mass;
+  }
+  for (int i = 0; i < 3; ++i) inertia_.com[i] = com[i] / inertia_.mass;
 }
 
 HeaveSample Vessel::HeaveAt(const mjModel* m, double t) const {
@@ -42,24 +110,98 @@ HeaveSample Vessel::HeaveAt(const mjModel* m, double t) const {
   return stepper_->At(t);
 }
 
+VesselPose Vessel::PoseAt(const mjModel* m, double t) const {
+  if (!motion_) {
+    const HeaveSample s = HeaveAt(m, t);
+    VesselPose p;
+    p.q[2] = s.z;
+    p.qd[2] = s.zd;
+    p.qdd[2] = s.zdd;
+    return p;
+  }
+  if (!motion_stepper_ || motion_stepper_->dt() != m->opt.timestep) {
+    motion_stepper_ = std::make_unique<VesselMotionStepper>(&*motion_, m->opt.timestep);
+  }
+  return motion_stepper_->At(t);
+}
+
+namespace {
+
+std::array<double, 3> Cross(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+}  // namespace
+
 void Vessel::Compute(const mjModel* m, mjData* d, int instance, int capability) const {
-  const HeaveSample s = HeaveAt(m, d->time);
-  if (capability & mjPLUGIN_PASSIVE) {
-    d->qfrc_passive[dof_adr_] += HeaveDriveForce(subtree_mass_, -m->opt.gravity[2], s.zdd);
+  double z = 0;
+  if (!free_) {
+    const HeaveSample s = HeaveAt(m, d->time);
+    z = s.z;
+    if (capability & mjPLUGIN_PASSIVE) {
+      d->qfrc_passive[dof_adr_] += HeaveDriveForce(subtree_mass_, -m->opt.gravity[2], s.zdd);
+    }
+  } else {
+    const VesselPose p = PoseAt(m, d->time);
+    z = p.q[2];
+    if (capability & mjPLUGIN_PASSIVE) {
+      // Newton-Euler for the rigid subtree: F (world) at the origin, moment about it (body).
+      const Rotation r = Rotation::FromEuler(p.q[3], p.q[4], p.q[5]);
+      std::array<double, 3> w, alpha;
+      BodyRates(p, &w, &alpha);
+      const std::array<double, 3>& c = inertia_.com;
+      const double mass = inertia_.mass;
+      const std::array<double, 3> rel = [&] {  // alpha x c + w x (w x c), body frame
+        const std::array<double, 3> ac = Cross(alpha, c), wwc = Cross(w, Cross(w, c));
+        return std::array<double, 3>{ac[0] + wwc[0], ac[1] + wwc[1], ac[2] + wwc[2]};
+      }();
+      const std::array<double, 3> rel_world = r.Apply(rel);
+      std::array<double, 3> a_g;  // origin acceleration against gravity, world
+      for (int i = 0; i < 3; ++i) a_g[i] = p.qdd[i] - m->opt.gravity[i];
+      std::array<double, 3> a_g_body;  // R^T a_g
+      for (int i = 0; i < 3; ++i) {
+        a_g_body[i] = r.m[0][i] * a_g[0] + r.m[1][i] * a_g[1] + r.m[2][i] * a_g[2];
+      }
+      std::array<double, 3> iw{}, ia{};
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+          iw[i] += inertia_.about_origin[i][j] * w[j];
+          ia[i] += inertia_.about_origin[i][j] * alpha[j];
+        }
+      }
+      const std::array<double, 3> gyro = Cross(w, iw), lever = Cross(c, a_g_body);
+      for (int i = 0; i < 3; ++i) {
+        d->qfrc_passive[dof_adr_ + i] += mass * (a_g[i] + rel_world[i]);
+        d->qfrc_passive[dof_adr_ + 3 + i] += ia[i] + gyro[i] + mass * lever[i];
+      }
+    }
   }
   if (capability & mjPLUGIN_SENSOR) {
     for (int j = 0; j < m->nsensor; ++j) {
       if (m->sensor_type[j] == mjSENS_PLUGIN && m->sensor_plugin[j] == instance) {
-        d->sensordata[m->sensor_adr[j]] = s.z;
+        d->sensordata[m->sensor_adr[j]] = z;
       }
     }
   }
 }
 
 void Vessel::Advance(const mjModel* m, mjData* d) const {
-  const HeaveSample s = HeaveAt(m, d->time);
-  d->qpos[qpos_adr_] = s.z;
-  d->qvel[dof_adr_] = s.zd;
+  if (!free_) {
+    const HeaveSample s = HeaveAt(m, d->time);
+    d->qpos[qpos_adr_] = s.z;
+    d->qvel[dof_adr_] = s.zd;
+    return;
+  }
+  const VesselPose p = PoseAt(m, d->time);
+  const std::array<double, 4> q = EulerQuaternion(p.q[3], p.q[4], p.q[5]);
+  std::array<double, 3> w, alpha;
+  BodyRates(p, &w, &alpha);
+  for (int i = 0; i < 3; ++i) {
+    d->qpos[qpos_adr_ + i] = origin_[i] + p.q[i];
+    d->qvel[dof_adr_ + i] = p.qd[i];
+    d->qvel[dof_adr_ + 3 + i] = w[i];
+  }
+  for (int i = 0; i < 4; ++i) d->qpos[qpos_adr_ + 3 + i] = q[i];
 }
 
 void Vessel::RegisterPlugin() {

@@ -1,13 +1,19 @@
-// ahc.vessel: drives the vessel's heave with the sea state of the core (src/core/sea_state.h).
+// ahc.vessel: drives the vessel with the sea state of the core: its heave (src/core/sea_state.h)
+// or its six motions from displacement RAOs (src/core/vessel_motion.h).
 //
 // Contract
-//   Instance: <extension><plugin plugin="ahc.vessel"><instance name=...> with the sea-state
-//     attributes of plugin/README.md and `joint`, the vessel's vertical slide joint.
+//   Instance: <extension><plugin plugin="ahc.vessel"><instance name=...> with the sea-state and
+//     motion attributes of plugin/README.md and `joint`: a vertical slide joint (motion heave) or
+//     a free joint (heave or six_dof) of a body in the world whose frame is the vessel frame
+//     (x forward, y to port, z up: no rotation at qpos0). Its origin is the RAO reference point.
 //   Capabilities: passive (feed-forward force on `joint`), sensor (heave reference).
-//   Per step: compute(passive) adds M_subtree (g + z''(t)) to qfrc_passive[joint], so that inside
-//     the step the deck accelerates as prescribed; advance() then sets qpos = z(t), qvel = z'(t)
-//     at the new time, so the heave follows the signal exactly, with no drift.
-//   Sensors: every <plugin instance="..."/> sensor of this instance reads z(t) [m].
+//   Per step: compute(passive) adds the force that gives the vessel's subtree, taken as rigid,
+//     the prescribed acceleration against gravity (slide: M_subtree (g + z''); free: the
+//     Newton-Euler force and moment of the subtree's mass, centre of mass and inertia about the
+//     origin, Coriolis terms included), so that inside the step the deck moves as prescribed;
+//     advance() then sets qpos and qvel to the motion at the new time, so the vessel follows it
+//     exactly, with no drift.
+//   Sensors: every <plugin instance="..."/> sensor of this instance reads the heave z(t) [m].
 //   State: none (plugin_state empty); plugin_data holds the SeaState built from config only, so
 //     copied or parallel mjData stay bit-identical.
 //   Errors: bad config makes init fail with a message naming the attribute, value and range.
@@ -15,11 +21,13 @@
 #define AHC_PLUGIN_VESSEL_VESSEL_H_
 
 #include <memory>
+#include <array>
 #include <optional>
 
 #include <mujoco/mujoco.h>
 
 #include "src/core/sea_state.h"
+#include "src/core/vessel_motion.h"
 
 namespace ahc::plugin {
 
@@ -31,24 +39,40 @@ class Vessel {
   void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
   void Advance(const mjModel* m, mjData* d) const;
 
+  // The vessel's body and whether its joint is free (six motions) rather than a vertical slide.
+  int body() const { return body_; }
+  bool free_joint() const { return free_; }
+
  private:
-  Vessel(SeaState sea, int qpos_adr, int dof_adr, double subtree_mass)
-      : sea_(std::move(sea)), qpos_adr_(qpos_adr), dof_adr_(dof_adr), subtree_mass_(subtree_mass) {}
-  Vessel(const Vessel&) = delete;  // stepper_ points at sea_
+  // The subtree's rigid-body properties in the vessel frame (free joint).
+  struct Inertia {
+    double mass = 0;
+    std::array<double, 3> com{};  // [m]
+    double about_origin[3][3] = {};  // [kg m^2]
+  };
+  Vessel(SeaState sea, std::optional<VesselMotion> motion, int joint, const mjModel* m);
+  Vessel(const Vessel&) = delete;  // the steppers point at sea_ and motion_
   Vessel& operator=(const Vessel&) = delete;
 
-  // The heave at one time: compute (passive, sensor) and the next step's compute ask for the
+  // The motion at one time: compute (passive, sensor) and the next step's compute ask for the
   // step advance() just evaluated, so a step costs one evaluation instead of three; an irregular
-  // sea's components rotate as phasors from step to step (HeaveStepper, src/core/sea_state.h).
+  // sea's components rotate as phasors from step to step (PhasorBank, src/core/sea_state.h).
   // Per mjData: parallel data and a reset rerun stay bit-identical. A changed model timestep
   // rebuilds it.
   HeaveSample HeaveAt(const mjModel* m, double t) const;
+  VesselPose PoseAt(const mjModel* m, double t) const;  // free joint
   mutable std::unique_ptr<HeaveStepper> stepper_;
+  mutable std::unique_ptr<VesselMotionStepper> motion_stepper_;
 
   SeaState sea_;
+  std::optional<VesselMotion> motion_;  // six_dof
+  bool free_ = false;
+  int body_ = -1;
   int qpos_adr_;
   int dof_adr_;
   double subtree_mass_;
+  std::array<double, 3> origin_{};  // the body's position at qpos0 [m]
+  Inertia inertia_;
 };
 
 }  // namespace ahc::plugin

@@ -98,8 +98,13 @@ def load_model(path):
                     f'model "{path}": {plugin.plugin_name} instance "{plugin.name}" attribute '
                     f"'{key}' = \"\": an empty value would silently be the default; give a value "
                     "or leave the key out")
-        if config.get("file") and not os.path.isabs(config["file"]):
-            config["file"] = os.path.normpath(os.path.join(folder, config["file"]))
+        # Attributes that name a file (a heave record, an RAO table): against the model's folder.
+        changed = False
+        for key in ("file", "rao_file"):
+            if config.get(key) and not os.path.isabs(config[key]):
+                config[key] = os.path.normpath(os.path.join(folder, config[key]))
+                changed = True
+        if changed:
             plugin.config = config
     return spec.compile()
 

@@ -46,6 +46,8 @@ void Metrics::Channel::Residual(double v) {
 Metrics::Metrics(const mjModel* m, double settle) : settle_(settle), dt_(m->opt.timestep) {
   crane_.adr = SensorAdr(m, Role::kCraneTip);
   payload_.adr = SensorAdr(m, Role::kPayload);
+  swing_adr_ = {SensorAdr(m, Role::kCraneTipX), SensorAdr(m, Role::kCraneTipY),
+                SensorAdr(m, Role::kPayloadX), SensorAdr(m, Role::kPayloadY)};
   int piston_id = -1;
   piston_pos_.adr = SensorAdr(m, Role::kPistonPos, &piston_id);
   piston_vel_.adr = SensorAdr(m, Role::kPistonVel);
@@ -154,6 +156,13 @@ void Metrics::Add(double t, const mjtNum* sensordata) {
     payload_.Extremes(z);
     if (residual) payload_.Residual(z);
   }
+  if (std::all_of(swing_adr_.begin(), swing_adr_.end(), [](int a) { return a >= 0; })) {
+    // Horizontal offset from below the sheave (both from their reference pose), from t = 0.
+    const double dx = sensordata[swing_adr_[2]] - sensordata[swing_adr_[0]];
+    const double dy = sensordata[swing_adr_[3]] - sensordata[swing_adr_[1]];
+    swing_max_ = std::max(swing_max_, std::hypot(dx, dy));
+    has_swing_ = true;
+  }
   sample(payload_tension_);
   sample(piston_pos_);
   sample(piston_vel_);
@@ -228,6 +237,7 @@ nlohmann::json Metrics::Finish() const {
   j["heave_reduction"] = OrNull(vessel && payload && vessel_rms > 0,
                                 vessel_rms > 0 ? 1.0 - payload_rms / vessel_rms : 0.0);
   j["payload_heave_peak"] = OrNull(payload, payload_.Peak());
+  j["payload_swing_max"] = OrNull(has_swing_, swing_max_);
 
   auto extremes = [&](const Channel& c, const char* lo, const char* hi) {
     j[lo] = OrNull(c.seen, c.min);

@@ -7,6 +7,7 @@
 #define AHC_APP_METRICS_H_
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -54,6 +55,10 @@ class Metrics {
 
   double settle_, dt_;
   Channel crane_, payload_, piston_pos_, piston_vel_, tension_;
+  // The payload's swing: crane_tip_x, crane_tip_y, payload_x, payload_y (-1: absent).
+  std::array<int, 4> swing_adr_{-1, -1, -1, -1};
+  double swing_max_ = 0;  // [m] whole run
+  bool has_swing_ = false;
   double stroke_min_ = 0, stroke_max_ = 0;
   bool has_stroke_ = false;
   double static_tension_ = -1;

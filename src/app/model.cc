@@ -52,6 +52,9 @@ void Absolutize(XMLElement* e, const char* attr, const fs::path& dir) {
 }
 
 // Relative asset and include paths resolve against the model's folder wherever it is compiled.
+// Plugin attributes that name a file (the vessel's heave record, its RAO table).
+bool IsFileKey(const std::string& key) { return key == "file" || key == "rao_file"; }
+
 void AbsolutizePaths(XMLElement* root, const fs::path& dir) {
   XMLElement* compiler = root->FirstChildElement("compiler");
   if (!compiler) compiler = root->InsertNewChildElement("compiler");
@@ -79,7 +82,7 @@ void AbsolutizePaths(XMLElement* root, const fs::path& dir) {
     stack.pop_back();
     if (std::string(e->Name()) == "include") Absolutize(e, "file", dir);
     const char* key = e->Attribute("key");
-    if (std::string(e->Name()) == "config" && key && std::string(key) == "file" &&
+    if (std::string(e->Name()) == "config" && key && IsFileKey(key) &&
         e->Attribute("value") && e->Attribute("value")[0] != '\0') {
       Absolutize(e, "value", dir);
     }
@@ -110,6 +113,54 @@ void RejectEmptyConfig(XMLElement* root, const std::string& path) {
                (pname ? pname : "plugin") + (iname ? " instance \"" + std::string(iname) + "\"" : "") +
                " attribute '" + (key ? key : "") + "' = \"\": an empty value would silently be the "
                "default; give a value or leave the key out");
+  }
+}
+
+// vessel.motion = six_dof on a scene whose vessel heaves on a slide joint: the joint the
+// ahc.vessel drives becomes a free joint of the same name (the five other motions need it).
+void FreeVesselJoint(XMLElement* root, const std::string& path) {
+  std::vector<std::string> joints;
+  std::vector<XMLElement*> all;
+  for (std::vector<XMLElement*> todo{root}; !todo.empty();) {
+    XMLElement* e = todo.back();
+    todo.pop_back();
+    all.push_back(e);
+    for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) todo.push_back(c);
+  }
+  for (XMLElement* e : all) {
+    const char* plugin = e->Attribute("plugin");
+    if (std::string(e->Name()) != "plugin" || !plugin || std::string(plugin) != "ahc.vessel") {
+      continue;
+    }
+    for (XMLElement* inst = e->FirstChildElement("instance"); inst;
+         inst = inst->NextSiblingElement("instance")) {
+      std::string joint = "vessel_heave";  // the declared default (plugin/attributes.h)
+      for (XMLElement* c = inst->FirstChildElement("config"); c;
+           c = c->NextSiblingElement("config")) {
+        if (c->Attribute("key") && std::string(c->Attribute("key")) == "joint" &&
+            c->Attribute("value")) {
+          joint = c->Attribute("value");
+        }
+      }
+      joints.push_back(joint);
+    }
+  }
+  for (XMLElement* e : all) {
+    const char* name = e->Attribute("name");
+    if (std::string(e->Name()) != "joint" || !name ||
+        std::find(joints.begin(), joints.end(), name) == joints.end()) {
+      continue;
+    }
+    const char* type = e->Attribute("type");
+    if (type && std::string(type) == "free") continue;
+    if (!type || std::string(type) != "slide") {
+      FailConfig("vessel.motion = six_dof: model \"" + path + "\" joint \"" + name +
+                 "\" (the ahc.vessel's) is neither a slide nor a free joint");
+    }
+    const std::string kept = name;
+    while (const tinyxml2::XMLAttribute* a = e->FirstAttribute()) e->DeleteAttribute(a->Name());
+    e->SetName("freejoint");
+    e->SetAttribute("name", kept.c_str());
   }
 }
 
@@ -490,7 +541,7 @@ std::string RelativeXml(const std::string& xml, const std::string& dir) {
       for (const char* a : {"assetdir", "meshdir", "texturedir"}) relative(e, a);
     }
     if (name == "include") relative(e, "file");
-    if (name == "config" && e->Attribute("key") && std::string(e->Attribute("key")) == "file") {
+    if (name == "config" && e->Attribute("key") && IsFileKey(e->Attribute("key"))) {
       relative(e, "value");
     }
     for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) todo.push_back(c);
@@ -540,6 +591,12 @@ ModelPtr LoadModel(const std::string& path, const std::vector<PluginOverride>& o
       FailConfig("model \"" + path + "\": the scenario sets " + o.plugin + " attributes (" +
                  o.attributes.front().first + ", ...) but the model has no " + o.plugin +
                  " instance");
+    }
+  }
+  for (const PluginOverride& o : overrides) {
+    if (o.plugin != "ahc.vessel") continue;
+    for (const auto& [k, v] : o.attributes) {
+      if (k == "motion" && v == "six_dof") FreeVesselJoint(root, path);
     }
   }
   AbsolutizePaths(root, fs::absolute(path).parent_path());

@@ -11,6 +11,7 @@
 #include "src/core/params.h"
 #include "src/core/predictor.h"
 #include "src/core/sea_state.h"
+#include "src/core/vessel_motion.h"
 #include "src/core/water.h"
 #include "src/core/winch.h"
 #include "src/core/wire_rope.h"
@@ -71,6 +72,10 @@ std::string ResolvedScenarioYaml(const Scenario& s, const mjModel* m, const mjDa
   w.Key("valve.frequency", FormatNumber(s.valve.frequency));
   if (const int v = FirstInstance(m, "ahc.vessel"); v >= 0) {
     w.Plugin(m, v, SeaStateParams::Specs(), "ahc.vessel", "sea.");
+    // vessel.motion; the RAO table is the model's (model.xml names the run folder's copy).
+    const ParamSet motion =
+        plugin::ReadConfig(m, v, VesselMotionParams::Specs(), "ahc.vessel");
+    w.Key("vessel.motion", "\"" + motion.Text("motion") + "\"");
   }
   if (const int c = FirstInstance(m, "ahc.controller"); c >= 0) {
     const ParamSet ctrl = plugin::ReadConfig(m, c, ControllerParams::Specs(), "ahc.controller");
@@ -84,6 +89,18 @@ std::string ResolvedScenarioYaml(const Scenario& s, const mjModel* m, const mjDa
         w.Key(std::string("mru.") + key, mru.ValueText(std::string("mru_") + key));
       }
     }
+    // The six-DOF vessel's remote heave: the MRU's mounting and the nominal lever arm.
+    const ParamSet rh = plugin::ReadConfig(m, c, RemoteHeaveParams::Specs(), "ahc.controller");
+    auto vec = [&](const char* x, const char* y, const char* z) {
+      return "[" + rh.ValueText(x) + ", " + rh.ValueText(y) + ", " + rh.ValueText(z) + "]";
+    };
+    if (map.Text("heave_source") == "mru") {
+      w.Key("mru.position", vec("mru_x", "mru_y", "mru_z"));
+      w.Key("mru.angle_noise", rh.ValueText("mru_angle_noise"));
+    }
+    w.Key("controller.remote_heave", "\"" + rh.Text("remote_heave") + "\"");
+    w.Key("controller.lever_arm_error",
+          vec("lever_arm_error_x", "lever_arm_error_y", "lever_arm_error_z"));
   }
   if (const int r = FirstInstance(m, "ahc.rope"); r >= 0) {
     const ParamSet rope = plugin::ReadConfig(m, r, WireRopeParams::Specs(), "ahc.rope");

@@ -27,6 +27,10 @@ constexpr RoleSpec kRoles[] = {
     {Role::kPayloadTension, "payload_tension", false, "rope tension at the payload [N] (ahc.rope)"},
     {Role::kPaidOut, "paid_out", false, "paid-out rope length [m] (ahc.rope)"},
     {Role::kFault, "fault", false, "the detected fault (src/core/faults.h)"},
+    {Role::kCraneTipX, "crane_tip_x", false, "crane-tip displacement along world x [m]"},
+    {Role::kCraneTipY, "crane_tip_y", false, "crane-tip displacement along world y [m]"},
+    {Role::kPayloadX, "payload_x", false, "payload displacement along world x [m]"},
+    {Role::kPayloadY, "payload_y", false, "payload displacement along world y [m]"},
 };
 
 const RoleSpec& Spec(Role role) {

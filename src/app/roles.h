@@ -21,6 +21,7 @@ enum class Role {
   kCraneTip, kPayload, kPistonPos, kPistonVel, kTension,  // scored: required by ahc run
   kValveCmd, kCapPressure, kCtrlMode, kHeaveMeasured, kHeavePred,  // drawn where present
   kPayloadTension, kPaidOut, kFault,
+  kCraneTipX, kCraneTipY, kPayloadX, kPayloadY,  // the payload's swing, where present
 };
 
 struct RoleSpec {

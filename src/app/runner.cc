@@ -12,6 +12,8 @@
 #include <thread>
 #include <utility>
 
+#include <tinyxml2.h>
+
 #include "plugin/config.h"
 #include "src/app/case.h"
 #include "src/app/metrics.h"
@@ -117,6 +119,43 @@ class Progress {
   int last_ = -1;
 };
 
+// The RAO tables the model reads (ahc.vessel rao_file), copied into the run folder as
+// vessel_rao.csv (vessel_rao_K.csv for more vessels) and named so in its model.xml: the folder
+// keeps the exact table that ran, and reruns anywhere.
+std::string CopyRaoTables(const std::string& xml, const fs::path& out) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) return xml;
+  int copied = 0;
+  for (std::vector<tinyxml2::XMLElement*> todo{doc.RootElement()}; !todo.empty();) {
+    tinyxml2::XMLElement* e = todo.back();
+    todo.pop_back();
+    for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) todo.push_back(c);
+    const char* key = e->Attribute("key");
+    const char* value = e->Attribute("value");
+    if (std::string(e->Name()) != "config" || !key || std::string(key) != "rao_file" || !value ||
+        value[0] == '\0') {
+      continue;
+    }
+    // A table that is not there is left named as it is: a heave-only vessel never reads it, a
+    // six-DOF one was refused at load.
+    if (!fs::is_regular_file(value)) continue;
+    const std::string name =
+        copied == 0 ? "vessel_rao.csv" : "vessel_rao_" + std::to_string(copied) + ".csv";
+    ++copied;
+    std::error_code ec;
+    fs::copy_file(value, out / name, fs::copy_options::overwrite_existing, ec);
+    if (ec) {
+      FailConfig("rao_file \"" + std::string(value) +
+                 "\": cannot be copied into the run folder: " + ec.message());
+    }
+    e->SetAttribute("value", name.c_str());
+  }
+  if (copied == 0) return xml;
+  tinyxml2::XMLPrinter printer;
+  doc.Print(&printer);
+  return printer.CStr();
+}
+
 // The run folder's description of the run, written before it steps: the model as it ran, the
 // resolved scenario, the columns' units. What an earlier run left (frames, video) goes first.
 void WriteRunFolder(const Scenario& s, const mjModel* m, const fs::path& out,
@@ -126,7 +165,7 @@ void WriteRunFolder(const Scenario& s, const mjModel* m, const fs::path& out,
   fs::remove_all(out / "frames");
   fs::remove(out / "run.mp4");
   fs::remove(out / "report.html");
-  std::ofstream(out / "model.xml") << RelativeXml(resolved_xml, out.string());
+  std::ofstream(out / "model.xml") << RelativeXml(CopyRaoTables(resolved_xml, out), out.string());
   {
     DataPtr probe(mj_makeData(m));
     mj_forward(m, probe.get());

@@ -1,6 +1,7 @@
 #include "src/app/scenario.h"
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <cmath>
 #include <fstream>
@@ -12,6 +13,7 @@
 
 #include "src/core/hydrodynamics.h"
 #include "src/core/sea_state.h"
+#include "src/core/vessel_motion.h"
 #include "src/core/water.h"
 
 namespace ahc::app {
@@ -49,6 +51,17 @@ constexpr ParamSpec kScenarioSpecs[] = {
            "MRU heave: as measured, or integrated from acceleration through a high-pass"),
     Real("mru.highpass_period", "s", 100.0, 1.0, 1000.0,
          "accelerometer MRU: corner period of its high-pass"),
+    Text("mru.position", "0 0 0",
+         "six-DOF vessel: the MRU's mounting point [m], vessel frame, as [x, y, z] (sets the "
+         "ahc.controller's mru_x, mru_y, mru_z)"),
+    Real("mru.angle_noise", "rad", 0.0, 0.0, 0.1,
+         "six-DOF vessel: white noise on the MRU's roll and pitch (standard deviation)"),
+    Choice("controller.remote_heave", "on", "on|off",
+           "six-DOF vessel: the crane tip's heave from the MRU's heave, roll and pitch through the "
+           "nominal lever arm (off: the MRU's own heave)"),
+    Text("controller.lever_arm_error", "0 0 0",
+         "six-DOF vessel: error of the controller's nominal crane-tip position [m], as [x, y, z] "
+         "(a mismatch case)"),
     Real("payload.mass", "kg", 4000.0, 1.0, 1.0e6,
          "mass of the body the rope ends at (when given; otherwise the model's); the rope's "
          "length, the cylinder's holding pressure and the controller's nominal mass follow"),
@@ -108,7 +121,12 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& prefix) {
 
 namespace {
 
-// Flattens nested YAML maps into dotted keys; every leaf must be a scalar.
+bool IsVectorKey(const std::string& key) {
+  return key == "mru.position" || key == "controller.lever_arm_error";
+}
+
+// Flattens nested YAML maps into dotted keys; every leaf must be a scalar (a vector key's, a list
+// of scalars).
 void Flatten(const YAML::Node& node, const std::string& prefix,
              std::vector<std::pair<std::string, std::string>>* out) {
   if (!node.IsMap()) {
@@ -123,6 +141,14 @@ void Flatten(const YAML::Node& node, const std::string& prefix,
       out->emplace_back(key, kv.second.Scalar());
     } else if (kv.second.IsNull()) {
       FailConfig(key + ": no value given");
+    } else if (kv.second.IsSequence() && IsVectorKey(key)) {
+      // A vector ([x, y, z]) as its numbers separated by blanks.
+      std::string joined;
+      for (const auto& item : kv.second) {
+        if (!item.IsScalar()) FailConfig(key + ": expected a list of numbers [x, y, z]");
+        joined += (joined.empty() ? "" : " ") + item.Scalar();
+      }
+      out->emplace_back(key, joined);
     } else {
       FailConfig(key + ": expected a single value, not a list");
     }
@@ -133,6 +159,7 @@ std::string KnownKeys() {
   std::string known;
   for (const ParamSpec& s : kScenarioSpecs) known += (known.empty() ? "" : ", ") + std::string(s.name);
   for (const ParamSpec& s : SeaStateParams::Specs()) known += ", sea." + std::string(s.name);
+  for (const ParamSpec& s : VesselMotionParams::Specs()) known += ", vessel." + std::string(s.name);
   for (const ParamSpec& s : WaterParams::Specs()) known += ", sea." + std::string(s.name);
   for (const ParamSpec& s : PayloadHydroParams::Specs()) {
     known += ", payload." + std::string(s.name);
@@ -162,6 +189,9 @@ const ParamSpec* FindScenarioKey(std::string_view key) {
   }
   if (key.rfind("payload.", 0) == 0) {
     if (const ParamSpec* s = find(PayloadHydroParams::Specs(), key.substr(8))) return s;
+  }
+  if (key.rfind("vessel.", 0) == 0) {
+    if (const ParamSpec* s = find(VesselMotionParams::Specs(), key.substr(7))) return s;
   }
   return find(kScenarioSpecs, key);
 }
@@ -230,6 +260,28 @@ void ReadRun(const ParamSet& top, Scenario* s) {
   s->render_threads = static_cast<int>(top.Integer("render.threads"));
 }
 
+// A vector key ("x y z", from [x, y, z]) as three ahc.controller attributes, each checked
+// against its declaration.
+void SetVector(const ParamSet& top, const std::string& key, std::array<const char*, 3> names,
+               std::vector<std::pair<std::string, std::string>>* out) {
+  const std::string text = top.Text(key);
+  // "x y z" (a YAML list, flattened), or "[x, y, z]" / "x,y,z" as typed in a --set.
+  std::string blanks = text;
+  std::replace_if(
+      blanks.begin(), blanks.end(), [](char c) { return c == '[' || c == ']' || c == ','; }, ' ');
+  std::istringstream in(blanks);
+  std::vector<std::string> parts;
+  for (std::string part; in >> part;) parts.push_back(part);
+  ParamSet check(RemoteHeaveParams::Specs(), key + " ");
+  if (parts.size() != 3) {
+    FailConfig(key + " = \"" + text + "\": expected three numbers [x, y, z] in m (vessel frame)");
+  }
+  for (int i = 0; i < 3; ++i) {
+    check.Set(names[i], parts[i]);  // names the key, the value and the range
+    out->emplace_back(names[i], parts[i]);
+  }
+}
+
 // The plugin attributes the scenario overrides: controller, MRU, payload; the open-loop valve.
 void ReadOverrides(const ParamSet& top, Scenario* s) {
   if (top.IsSet("controller.kind")) s->controller.emplace_back("kind", top.Text("controller.kind"));
@@ -238,13 +290,24 @@ void ReadOverrides(const ParamSet& top, Scenario* s) {
   }
   // Any mru.* key switches the controller to the MRU heave source.
   bool mru = false;
-  for (const char* key : {"delay", "noise", "kind", "highpass_period"}) {
+  for (const char* key : {"delay", "noise", "kind", "highpass_period", "angle_noise"}) {
     const std::string name = std::string("mru.") + key;
     if (!top.IsSet(name)) continue;
     mru = true;
     s->controller.emplace_back(std::string("mru_") + key, top.ValueText(name));
   }
+  if (top.IsSet("mru.position")) {
+    mru = true;
+    SetVector(top, "mru.position", {"mru_x", "mru_y", "mru_z"}, &s->controller);
+  }
   if (mru) s->controller.emplace_back("heave_source", "mru");
+  if (top.IsSet("controller.remote_heave")) {
+    s->controller.emplace_back("remote_heave", top.Text("controller.remote_heave"));
+  }
+  if (top.IsSet("controller.lever_arm_error")) {
+    SetVector(top, "controller.lever_arm_error",
+              {"lever_arm_error_x", "lever_arm_error_y", "lever_arm_error_z"}, &s->controller);
+  }
   if (top.IsSet("payload.mass")) s->payload.emplace_back("mass", top.ValueText("payload.mass"));
   if (top.IsSet("rope.length")) s->rope.emplace_back("length", top.ValueText("rope.length"));
   for (const char* key : {"segments", "diameter", "ea", "mass_per_length", "mbl", "damping_ratio"}) {
@@ -318,6 +381,24 @@ void ReadSea(const ParamSet& sea, const std::string& base_dir, Scenario* s) {
   }
 }
 
+// vessel.*: the ahc.vessel's motion attributes; an RAO table resolved like sea.file and read
+// whole (a malformed table is refused before the run).
+void ReadVessel(const ParamSet& vessel, const std::string& base_dir, Scenario* s) {
+  for (const ParamSpec& spec : VesselMotionParams::Specs()) {
+    if (!vessel.IsSet(spec.name)) continue;
+    std::string value = vessel.ValueText(spec.name);
+    if (spec.name == "rao_file" && !value.empty()) {
+      fs::path f = value;
+      if (f.is_relative()) f = fs::path(base_dir) / f;
+      RequireInputFile(f.string(), "vessel.rao_file = \"" + value + "\"", kMaxScenarioBytes,
+                       f.lexically_normal().string());
+      value = fs::absolute(f).lexically_normal().string();
+      RaoTable::Read(value, "vessel.rao_file");
+    }
+    s->sea.emplace_back(std::string(spec.name), value);
+  }
+}
+
 }  // namespace
 
 Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir,
@@ -328,9 +409,12 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   // payload.* (the core's declarations, checked here as in the plugin).
   ParamSet water(WaterParams::Specs(), "sea.");
   ParamSet hydro(PayloadHydroParams::Specs(), "payload.");
+  ParamSet vessel(VesselMotionParams::Specs(), "vessel.");
   for (const auto& [key, value] : CollectEntries(yaml_text, overrides)) {
     if (key.rfind("sea.", 0) == 0 && sea.Has(key.substr(4))) {
       sea.Set(key.substr(4), value);
+    } else if (key.rfind("vessel.", 0) == 0 && vessel.Has(key.substr(7))) {
+      vessel.Set(key.substr(7), value);
     } else if (key.rfind("sea.", 0) == 0 && water.Has(key.substr(4))) {
       water.Set(key.substr(4), value);
     } else if (key.rfind("payload.", 0) == 0 && hydro.Has(key.substr(8))) {
@@ -360,6 +444,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   ReadRun(top, &s);
   ReadOverrides(top, &s);
   ReadSea(sea, base_dir, &s);
+  ReadVessel(vessel, base_dir, &s);
   for (const ParamSet* set : {&water, &hydro}) {
     for (const ParamSpec& spec : set == &water ? WaterParams::Specs()
                                                : PayloadHydroParams::Specs()) {

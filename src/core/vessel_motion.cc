@@ -16,11 +16,29 @@ constexpr double kDeg = kPi / 180.0;
 
 constexpr ParamSpec kMotionSpecs[] = {
     Choice("motion", "heave", "heave|six_dof",
-           "heave: the vessel only heaves (the sea's heave at the crane tip); six_dof: surge, sway, "
-           "heave, roll, pitch and yaw from the RAO table (needs a free joint)"),
+           "heave: the vessel only heaves (the sea's heave at the crane tip); six_dof: surge, "
+           "sway, heave, roll, pitch and yaw from the RAO table (needs a free joint)"),
     Text("rao_file", "",
          "six_dof: displacement-RAO table, CSV (plugin/README.md, \"RAO tables\"), relative to the "
          "model's folder"),
+};
+
+constexpr ParamSpec kRemoteSpecs[] = {
+    Choice("remote_heave", "on", "on|off",
+           "six-DOF vessel: on, the crane tip's heave from the measured heave, roll and pitch and "
+           "the nominal lever arm (exact form, src/core/vessel_motion.h); off, the heave where it "
+           "is measured (the vessel's origin, or the MRU) taken as the crane tip's"),
+    Real("mru_x", "m", 0.0, -500.0, 500.0,
+         "six-DOF vessel: the MRU's mounting point, vessel frame x (must lie inside a geom of the "
+         "vessel's body)"),
+    Real("mru_y", "m", 0.0, -500.0, 500.0, "the MRU's mounting point, vessel frame y"),
+    Real("mru_z", "m", 0.0, -500.0, 500.0, "the MRU's mounting point, vessel frame z"),
+    Real("mru_angle_noise", "rad", 0.0, 0.0, 0.1,
+         "white noise (standard deviation) on the MRU's roll and pitch"),
+    Real("lever_arm_error_x", "m", 0.0, -100.0, 100.0,
+         "error of the controller's nominal crane-tip position (x), a mismatch case"),
+    Real("lever_arm_error_y", "m", 0.0, -100.0, 100.0, "the same, y"),
+    Real("lever_arm_error_z", "m", 0.0, -100.0, 100.0, "the same, z"),
 };
 
 constexpr const char* kDofNames[kDofs] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
@@ -52,6 +70,18 @@ VesselMotionParams VesselMotionParams::From(const ParamSet& set) {
     FailConfig(set.prefix() + "rao_file = \"\": motion is six_dof, so an RAO table is required "
                "(the supply vessel's: models/rao/supply_vessel.csv)");
   }
+  return p;
+}
+
+std::span<const ParamSpec> RemoteHeaveParams::Specs() { return kRemoteSpecs; }
+
+RemoteHeaveParams RemoteHeaveParams::From(const ParamSet& set) {
+  RemoteHeaveParams p;
+  p.remote = set.Text("remote_heave") == "on";
+  p.mru_position = {set.Real("mru_x"), set.Real("mru_y"), set.Real("mru_z")};
+  p.angle_noise = set.Real("mru_angle_noise");
+  p.lever_error = {set.Real("lever_arm_error_x"), set.Real("lever_arm_error_y"),
+                   set.Real("lever_arm_error_z")};
   return p;
 }
 
@@ -100,8 +130,9 @@ RaoTable RaoTable::Parse(std::istream& in, const std::string& path, const std::s
       }
       auto range = [&](double lo, double hi, bool hi_open, const char* unit) {
         if (v[k] >= lo && (hi_open ? v[k] < hi : v[k] <= hi)) return;
-        FailConfig(at + name + " = " + FormatNumber(v[k]) + " " + unit + ": out of range; allowed: [" +
-                   FormatNumber(lo) + ", " + FormatNumber(hi) + (hi_open ? ")" : "]") + " " + unit);
+        FailConfig(at + name + " = " + FormatNumber(v[k]) + " " + unit +
+                   ": out of range; allowed: [" + FormatNumber(lo) + ", " + FormatNumber(hi) +
+                   (hi_open ? ")" : "]") + " " + unit);
       };
       if (k == 0) range(0.1, 1000, false, "s");
       else if (k == 1) range(0, 360, true, "deg");

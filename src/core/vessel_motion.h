@@ -60,6 +60,17 @@ struct VesselMotionParams {
   static VesselMotionParams From(const ParamSet& set);
 };
 
+// The controller's remote heave (issue #16): where its MRU is mounted (a plant fact, as the MRU's
+// delay and noise are) and the controller's nominal lever arm from it to the crane tip.
+struct RemoteHeaveParams {
+  bool remote = true;                      // turn the MRU's motions into the crane tip's heave
+  std::array<double, 3> mru_position{};    // [m] vessel frame
+  double angle_noise = 0;                  // [rad] white noise on the MRU's roll and pitch
+  std::array<double, 3> lever_error{};     // [m] nominal crane tip - true crane tip
+  static std::span<const ParamSpec> Specs();
+  static RemoteHeaveParams From(const ParamSet& set);
+};
+
 // Position, velocity and acceleration of the six motions (surge..yaw).
 struct VesselPose {
   std::array<double, kDofs> q{}, qd{}, qdd{};

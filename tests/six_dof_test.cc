@@ -1,0 +1,280 @@
+// Six-DOF vessel motion in the scene (issue #16): the kinematic drive against the core's rigid
+// transform, the remote heave of an MRU away from the crane tip, the payload's pendulum, and the
+// refusals.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include "src/app/metrics.h"
+#include "src/app/model.h"
+#include "src/core/vessel_motion.h"
+#include "tests/mujoco_test_util.h"
+
+namespace ahc::app {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+const std::string kScene = std::string(AHC_SOURCE_DIR) + "/models/ahc_scene.xml";
+const std::string kTable = std::string(AHC_SOURCE_DIR) + "/models/rao/supply_vessel.csv";
+using Attrs = std::vector<std::pair<std::string, std::string>>;
+
+Attrs With(Attrs a, const Attrs& more) {
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+
+// A table with one motion (DOF j, amp [m/m or deg/m], lag [deg]) at every period and direction.
+std::string OneMotionTable(int dof, double amp, double lag) {
+  const std::string path = ::testing::TempDir() + "/one_motion_" + std::to_string(dof) + ".csv";
+  std::ofstream out(path);
+  out << "period,direction,surge_amp,surge_phase,sway_amp,sway_phase,heave_amp,heave_phase,"
+         "roll_amp,roll_phase,pitch_amp,pitch_phase,yaw_amp,yaw_phase\n";
+  for (double p : {2.0, 30.0}) {
+    for (int d = 0; d < 360; d += 45) {
+      out << p << "," << d;
+      for (int j = 0; j < kDofs; ++j) {
+        out << "," << (j == dof ? amp : 0.0) << "," << (j == dof ? lag : 0.0);
+      }
+      out << "\n";
+    }
+  }
+  return path;
+}
+
+// The site's world position at the reference pose (the vessel at rest).
+std::array<double, 3> VesselPoint(const mjModel* m, const char* site) {
+  const int s = mj_name2id(m, mjOBJ_SITE, site);
+  EXPECT_GE(s, 0) << site;
+  return {m->site_pos[3 * s], m->site_pos[3 * s + 1], m->site_pos[3 * s + 2]};
+}
+
+TEST(SixDof, CraneTipIsTheRigidTransformOfTheSixMotions) {
+  const Attrs sea = {{"motion", "six_dof"}, {"kind", "irregular"}, {"hs", "3"}, {"tp", "9"},
+                     {"direction", "135"}, {"seed", "5"}, {"ramp", "5"}};
+  ModelPtr model = LoadModel(kScene, {{"ahc.vessel", sea}});
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  // The core's motion, built independently from the same keys.
+  ParamSet set(SeaStateParams::Specs(), "sea.");
+  for (const auto& [k, v] : sea) {
+    if (set.Has(k)) set.Set(k, v);
+  }
+  const SeaStateParams sp = SeaStateParams::From(set);
+  const SeaState sea_state(sp);
+  const VesselMotion motion(sea_state, RaoTable::Read(kTable, "rao_file"), sp.direction);
+  const std::array<double, 3> tip = VesselPoint(m, "crane_tip");
+  const int cx = testing::SignalAdr(m, "crane_tip_x"), cy = testing::SignalAdr(m, "crane_tip_y"),
+            cz = testing::SignalAdr(m, "crane_tip_z"), roll = testing::SignalAdr(m, "vessel_roll"),
+            pitch = testing::SignalAdr(m, "vessel_pitch");
+  double worst = 0, worst_angle = 0, largest = 0, largest_angle = 0;
+  while (d->time < 60) {
+    const double t = d->time;
+    mj_step(m, d);  // the sensors read the state at t
+    const VesselPose p = motion.At(t);
+    const Rotation r = Rotation::FromEuler(p.q[3], p.q[4], p.q[5]);
+    const std::array<double, 3> rt = r.Apply(tip);
+    const double got[3] = {d->sensordata[cx], d->sensordata[cy], d->sensordata[cz]};
+    for (int i = 0; i < 3; ++i) {
+      const double expected = p.q[i] + rt[i] - tip[i];
+      worst = std::max(worst, std::abs(got[i] - expected));
+      largest = std::max(largest, std::abs(expected));
+    }
+    worst_angle = std::max({worst_angle, std::abs(d->sensordata[roll] - p.q[3]),
+                            std::abs(d->sensordata[pitch] - p.q[4])});
+    largest_angle = std::max({largest_angle, std::abs(p.q[3]), std::abs(p.q[4])});
+  }
+  std::printf("Hs 3 m, Tp 9 s, waves toward 135 deg: crane tip moves up to %.3f m, differs from "
+              "the rigid transform by %.2g m; roll/pitch up to %.2f deg, differ by %.2g rad\n",
+              largest, worst, largest_angle * 180 / kPi, worst_angle);
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_LT(worst, 1e-9);  // the drive is exact at the step's time
+  EXPECT_LT(worst_angle, 1e-10);
+  EXPECT_GT(largest, 0.3);
+  EXPECT_GT(largest_angle, 1 * kPi / 180);
+}
+
+TEST(SixDof, RollOnlyBeamSeaLiftsTheCraneTipByItsLeverArm) {
+  const double roll_rao = 2.0, a = 0.3, period = 9;  // deg/m, m, s
+  const Attrs sea = {{"motion", "six_dof"}, {"kind", "regular"}, {"amplitude", "0.3"},
+                     {"period", "9"}, {"direction", "90"}, {"ramp", "0"},
+                     {"rao_file", OneMotionTable(3, roll_rao, 0)}};
+  ModelPtr model = LoadModel(kScene, {{"ahc.vessel", sea}});
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  const int cz = testing::SignalAdr(m, "crane_tip_z");
+  double lo = 1e9, hi = -1e9;
+  while (d->time < 3 * period) {
+    mj_step(m, d);
+    lo = std::min(lo, d->sensordata[cz]);
+    hi = std::max(hi, d->sensordata[cz]);
+  }
+  const double y_tip = VesselPoint(m, "crane_tip")[1];
+  const double expected = y_tip * std::sin(roll_rao * a * kPi / 180);
+  std::printf("roll only, %.2f deg: crane-tip heave amplitude %.5f m, y_tip sin(roll) %.5f m\n",
+              roll_rao * a, 0.5 * (hi - lo), expected);
+  EXPECT_NEAR(0.5 * (hi - lo), expected, 0.01 * expected);
+}
+
+struct RemoteOutcome {
+  double peak = 0, reduction = 0, swing = 0;
+  int hits = 0;
+};
+
+RemoteOutcome RemoteHeaveRun(const Attrs& controller_extra) {
+  const Attrs sea = {{"motion", "six_dof"}, {"kind", "regular"}, {"amplitude", "0.1"},
+                     {"period", "14"}, {"direction", "90"}};
+  // The MRU on the deck near midships, 20 m from the crane tip (0, 12, 18.2).
+  const Attrs mru = {{"kind", "vs"},      {"heave_source", "mru"}, {"mru_delay", "0.5"},
+                     {"mru_noise", "0.002"}, {"mru_x", "-4.3"},       {"mru_y", "0"},
+                     {"mru_z", "2.8"},     {"mru_angle_noise", "0.0002"}};
+  ModelPtr model =
+      LoadModel(kScene, {{"ahc.vessel", sea}, {"ahc.controller", With(mru, controller_extra)}});
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  Metrics metrics(m, 150.0);
+  while (d->time < 300) {
+    const double t = d->time;
+    mj_step(m, d);
+    metrics.Add(t, d->sensordata);
+  }
+  const nlohmann::json j = metrics.Finish();
+  return {j["payload_heave_peak"], j["heave_reduction"], j["payload_swing_max"],
+          j["endstop_hits"]};
+}
+
+TEST(SixDof, RemoteHeaveFromAnMruTwentyMetresAway) {
+  const RemoteOutcome on = RemoteHeaveRun({});
+  const RemoteOutcome off = RemoteHeaveRun({{"remote_heave", "off"}});
+  std::printf("beam sea 0.1 m / 14 s, MRU 20 m from the crane tip, 0.5 s delay + SMOPA: payload "
+              "peak %.2f mm with the lever-arm transform, %.2f mm without (heave reduction %.3f "
+              "vs %.3f); swing up to %.3f m\n",
+              1e3 * on.peak, 1e3 * off.peak, on.reduction, off.reduction, on.swing);
+  EXPECT_LE(on.peak, 10e-3);
+  EXPECT_GT(off.peak, 3 * on.peak);
+  EXPECT_EQ(on.hits, 0);
+}
+
+// Still water; the payload pushed sideways at rest, compensation off (the rod held). The rig's rope
+// leaves the sheave in its plane (y): a swing across it (x) would run along MuJoCo's helical wrap
+// back to the deck lead, not pivot at the sheave (the full-scale scene guides it; README).
+TEST(SixDof, PayloadSwingsWithThePendulumPeriodOfItsRope) {
+  for (int axis : {1}) {
+    ModelPtr model = LoadModel(kScene, {{"ahc.vessel", {{"amplitude", "0"}}},
+                                        {"ahc.controller", {{"kind", "off"}}}});
+    const mjModel* m = model.get();
+    DataPtr data(mj_makeData(m));
+    mjData* d = data.get();
+    const int body = mj_name2id(m, mjOBJ_BODY, "payload");
+    const int qv = m->jnt_dofadr[m->body_jntadr[body]];
+    d->qvel[qv + axis] = 0.02;  // [m/s]: about 2 cm of swing
+    const int adr = testing::SignalAdr(m, axis == 0 ? "payload_x" : "payload_y");
+    std::vector<double> up;  // upward zero crossings
+    double prev = 0, tension = 0;
+    long n = 0;
+    const int ten = testing::SignalAdr(m, "cable_tension");
+    while (d->time < 80) {
+      mj_step(m, d);
+      const double v = d->sensordata[adr];
+      if (prev < 0 && v >= 0) up.push_back(d->time - v / (v - prev) * m->opt.timestep);
+      prev = v;
+      tension += d->sensordata[ten];
+      ++n;
+    }
+    tension /= n;
+    ASSERT_GE(up.size(), 8u);
+    const double period = (up.back() - up.front()) / (up.size() - 1);
+    // The pendulum: the rope from where it leaves the sheave (its top, 0.6 m radius) to the hook,
+    // stretched by the static tension (EA 4e7 N), then the hook to the payload's centre.
+    const int hook = mj_name2id(m, mjOBJ_SITE, "hook");
+    const double hook_z = m->body_pos[3 * body + 2] + m->site_pos[3 * hook + 2];
+    const double rope = 18.2 - hook_z;  // the sheave's axis height: where the rope is vertical
+    const double stretched = rope * (1 + tension / 4e7);
+    const double L = stretched + m->site_pos[3 * hook + 2];
+    const double expected = 2 * kPi * std::sqrt(L / 9.81);
+    std::printf("swing along %c: period %.4f s; 2 pi sqrt(L/g) with L = %.4f m: %.4f s "
+                "(%+.2f %%)\n", "xy"[axis], period, L, expected, 100 * (period / expected - 1));
+    EXPECT_NEAR(period, expected, 0.01 * expected) << "axis " << axis;
+  }
+}
+
+TEST(SixDof, RunsAreBitIdenticalOnResetAndInParallel) {
+  ModelPtr model = LoadModel(
+      kScene, {{"ahc.vessel", {{"motion", "six_dof"}, {"kind", "irregular"}, {"hs", "2"},
+                               {"direction", "150"}}},
+               {"ahc.controller", {{"heave_source", "mru"}, {"mru_x", "-4.3"}, {"mru_z", "2.8"},
+                                   {"mru_noise", "0.002"}, {"mru_angle_noise", "0.0002"}}}});
+  bool identical = false;
+  testing::ResetAndParallel(model.get(), 3000, &identical);
+  EXPECT_TRUE(identical);
+}
+
+std::string LoadError(const Attrs& vessel, const Attrs& controller = {}) {
+  try {
+    LoadModel(kScene, {{"ahc.vessel", vessel}, {"ahc.controller", controller}});
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SixDof, BadInputIsRefusedByName) {
+  auto refused = [](const std::string& e, const std::string& part) {
+    EXPECT_NE(e.find(part), std::string::npos) << "message: " << e;
+  };
+  const Attrs six = {{"motion", "six_dof"}};
+  // The MRU outside the vessel (20 m above the deck).
+  refused(LoadError(six, {{"heave_source", "mru"}, {"mru_z", "23"}}),
+          "mru_x, mru_y, mru_z = (0, 0, 23) m: outside the vessel");
+  // An RAO table with a missing period, a direction out of range, a negative amplitude.
+  const std::string dir = ::testing::TempDir();
+  const std::string table = OneMotionTable(2, 1.0, 0);
+  std::ifstream in(table);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  auto write = [&](const std::string& name, int line, const std::string& replacement) {
+    std::vector<std::string> copy = lines;
+    copy[line] = replacement;
+    std::ofstream out(dir + "/" + name);
+    for (const std::string& l : copy) {
+      if (!l.empty()) out << l << "\n";
+    }
+    return dir + "/" + name;
+  };
+  refused(LoadError(With(six, {{"rao_file", write("missing.csv", 3, "")}})),
+          "no row for period 2 s at direction 90 deg");
+  const std::string direction = write("direction.csv", 3, "2,400,0,0,0,0,1,0,0,0,0,0,0,0");
+  refused(LoadError(With(six, {{"rao_file", direction}})),
+          "direction = 400 deg: out of range; allowed: [0, 360) deg");
+  const std::string negative = write("negative.csv", 3, "2,90,0,0,0,0,-1,0,0,0,0,0,0,0");
+  refused(LoadError(With(six, {{"rao_file", negative}})), "heave_amp = -1 m/m: out of range");
+  refused(LoadError(With(six, {{"rao_file", dir + "/none.csv"}})), "none.csv");
+  // A file sea gives heave only.
+  const std::string record = dir + "/heave.csv";
+  {
+    std::ofstream out(record);
+    out << "t,z\n";
+    for (int k = 0; k <= 100; ++k) out << k << "," << 0.1 * std::sin(0.7 * k) << "\n";
+  }
+  refused(LoadError(With(six, {{"kind", "file"}, {"file", record}})), "heave only");
+  // six_dof in a model whose vessel joint is a slide, loaded as it is (no scenario to free it).
+  std::ifstream scene(kScene);
+  std::string xml((std::istreambuf_iterator<char>(scene)), std::istreambuf_iterator<char>());
+  const std::string key = "<config key=\"joint\" value=\"vessel_heave\"/>";
+  xml.replace(xml.find(key), key.size(), key + "<config key=\"motion\" value=\"six_dof\"/>");
+  const std::string at = "<config key=\"rao_file\" value=\"";
+  xml.replace(xml.find(at) + at.size(), std::string("rao/supply_vessel.csv").size(), kTable);
+  refused(testing::XmlLoadError(xml), "motion = six_dof: joint \"vessel_heave\" is a slide joint");
+}
+
+}  // namespace
+}  // namespace ahc::app
