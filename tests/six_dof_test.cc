@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <numbers>
 #include <string>
@@ -13,7 +14,12 @@
 #include <mujoco/mujoco.h>
 
 #include "src/app/metrics.h"
+#include "plugin/config.h"
 #include "src/app/model.h"
+#include "src/app/roles.h"
+#include "src/app/runner.h"
+#include "src/app/scenario.h"
+#include "src/core/cable.h"
 #include "src/core/vessel_motion.h"
 #include "tests/mujoco_test_util.h"
 
@@ -23,6 +29,19 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 const std::string kScene = std::string(AHC_SOURCE_DIR) + "/models/ahc_scene.xml";
 const std::string kTable = std::string(AHC_SOURCE_DIR) + "/models/rao/supply_vessel.csv";
+const std::string kFullScale = std::string(AHC_SOURCE_DIR) + "/models/ahc_fullscale.xml";
+const std::string kFullTable =
+    std::string(AHC_SOURCE_DIR) + "/models/rao/construction_vessel.csv";
+
+// A scene the tests run on both: the rig (made six-DOF by the override) and the full-scale scene.
+struct SceneCase {
+  const char* name;
+  std::string model, table;
+};
+std::vector<SceneCase> Scenes() {
+  return {{"rig", kScene, kTable}, {"fullscale", kFullScale, kFullTable}};
+}
+class BothScenes : public ::testing::TestWithParam<SceneCase> {};
 using Attrs = std::vector<std::pair<std::string, std::string>>;
 
 Attrs With(Attrs a, const Attrs& more) {
@@ -55,10 +74,10 @@ std::array<double, 3> VesselPoint(const mjModel* m, const char* site) {
   return {m->site_pos[3 * s], m->site_pos[3 * s + 1], m->site_pos[3 * s + 2]};
 }
 
-TEST(SixDof, CraneTipIsTheRigidTransformOfTheSixMotions) {
+TEST_P(BothScenes, CraneTipIsTheRigidTransformOfTheSixMotions) {
   const Attrs sea = {{"motion", "six_dof"}, {"kind", "irregular"}, {"hs", "3"}, {"tp", "9"},
                      {"direction", "135"}, {"seed", "5"}, {"ramp", "5"}};
-  ModelPtr model = LoadModel(kScene, {{"ahc.vessel", sea}});
+  ModelPtr model = LoadModel(GetParam().model, {{"ahc.vessel", sea}});
   const mjModel* m = model.get();
   DataPtr data(mj_makeData(m));
   mjData* d = data.get();
@@ -69,7 +88,8 @@ TEST(SixDof, CraneTipIsTheRigidTransformOfTheSixMotions) {
   }
   const SeaStateParams sp = SeaStateParams::From(set);
   const SeaState sea_state(sp);
-  const VesselMotion motion(sea_state, RaoTable::Read(kTable, "rao_file"), sp.direction);
+  const VesselMotion motion(sea_state, RaoTable::Read(GetParam().table, "rao_file"),
+                            sp.direction);
   const std::array<double, 3> tip = VesselPoint(m, "crane_tip");
   const int cx = testing::SignalAdr(m, "crane_tip_x"), cy = testing::SignalAdr(m, "crane_tip_y"),
             cz = testing::SignalAdr(m, "crane_tip_z"), roll = testing::SignalAdr(m, "vessel_roll"),
@@ -91,9 +111,9 @@ TEST(SixDof, CraneTipIsTheRigidTransformOfTheSixMotions) {
                             std::abs(d->sensordata[pitch] - p.q[4])});
     largest_angle = std::max({largest_angle, std::abs(p.q[3]), std::abs(p.q[4])});
   }
-  std::printf("Hs 3 m, Tp 9 s, waves toward 135 deg: crane tip moves up to %.3f m, differs from "
-              "the rigid transform by %.2g m; roll/pitch up to %.2f deg, differ by %.2g rad\n",
-              largest, worst, largest_angle * 180 / kPi, worst_angle);
+  std::printf("%s, Hs 3 m, Tp 9 s, waves toward 135 deg: crane tip moves up to %.3f m, differs "
+              "from the rigid transform by %.2g m; roll/pitch up to %.2f deg, differ by %.2g "
+              "rad\n", GetParam().name, largest, worst, largest_angle * 180 / kPi, worst_angle);
   EXPECT_LT(worst, 1e-3);
   EXPECT_LT(worst, 1e-9);  // the drive is exact at the step's time
   EXPECT_LT(worst_angle, 1e-10);
@@ -164,24 +184,30 @@ TEST(SixDof, RemoteHeaveFromAnMruTwentyMetresAway) {
   EXPECT_EQ(on.hits, 0);
 }
 
-// Still water; the payload pushed sideways at rest, compensation off (the rod held). The rig's rope
-// leaves the sheave in its plane (y): a swing across it (x) would run along MuJoCo's helical wrap
-// back to the deck lead, not pivot at the sheave (the full-scale scene guides it; README).
-TEST(SixDof, PayloadSwingsWithThePendulumPeriodOfItsRope) {
-  for (int axis : {1}) {
-    ModelPtr model = LoadModel(kScene, {{"ahc.vessel", {{"amplitude", "0"}}},
-                                        {"ahc.controller", {{"kind", "off"}}}});
+// Still water; the payload pushed sideways at rest, compensation off (the rod held). The period
+// of the pendulum from where the rope leaves the sheave to the payload's centre, the rope
+// stretched by its static tension. The full-scale scene guides the rope at the sheave's exit
+// (site sheave_exit), so it swings about it both along and across; the rig's rope leaves the
+// sheave unguided, so only its swing in the sheave's plane (y) pivots there (across it, x, the
+// offset runs along MuJoCo's helical wrap back to the deck lead; README).
+TEST_P(BothScenes, PayloadSwingsWithThePendulumPeriodOfItsRope) {
+  const bool guided = GetParam().name == std::string("fullscale");
+  for (int axis : guided ? std::vector<int>{0, 1} : std::vector<int>{1}) {
+    ModelPtr model = LoadModel(GetParam().model, {{"ahc.vessel", {{"motion", "heave"},
+                                                                  {"kind", "regular"},
+                                                                  {"amplitude", "0"}}},
+                                                  {"ahc.controller", {{"kind", "off"}}}});
     const mjModel* m = model.get();
     DataPtr data(mj_makeData(m));
     mjData* d = data.get();
     const int body = mj_name2id(m, mjOBJ_BODY, "payload");
     const int qv = m->jnt_dofadr[m->body_jntadr[body]];
-    d->qvel[qv + axis] = 0.02;  // [m/s]: about 2 cm of swing
+    d->qvel[qv + axis] = 0.02;  // [m/s]: a few cm of swing
     const int adr = testing::SignalAdr(m, axis == 0 ? "payload_x" : "payload_y");
+    const int ten = testing::SignalAdr(m, "cable_tension");
     std::vector<double> up;  // upward zero crossings
     double prev = 0, tension = 0;
     long n = 0;
-    const int ten = testing::SignalAdr(m, "cable_tension");
     while (d->time < 80) {
       mj_step(m, d);
       const double v = d->sensordata[adr];
@@ -193,30 +219,102 @@ TEST(SixDof, PayloadSwingsWithThePendulumPeriodOfItsRope) {
     tension /= n;
     ASSERT_GE(up.size(), 8u);
     const double period = (up.back() - up.front()) / (up.size() - 1);
-    // The pendulum: the rope from where it leaves the sheave (its top, 0.6 m radius) to the hook,
-    // stretched by the static tension (EA 4e7 N), then the hook to the payload's centre.
+    // The pivot: the guide site, or the sheave's axis height (where the rope leaves vertically).
     const int hook = mj_name2id(m, mjOBJ_SITE, "hook");
+    const int exit = mj_name2id(m, mjOBJ_SITE, "sheave_exit");
+    const int tip = mj_name2id(m, mjOBJ_SITE, "crane_tip");
+    const double pivot_z = m->site_pos[3 * (guided ? exit : tip) + 2];
     const double hook_z = m->body_pos[3 * body + 2] + m->site_pos[3 * hook + 2];
-    const double rope = 18.2 - hook_z;  // the sheave's axis height: where the rope is vertical
-    const double stretched = rope * (1 + tension / 4e7);
-    const double L = stretched + m->site_pos[3 * hook + 2];
+    const double ea = plugin::ReadConfig(m, FirstInstance(m, "ahc.cable"), RopeParams::Specs(),
+                                         "ahc.cable").Real("ea");
+    const double rope = (pivot_z - hook_z) * (1 + tension / ea);
+    // The rope (length l) and the payload hung at h above its centre, radius of gyration k about
+    // the swing's axis: the lower mode of the double pendulum, per unit mass
+    //   M = [l^2, l h; l h, h^2 + k^2],  K = g [l, 0; 0, h],  det(K - omega^2 M) = 0,
+    // is a simple pendulum of length L (L = l + h for a point mass).
+    const double l = rope, h = m->site_pos[3 * hook + 2];
+    const double k2 = m->body_inertia[3 * body + (axis == 0 ? 1 : 0)] / m->body_mass[body];
+    const double a = l * l * k2, b = -(l * (h * h + k2) + h * l * l), c = l * h;
+    // a mu^2 + b mu + c = 0 in mu = omega^2 / g (the expansion of the determinant).
+    const double mu = (-b - std::sqrt(b * b - 4 * a * c)) / (2 * a);
+    const double L = 1 / mu;
     const double expected = 2 * kPi * std::sqrt(L / 9.81);
-    std::printf("swing along %c: period %.4f s; 2 pi sqrt(L/g) with L = %.4f m: %.4f s "
-                "(%+.2f %%)\n", "xy"[axis], period, L, expected, 100 * (period / expected - 1));
+    const double simple = 2 * kPi * std::sqrt((l + h) / 9.81);
+    std::printf("%s, swing along %c: period %.4f s; 2 pi sqrt(L/g) with L = %.4f m (rope %.4f m "
+                "stretched, payload's inertia): %.4f s (%+.2f %%); as a point mass %.4f s\n",
+                GetParam().name, "xy"[axis], period, L, rope, expected,
+                100 * (period / expected - 1), simple);
     EXPECT_NEAR(period, expected, 0.01 * expected) << "axis " << axis;
   }
 }
 
-TEST(SixDof, RunsAreBitIdenticalOnResetAndInParallel) {
+TEST_P(BothScenes, RunsAreBitIdenticalOnResetAndInParallel) {
   ModelPtr model = LoadModel(
-      kScene, {{"ahc.vessel", {{"motion", "six_dof"}, {"kind", "irregular"}, {"hs", "2"},
-                               {"direction", "150"}}},
-               {"ahc.controller", {{"heave_source", "mru"}, {"mru_x", "-4.3"}, {"mru_z", "2.8"},
-                                   {"mru_noise", "0.002"}, {"mru_angle_noise", "0.0002"}}}});
+      GetParam().model,
+      {{"ahc.vessel", {{"motion", "six_dof"}, {"kind", "irregular"}, {"hs", "2"},
+                       {"direction", "150"}}},
+       {"ahc.controller", {{"heave_source", "mru"}, {"mru_x", "-4.3"}, {"mru_z", "2.8"},
+                           {"mru_noise", "0.002"}, {"mru_angle_noise", "0.0002"}}}});
   bool identical = false;
   testing::ResetAndParallel(model.get(), 3000, &identical);
   EXPECT_TRUE(identical);
 }
+
+INSTANTIATE_TEST_SUITE_P(SixDof, BothScenes, ::testing::ValuesIn(Scenes()),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// The full-scale scene's acceptance: in range (Hs 2.5 m, Tp 9 s) through the MRU at midships and
+// its 38 m lever arm; over range (Hs 5 m in beam seas) its bounds held as the rig's are.
+nlohmann::json FullScaleRun(const std::vector<std::string>& sets) {
+  const Scenario s = LoadScenario(std::string(AHC_SOURCE_DIR) + "/models/scenarios/fullscale.yaml",
+                                  sets);
+  const std::string out = std::string(AHC_BINARY_DIR) + "/test_out/fullscale_" +
+                          std::to_string(std::hash<std::string>{}(::testing::UnitTest::GetInstance()
+                                                                      ->current_test_info()
+                                                                      ->name()));
+  return RunScenario(s, out, RunOptions::DataOnly()).metrics;
+}
+
+void PrintRun(const char* what, const nlohmann::json& j) {
+  std::printf("%s: reduction %.4f, payload peak %.3f m, swing %.3f m, x in [%.3f, %.3f] m "
+              "(bound %.2f), v in [%.3f, %.3f] m/s (bound %.2f), a100 %.2f m/s^2 (bound %.2f, "
+              "%.1f s beyond), hits %d, slack %d\n", what, j["heave_reduction"].get<double>(),
+              j["payload_heave_peak"].get<double>(), j["payload_swing_max"].get<double>(),
+              j["piston_position_min"].get<double>(), j["piston_position_max"].get<double>(),
+              j["position_bound"].get<double>(), j["piston_velocity_min"].get<double>(),
+              j["piston_velocity_max"].get<double>(), j["velocity_bound"].get<double>(),
+              j["piston_acceleration_max"].get<double>(), j["acceleration_bound"].get<double>(),
+              j["time_beyond_acceleration_bound"].get<double>(), j["endstop_hits"].get<int>(),
+              j["slack_events"].get<int>());
+}
+
+TEST(FullScale, InRangeThroughTheMruReducesTheHeaveByNinetyPercent) {
+  const nlohmann::json j = FullScaleRun({"render.enabled=false"});
+  PrintRun("full scale, Hs 2.5 m, Tp 9 s, toward 120 deg, MRU at midships", j);
+  EXPECT_GE(j["heave_reduction"].get<double>(), 0.9);
+  EXPECT_EQ(j["endstop_hits"], 0);
+  EXPECT_EQ(j["slack_events"], 0);
+  EXPECT_EQ(j["fault"], "none");
+  EXPECT_LT(j["piston_position_max"].get<double>(), j["position_bound"].get<double>());
+}
+
+TEST(FullScale, OverRangeHoldsTheBoundsAsTheRigDoes) {
+  const nlohmann::json j =
+      FullScaleRun({"render.enabled=false", "sea.hs=5", "sea.direction=90"});
+  PrintRun("full scale, Hs 5 m, Tp 9 s, beam seas, MRU at midships", j);
+  // Over range: the velocity bound rides, the payload keeps part of the heave.
+  EXPECT_LT(j["heave_reduction"].get<double>(), 0.9);
+  EXPECT_EQ(j["endstop_hits"], 0);
+  EXPECT_EQ(j["fault"], "none");
+  const double x = j["position_bound"], v = j["velocity_bound"];
+  EXPECT_LE(std::abs(j["piston_position_min"].get<double>()), 1.04 * x);
+  EXPECT_LE(std::abs(j["piston_position_max"].get<double>()), 1.04 * x);
+  EXPECT_LE(std::abs(j["piston_velocity_min"].get<double>()), 1.05 * v);
+  EXPECT_LE(std::abs(j["piston_velocity_max"].get<double>()), 1.05 * v);
+  EXPECT_GE(std::max(std::abs(j["piston_velocity_min"].get<double>()),
+                     j["piston_velocity_max"].get<double>()), 0.95 * v);
+}
+
 
 std::string LoadError(const Attrs& vessel, const Attrs& controller = {}) {
   try {

@@ -84,7 +84,7 @@ TEST(Startup, MruScenarioFirstFortySecondsSampleBySample) {
 }
 
 // Every shipped scenario that runs the compensator (endstop.yaml's point is to hit the stops),
-// with settle 0: max |x| <= 1.04 x the bound and no end-stop hit, from t = 0.
+// with settle 0: max |x| <= 1.04 x the scene's bound and no end-stop hit, from t = 0.
 class EveryScenario : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryScenario, HoldsTheBoundsFromTimeZero) {
@@ -102,8 +102,10 @@ TEST_P(EveryScenario, HoldsTheBoundsFromTimeZero) {
               j["piston_velocity_max"].get<double>(), j["piston_acceleration_max"].get<double>(),
               j["endstop_hits"].get<int>(), j["heave_reduction"].dump().c_str());
   EXPECT_EQ(j["endstop_hits"], 0);
-  EXPECT_LE(std::abs(j["piston_position_min"].get<double>()), 1.04 * 0.12);
-  EXPECT_LE(std::abs(j["piston_position_max"].get<double>()), 1.04 * 0.12);
+  // The scene's own bound (the rig's 0.12 m, the full-scale scene's 1.35 m).
+  const double bound = j["position_bound"].get<double>();
+  EXPECT_LE(std::abs(j["piston_position_min"].get<double>()), 1.04 * bound);
+  EXPECT_LE(std::abs(j["piston_position_max"].get<double>()), 1.04 * bound);
 }
 
 std::vector<std::string> CompensatorScenarios() {

@@ -638,10 +638,11 @@ double VsController::ValveCommand(const ControlInput& in, double x3, double phi3
 }
 
 double VsController::BalanceTension(const ControllerState& s, const ControlInput& in,
-                                    double x3) const {
+                                    double x3, bool with_friction) const {
   // m_rod (x'' + w'') = x3 - F_f - 2T - m_rod g; x'' from the measured velocity's last step.
   const double accel = s.primed_tension > 0 ? (in.v - s.v_last) / p_.control_period : 0.0;
-  return 0.5 * (x3 - s.friction_last - p_.rod_mass * (kGravity + in.heave_accel + accel));
+  const double friction = with_friction ? s.friction_last : 0.0;
+  return 0.5 * (x3 - friction - p_.rod_mass * (kGravity + in.heave_accel + accel));
 }
 
 int VsController::MonitorFaults(const ControllerState& s, const ControlInput& in, double x3,
@@ -669,7 +670,11 @@ int VsController::MonitorFaults(const ControllerState& s, const ControlInput& in
   // The force balance misses an end stop's force: not checked within 5 mm of the stroke's ends.
   if (in.tension_measured && in.x > x_min_ + 0.005 && in.x < x_max_ - 0.005) {
     const double static_tension = 0.25 * (p_.mass - p_.rod_mass) * kGravity;
-    const double residual = std::abs(in.tension - BalanceTension(s, in, x3));
+    // Without the observer's estimate: it lumps what the rigid nominal model leaves out, the
+    // payload's bounce and swing with the seal friction (in Hs 5 at full scale it swings by
+    // +-330 kN against 25 kN of friction), and would make its own residual. Seal friction is a
+    // few percent of the load, far inside the threshold.
+    const double residual = std::abs(in.tension - BalanceTension(s, in, x3, false));
     const bool off = residual > f.tension_error * static_tension;
     // A gross mismatch (a lost signal reads 0) trips at once, before the law acts on it.
     // (On the first tick the rod is taken at rest: its acceleration is not known yet.)
@@ -742,7 +747,7 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   // What a fault leaves trustworthy: a lost tension signal is replaced by the force balance's;
   // a lost or frozen MRU gives no heave (the safe state does not use it) nor deck acceleration.
   ControlInput in = measured;
-  if (fault == kTensionSensorLost) in.tension = BalanceTension(s, measured, x3);
+  if (fault == kTensionSensorLost) in.tension = BalanceTension(s, measured, x3, true);
   const bool mru_fault = fault == kMruFrozen || fault == kMruLost;
   if (mru_fault) in.heave = in.heave_rate = in.heave_accel = 0.0;
   // Measured tension, optionally low-passed (state), and the rod's own weight and deck accel.

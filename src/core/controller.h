@@ -231,7 +231,8 @@ class VsController {
   int MonitorFaults(const ControllerState& s, const ControlInput& in, double x3,
                     ControllerState* next) const;
   // The rope tension the rod's force balance gives from the pressures [N].
-  double BalanceTension(const ControllerState& s, const ControlInput& in, double x3) const;
+  double BalanceTension(const ControllerState& s, const ControlInput& in, double x3,
+                        bool with_friction) const;
   // The safe state's reference: to rest at the acceleration bound from the fault's (x, v), then
   // held; sets the mode and the blocking valves' command in out.
   Reference StopReference(const ControllerState& s, int fault, ControllerState* next,
