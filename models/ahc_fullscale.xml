@@ -102,7 +102,8 @@
         <!-- the nominal valve's lag, 2 zeta / omega of its 20 Hz, zeta 0.7 spool -->
         <config key="fault_spool_lag" value="0.0111"/>
         <config key="heave_joint" value="vessel_motion"/>
-        <config key="crane_tip_site" value="crane_tip"/>
+        <!-- the point whose heave is compensated: where the rope leaves the sheave -->
+        <config key="crane_tip_site" value="sheave_exit"/>
         <config key="tension_sensor" value="cable_tension"/>
         <config key="heave_source" value="mru"/>
         <config key="mru_delay" value="0.5"/>
@@ -161,9 +162,8 @@
     <light name="sun" directional="true" pos="-60 80 100" dir="0.4 -0.5 -1" castshadow="true"
            diffuse="0.75 0.72 0.66" specular="0.2 0.2 0.2"/>
     <geom name="sea" type="plane" size="1000 1000 1" material="sea"/>
-    <camera name="overview" pos="-78 62 24"
-            xyaxes="-0.6376 -0.7704 0 0.1114 -0.0922 0.9895"/>
-    <camera name="payload" pos="-45 45 12" xyaxes="-0.6925 -0.7214 0 0.0622 -0.0597 0.9963"/>
+    <camera name="overview" pos="-68 50 26" xyaxes="-0.5615 -0.8275 0 0.1561 -0.1059 0.9820"/>
+    <camera name="payload" pos="-46 46 22" xyaxes="-0.6814 -0.7319 0 0.0735 -0.0684 0.9949"/>
 
     <body name="vessel">
       <freejoint name="vessel_motion"/>

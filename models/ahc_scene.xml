@@ -75,6 +75,7 @@
         <config key="velocity_max" value="0.09"/>
         <config key="acceleration_max" value="0.1"/>
         <config key="heave_joint" value="vessel_heave"/>
+        <config key="crane_tip_site" value="rope_exit"/>
         <config key="tension_sensor" value="cable_tension"/>
         <config key="tension_filter_time" value="0"/>
         <config key="k1" value="4"/>
@@ -162,6 +163,9 @@
             material="frame"/>
       <geom name="sheave" class="sheave" pos="0 12 18.2" zaxis="1 0 0" size="0.6 0.1"/>
       <site name="crane_tip" pos="0 12 18.2"/>
+      <!-- where the rope leaves the sheave for the payload: the point whose heave a six-DOF
+           vessel's controller compensates (roll turns the sheave under the rope) -->
+      <site name="rope_exit" pos="0 12.6 18.2"/>
       <site name="sheave_side" pos="0 12 19.2"/>
 
       <!-- storage winch: the rope leaves the drum vertically at y = 1.6 -->

@@ -84,8 +84,9 @@ inline constexpr ParamSpec kControllerMapping[] = {
     Choice("prediction", "on", "on|off",
            "mru: SMOPA predicts one MRU delay ahead (off: the delayed estimate is used)"),
     Text("crane_tip_site", "crane_tip",
-         "six-DOF vessel (heave_joint free): the site whose heave is compensated; its position in "
-         "the vessel frame at load is the controller's nominal geometry"),
+         "six-DOF vessel (heave_joint free): the site whose heave is compensated, best where the "
+         "rope leaves the sheave for the payload; its position in the vessel frame at load is "
+         "the controller's nominal geometry"),
 };
 inline constexpr ParamSpec kHeaveSensorAttributes[] = {
     Choice("quantity", "z", "x|y|z|roll|pitch",

@@ -12,6 +12,8 @@
 - overrange_vs_left_backstepping_right.png: the 0.4 m over-range sea at t = 14 s from the stroke
   gauge camera, vs (left: held at its bound) beside backstepping (right: on the end stop), each
   half titled;
+- fullscale_overview_t200.png, fullscale_closeup_t200.png: the full-scale scene (50 t, six DOF,
+  Hs 2.5 m) at t = 200 s, compensating through the MRU;
 - faults_safe_state.png: each injected hardware fault (src/core/faults.h) 3 s after it starts,
   closeup camera, the controller mode and the detected fault in the overlay.
 renders/viewer_t14.png is the viewer test's reference (tests/python/test_viewer.py writes the
@@ -54,6 +56,10 @@ def main():
                 os.path.join(renders, "overview_compensated_t30_fast.png"))
     shutil.copy(frame("default.yaml", 12, 1, "render.camera=closeup"),
                 os.path.join(renders, "closeup_ahc_t12.png"))
+    shutil.copy(frame("fullscale.yaml", 200, 0.2, "render.camera=overview"),
+                os.path.join(renders, "fullscale_overview_t200.png"))
+    shutil.copy(frame("fullscale.yaml", 200, 0.2, "render.camera=closeup"),
+                os.path.join(renders, "fullscale_closeup_t200.png"))
     shutil.copy(frame("overrange.yaml", 14, 1, "render.camera=overview"),
                 os.path.join(renders, "overview_overrange_vs_t14.png"))
     shutil.copy(frame("jonswap_overrange.yaml", 990, 0.1, "render.camera=stroke",

@@ -182,6 +182,19 @@ TEST(SixDof, RemoteHeaveFromAnMruTwentyMetresAway) {
   EXPECT_LE(on.peak, 10e-3);
   EXPECT_GT(off.peak, 3 * on.peak);
   EXPECT_EQ(on.hits, 0);
+  // The mismatch case: the controller's crane tip 0.5 m off to port. It then compensates the
+  // heave of a point 0.5 m further out, roll_amplitude x 0.5 m more than the tip's (the roll RAO
+  // at 14 s in beam seas, times the 0.1 m wave).
+  const RaoTable table = RaoTable::Read(kTable, "rao_file");
+  const double roll = std::abs(table.At(14, kPi / 2)[3]) * 0.1;
+  const double extra = 0.5 * std::sin(roll);
+  const RemoteOutcome mismatch = RemoteHeaveRun({{"lever_arm_error_y", "0.5"}});
+  std::printf("  lever arm 0.5 m off: payload peak %.2f mm (roll %.3f deg: %.2f mm more heave "
+              "at the wrong point), reduction %.3f\n", 1e3 * mismatch.peak, roll * 180 / kPi,
+              1e3 * extra, mismatch.reduction);
+  EXPECT_LE(mismatch.peak, on.peak + 1.5 * extra);
+  EXPECT_GT(mismatch.peak, on.peak + 0.5 * extra);
+  EXPECT_EQ(mismatch.hits, 0);
 }
 
 // Still water; the payload pushed sideways at rest, compensation off (the rod held). The period

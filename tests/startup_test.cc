@@ -8,6 +8,10 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "plugin/config.h"
+#include "src/app/roles.h"
+#include "src/core/controller.h"
 #include <mujoco/mujoco.h>
 
 #include "src/app/metrics.h"
@@ -102,8 +106,12 @@ TEST_P(EveryScenario, HoldsTheBoundsFromTimeZero) {
               j["piston_velocity_max"].get<double>(), j["piston_acceleration_max"].get<double>(),
               j["endstop_hits"].get<int>(), j["heave_reduction"].dump().c_str());
   EXPECT_EQ(j["endstop_hits"], 0);
-  // The scene's own bound (the rig's 0.12 m, the full-scale scene's 1.35 m).
-  const double bound = j["position_bound"].get<double>();
+  // The scene's own bound (the rig's 0.12 m, the full-scale scene's 1.35 m), from its controller
+  // block even where the scenario switches the controller off.
+  ModelPtr model = LoadModel(s.model);
+  const ParamSet ctrl = plugin::ReadConfig(model.get(), FirstInstance(model.get(), "ahc.controller"),
+                                           ControllerParams::Specs(), "ahc.controller");
+  const double bound = std::max(-ctrl.Real("position_min"), ctrl.Real("position_max"));
   EXPECT_LE(std::abs(j["piston_position_min"].get<double>()), 1.04 * bound);
   EXPECT_LE(std::abs(j["piston_position_max"].get<double>()), 1.04 * bound);
 }

@@ -64,6 +64,10 @@ int Run(const std::string& scenario_path, const std::string& out,
               num("payload_heave_rms", 1e3, "%.1f").c_str(),
               num("payload_heave_peak", 1e3, "%.1f").c_str());
   std::printf("heave reduction %s %%\n", num("heave_reduction", 100, "%.1f").c_str());
+  if (!j["payload_swing_max"].is_null()) {
+    std::printf("payload swing   max %s mm from below the sheave\n",
+                num("payload_swing_max", 1e3, "%.1f").c_str());
+  }
   std::printf("cable tension   min %s / mean %s / max %s kN, static %s kN, DAF %s\n",
               num("cable_tension_min", 1e-3, "%.1f").c_str(),
               num("cable_tension_mean", 1e-3, "%.1f").c_str(),

@@ -33,7 +33,7 @@ std::string Range(const ParamSpec& spec) {
       return c;
     }
     case ParamKind::kText:
-      return "name/path";
+      return spec.unit.empty() ? "name/path" : "[x, y, z]";  // a vector key (mru.position)
   }
   return "";
 }
@@ -99,6 +99,9 @@ std::string ScenarioTableMarkdown() {
   md << "| key | unit | default | range | meaning |\n|---|---|---|---|---|\n";
   for (const ParamSpec& s : ScenarioSpecs()) Row(md, std::string(s.name), s);
   for (const ParamSpec& s : SeaStateParams::Specs()) Row(md, "sea." + std::string(s.name), s);
+  for (const ParamSpec& s : VesselMotionParams::Specs()) {
+    Row(md, "vessel." + std::string(s.name), s);
+  }
   for (const ParamSpec& s : WaterParams::Specs()) Row(md, "sea." + std::string(s.name), s);
   for (const ParamSpec& s : PayloadHydroParams::Specs()) {
     Row(md, "payload." + std::string(s.name), s);

@@ -51,17 +51,17 @@ constexpr ParamSpec kScenarioSpecs[] = {
            "MRU heave: as measured, or integrated from acceleration through a high-pass"),
     Real("mru.highpass_period", "s", 100.0, 1.0, 1000.0,
          "accelerometer MRU: corner period of its high-pass"),
-    Text("mru.position", "0 0 0",
-         "six-DOF vessel: the MRU's mounting point [m], vessel frame, as [x, y, z] (sets the "
-         "ahc.controller's mru_x, mru_y, mru_z)"),
+    {"mru.position", "m", ParamKind::kText, 0, 0, 0, "[0, 0, 0]", "",
+     "six-DOF vessel: the MRU's mounting point, vessel frame, each in [-500, 500] m (sets the "
+     "ahc.controller's mru_x, mru_y, mru_z; inside a geom of the vessel's body)"},
     Real("mru.angle_noise", "rad", 0.0, 0.0, 0.1,
          "six-DOF vessel: white noise on the MRU's roll and pitch (standard deviation)"),
     Choice("controller.remote_heave", "on", "on|off",
            "six-DOF vessel: the crane tip's heave from the MRU's heave, roll and pitch through the "
            "nominal lever arm (off: the MRU's own heave)"),
-    Text("controller.lever_arm_error", "0 0 0",
-         "six-DOF vessel: error of the controller's nominal crane-tip position [m], as [x, y, z] "
-         "(a mismatch case)"),
+    {"controller.lever_arm_error", "m", ParamKind::kText, 0, 0, 0, "[0, 0, 0]", "",
+     "six-DOF vessel: error of the controller's nominal crane-tip position, each in [-100, 100] "
+     "m (a mismatch case)"},
     Real("payload.mass", "kg", 4000.0, 1.0, 1.0e6,
          "mass of the body the rope ends at (when given; otherwise the model's); the rope's "
          "length, the cylinder's holding pressure and the controller's nominal mass follow"),
