@@ -90,11 +90,14 @@
         <config key="velocity_max" value="0.7"/>
         <config key="acceleration_max" value="0.8"/>
         <!-- Gains for this plant: the force loop (k2) and the velocity loop (rho over its
-             boundary layer, 1 1/s) stay well below the rod's 24 Hz mode on its oil columns, which
-             the 20 Hz valve would otherwise drive into a limit cycle; the tension is filtered
+             boundary layer, 1 1/s; k1 and phi3's derivative filter softer) stay well below the
+             rod's 24 Hz mode on its oil columns, which they would otherwise drive into a limit
+             cycle through the 20 Hz valve; the tension is filtered
              below the 1.4 Hz payload-on-rope mode, which an unfiltered force feed-forward makes
              unstable (the rig's rope mode is 2.5 Hz, its rod mode 54 Hz) -->
+        <config key="k1" value="3"/>
         <config key="k2" value="10"/>
+        <config key="derivative_time" value="0.1"/>
         <config key="rho" value="0.5"/>
         <config key="rho_boundary" value="0.5"/>
         <config key="tension_filter_time" value="0.5"/>

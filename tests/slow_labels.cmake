@@ -30,6 +30,12 @@ set(ahc_slow_tests
   "Shipped/EveryScenario.HoldsTheBoundsFromTimeZero/jonswap  # GetParam() = \"jonswap\""
   "Shipped/EveryScenario.HoldsTheBoundsFromTimeZero/jonswap_overrange  # GetParam() = \"jonswap_overrange\""
   Cli.VideoHasEveryFrameAndAFailingEncoderLosesNoFrame
+  "Shipped/EveryScenario.HoldsTheBoundsFromTimeZero/fullscale  # GetParam() = \"fullscale\""
+  FullScale.InRangeThroughTheMruReducesTheHeaveByNinetyPercent
+  FullScale.OverRangeHoldsTheBoundsAsTheRigDoes
+  SixDof.RemoteHeaveFromAnMruTwentyMetresAway
+  VesselMotion.StepperFollowsTheDirectSumAndRepeatsOnAJump
+  VesselMotion.CraneTipHeaveSpectrumIsTheRaoTransferOfTheWaveSpectrum
 )
 # (The Python tests, defined after this file runs, are labelled in tests/CMakeLists.txt.)
 foreach(t IN LISTS ahc_slow_tests)
