@@ -229,4 +229,29 @@ void RequireInputFile(const std::string& path, const std::string& what, uintmax_
   }
 }
 
+std::ifstream OpenInputFile(const std::string& path, const std::string& what,
+                            uintmax_t max_bytes) {
+  RequireInputFile(path, what + " \"" + path + "\"", max_bytes);
+  std::ifstream in(path);
+  if (!in) FailConfig(what + " \"" + path + "\": cannot be opened");
+  return in;
+}
+
+bool NextCsvLine(std::istream& in, std::string* line, int* number) {
+  while (std::getline(in, *line)) {
+    ++*number;
+    if (!line->empty() && line->back() == '\r') line->pop_back();
+    if (line->find_first_not_of(" \t") != std::string::npos && (*line)[0] != '#') return true;
+  }
+  return false;
+}
+
+std::string WithoutBlanks(const std::string& line) {
+  std::string out;
+  for (char c : line) {
+    if (c != ' ' && c != '\t') out += c;
+  }
+  return out;
+}
+
 }  // namespace ahc

@@ -5,6 +5,8 @@
 #define AHC_CORE_PARAMS_H_
 
 #include <cstdint>
+#include <fstream>
+#include <istream>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -113,6 +115,14 @@ class ParamSet {
 void RequireInputFile(const std::string& path, const std::string& what,
                       uintmax_t max_bytes = uintmax_t{256} << 20,
                       const std::string& looked_for = "");
+// RequireInputFile, then the file opened for reading ("what \"path\": cannot be opened" else).
+std::ifstream OpenInputFile(const std::string& path, const std::string& what,
+                            uintmax_t max_bytes);
+// The next line of a CSV that holds something (a trailing CR removed; blank lines and # comments
+// skipped), counting lines in *number; false at the end.
+bool NextCsvLine(std::istream& in, std::string* line, int* number);
+// A CSV header line without its blanks, for comparing with the expected one.
+std::string WithoutBlanks(const std::string& line);
 inline constexpr uintmax_t kMaxScenarioBytes = uintmax_t{16} << 20;  // scenario, campaign, MJCF
 inline constexpr uintmax_t kMaxRecordBytes = uintmax_t{4} << 30;     // t,z records, run CSVs
 

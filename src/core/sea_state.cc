@@ -106,9 +106,7 @@ SeaStateParams SeaStateParams::From(const ParamSet& set) {
 }
 
 HeaveRecord HeaveRecord::Read(const std::string& path, const std::string& what) {
-  RequireInputFile(path, what + " \"" + path + "\"", kMaxRecordBytes);
-  std::ifstream in(path);
-  if (!in) FailConfig(what + " \"" + path + "\": cannot be opened");
+  std::ifstream in = OpenInputFile(path, what, kMaxRecordBytes);
   return Parse(in, path, what);
 }
 
@@ -118,15 +116,10 @@ HeaveRecord HeaveRecord::Parse(std::istream& in, const std::string& path,
   std::string line;
   int number = 0;
   bool header_seen = false;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
+  while (NextCsvLine(in, &line, &number)) {
     if (!header_seen) {
       header_seen = true;
-      std::string compact;
-      for (char c : line) if (c != ' ' && c != '\t') compact += c;
-      if (compact != "t,z") {
+      if (WithoutBlanks(line) != "t,z") {
         FailConfig(what + " \"" + path + "\" line " + std::to_string(number) + ": header \"" +
                    line + "\"; expected \"t,z\"");
       }

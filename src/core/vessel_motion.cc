@@ -86,9 +86,7 @@ RemoteHeaveParams RemoteHeaveParams::From(const ParamSet& set) {
 }
 
 RaoTable RaoTable::Read(const std::string& path, const std::string& what) {
-  RequireInputFile(path, what + " \"" + path + "\"", kMaxScenarioBytes);
-  std::ifstream in(path);
-  if (!in) FailConfig(what + " \"" + path + "\": cannot be opened");
+  std::ifstream in = OpenInputFile(path, what, kMaxScenarioBytes);
   return Parse(in, path, what);
 }
 
@@ -99,18 +97,11 @@ RaoTable RaoTable::Parse(std::istream& in, const std::string& path, const std::s
   std::string line;
   int number = 0;
   bool header_seen = false;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
+  while (NextCsvLine(in, &line, &number)) {
     const std::string at = file + " line " + std::to_string(number) + ": ";
     if (!header_seen) {
       header_seen = true;
-      std::string compact;
-      for (char c : line) {
-        if (c != ' ' && c != '\t') compact += c;
-      }
-      if (compact != header) {
+      if (WithoutBlanks(line) != header) {
         FailConfig(at + "header \"" + line + "\"; expected \"" + header + "\"");
       }
       continue;
