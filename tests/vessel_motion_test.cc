@@ -131,6 +131,70 @@ TEST(VesselMotion, BodyRatesAreTheDerivativeOfTheRotation) {
   EXPECT_GT(largest, 1e-3);  // the sea moves the vessel
 }
 
+TEST(VesselMotion, DriveWrenchIsTheRateOfMomentumOfTheRigidBody) {
+  // An independent check of the Newton-Euler form: F = dP/dt - m g and, about the centre of
+  // mass, M_o - c_w x F = dH_c/dt, P and H_c differentiated numerically along the motion.
+  const SeaStateParams sp = Irregular({{"hs", "6"}, {"tp", "10"}, {"components", "60"},
+                                       {"band_high", "3"}, {"seed", "7"}, {"ramp", "5"}});
+  const SeaState sea(sp);
+  const VesselMotion motion(sea, RaoTable::Read(kDefaultTable, "rao_file"), 120 * kDeg);
+  RigidInertia body;
+  const double hull[3][3] = {{2e8, 0, 0}, {0, 3.3e9, 0}, {0, 0, 3.4e9}};
+  const double rod[3][3] = {{60, 5, 0}, {5, 60, 0}, {0, 0, 5}};
+  body.Add(6e6, {0, 0, -1}, hull);
+  body.Add(4e4, {3, 12, 18}, rod);  // an off-centre mass: c is off every axis
+  body.Finish();
+  const std::array<double, 3> g = {0, 0, -9.81};
+  const double m = body.mass;
+  // I_c = I_o - m (|c|^2 E - c c^T)
+  Eigen::Matrix3d ic;
+  const Eigen::Vector3d c(body.com[0], body.com[1], body.com[2]);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      ic(i, j) = body.about_origin[i][j] - m * ((i == j ? c.squaredNorm() : 0.0) - c(i) * c(j));
+    }
+  }
+  auto state = [&](double t, Eigen::Vector3d* p, Eigen::Vector3d* hc, Eigen::Matrix3d* rot) {
+    const VesselPose q = motion.At(t);
+    const Rotation r = Rotation::FromEuler(q.q[3], q.q[4], q.q[5]);
+    Eigen::Matrix3d rm;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) rm(i, j) = r.m[i][j];
+    }
+    std::array<double, 3> w, alpha;
+    BodyRates(q, &w, &alpha);
+    const Eigen::Vector3d ww = rm * Eigen::Vector3d(w[0], w[1], w[2]);
+    const Eigen::Vector3d vo(q.qd[0], q.qd[1], q.qd[2]);
+    *p = m * (vo + ww.cross(rm * c));
+    *hc = rm * ic * rm.transpose() * ww;
+    *rot = rm;
+  };
+  const double h = 1e-4;
+  double worst_f = 0, worst_m = 0, largest_f = 0, largest_m = 0;
+  for (double t : {3.0, 21.7, 48.2, 90.5}) {
+    Eigen::Vector3d p0, p1, h0, h1, pc, hcc;
+    Eigen::Matrix3d r0, r1, rc;
+    state(t - h, &p0, &h0, &r0);
+    state(t + h, &p1, &h1, &r1);
+    state(t, &pc, &hcc, &rc);
+    const Eigen::Vector3d f = (p1 - p0) / (2 * h) - m * Eigen::Vector3d(g[0], g[1], g[2]);
+    const Eigen::Vector3d mo = (h1 - h0) / (2 * h) + (rc * c).cross(f);  // about the origin
+    const Wrench wr = DriveWrench(body, motion.At(t), g);
+    const Eigen::Vector3d mb = rc.transpose() * mo;  // body frame
+    for (int i = 0; i < 3; ++i) {
+      worst_f = std::max(worst_f, std::abs(wr.force[i] - f(i)));
+      worst_m = std::max(worst_m, std::abs(wr.moment[i] - mb(i)));
+    }
+    largest_f = std::max(largest_f, (f - m * -Eigen::Vector3d(g[0], g[1], g[2])).norm());
+    largest_m = std::max(largest_m, mb.norm());
+  }
+  std::printf("drive wrench vs momentum rates: force within %.3g N (inertial part up to %.3g N), "
+              "moment within %.3g N m (up to %.3g N m)\n", worst_f, largest_f, worst_m, largest_m);
+  EXPECT_LT(worst_f, 1e-6 * largest_f);
+  EXPECT_LT(worst_m, 1e-6 * largest_m);
+  EXPECT_GT(largest_f, 1e5);
+}
+
 TEST(VesselMotion, RollOnlyBeamSeaGivesTheCraneTipHeaveOfTheLeverArm) {
   const RaoTable table = ParseText(Table(RollOnly));
   const double a = 0.5, period = 8;

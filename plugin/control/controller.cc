@@ -245,19 +245,31 @@ ControllerBlock::Geometry ControllerBlock::Locate(const mjModel* m, int instance
   return g;
 }
 
+namespace {
+
+// The vessel's rotation from its free joint's quaternion.
+Rotation VesselRotation(const mjtNum* quat) {
+  mjtNum rot[9];
+  mju_quat2Mat(rot, quat);
+  Rotation r;
+  for (int i = 0; i < 9; ++i) r.m[i / 3][i % 3] = rot[i];
+  return r;
+}
+
+std::array<double, 3> Vec3(const mjtNum* v) { return {v[0], v[1], v[2]}; }
+
+}  // namespace
+
 double ControllerBlock::MruInput(const mjData* d, long k) const {
   const mjtNum* q = d->qpos + wiring_.heave_qpos;
   if (!wiring_.heave_free) return q[0];
-  mjtNum rot[9];
-  mju_quat2Mat(rot, q + 3);
-  const std::array<double, 3>& r = geometry_.remote.mru_position;
-  const double heave =
-      q[2] - wiring_.heave_z0 + rot[6] * r[0] + rot[7] * r[1] + (rot[8] - 1) * r[2];
+  const Rotation rot = VesselRotation(q + 3);
+  constexpr std::array<double, 3> kZero{};
+  const double heave = PointHeave(rot, q[2] - wiring_.heave_z0, kZero, kZero, kZero, kZero,
+                                  geometry_.remote.mru_position).z;
   if (!geometry_.remote.remote) return heave;
-  Rotation rr;
-  for (int i = 0; i < 9; ++i) rr.m[i / 3][i % 3] = rot[i];
   double roll, pitch;
-  RollPitch(rr, &roll, &pitch);
+  RollPitch(rot, &roll, &pitch);
   const double sigma = geometry_.remote.angle_noise;
   if (sigma > 0) {
     // Its own stream: the heave's noise is drawn from (seed, k) in MruParams::Output.
@@ -274,17 +286,11 @@ void ControllerBlock::TipHeave(const mjData* d, ControlInput* in) const {
   const mjtNum* a = d->qacc + wiring_.heave_dof;
   const std::array<double, 3> tip =
       geometry_.remote.remote ? geometry_.tip : std::array<double, 3>{0, 0, 0};
-  mjtNum rot[9], r[3], w[3], alpha[3], wr[3], ar[3], wwr[3];
-  mju_quat2Mat(rot, q + 3);
-  mju_mulMatVec3(r, rot, tip.data());
-  mju_mulMatVec3(w, rot, v + 3);  // body -> world
-  mju_mulMatVec3(alpha, rot, a + 3);
-  mju_cross(wr, w, r);
-  mju_cross(ar, alpha, r);
-  mju_cross(wwr, w, wr);
-  in->heave = q[2] - wiring_.heave_z0 + r[2] - tip[2];
-  in->heave_rate = v[2] + wr[2];
-  in->heave_accel = a[2] + ar[2] + wwr[2];
+  const HeaveSample s = PointHeave(VesselRotation(q + 3), q[2] - wiring_.heave_z0, Vec3(v),
+                                   Vec3(a), Vec3(v + 3), Vec3(a + 3), tip);
+  in->heave = s.z;
+  in->heave_rate = s.zd;
+  in->heave_accel = s.zdd;
 }
 
 ControllerBlock::ControllerBlock(VsController law, Wiring wiring, ControllerLayout layout,

@@ -70,7 +70,6 @@ Vessel::Vessel(SeaState sea, std::optional<VesselMotion> motion, int joint, cons
   frame[body_] = {0, 0, 0, 1, 0, 0, 0};
   std::vector<bool> inside(m->nbody, false);
   inside[body_] = true;
-  double com[3] = {0, 0, 0};
   for (int b = body_; b < m->nbody; ++b) {
     if (b != body_) {
       const int parent = m->body_parentid[b];
@@ -81,26 +80,23 @@ Vessel::Vessel(SeaState sea, std::optional<VesselMotion> motion, int joint, cons
       for (int i = 0; i < 3; ++i) frame[b][i] = frame[parent][i] + rotated[i];
       mju_mulQuat(frame[b].data() + 3, frame[parent].data() + 3, m->body_quat + 4 * b);
     }
-    const double mass = m->body_mass[b];
+    // Its centre and its principal inertia, rotated into the vessel frame.
     mjtNum r[3], qi[4], rot[9];
     mju_rotVecQuat(r, m->body_ipos + 3 * b, frame[b].data() + 3);
     for (int i = 0; i < 3; ++i) r[i] += frame[b][i];
     mju_mulQuat(qi, frame[b].data() + 3, m->body_iquat + 4 * b);
     mju_quat2Mat(rot, qi);
-    const double r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    double inertia[3][3] = {};
     for (int i = 0; i < 3; ++i) {
-      com[i] += mass * r[i];
       for (int j = 0; j < 3; ++j) {
-        double own = 0;
         for (int k = 0; k < 3; ++k) {
-          own += rot[3 * i + k] * m->body_inertia[3 * b + k] * rot[3 * j + k];
+          inertia[i][j] += rot[3 * i + k] * m->body_inertia[3 * b + k] * rot[3 * j + k];
         }
-        inertia_.about_origin[i][j] += own + mass * ((i == j ? r2 : 0.0) - r[i] * r[j]);
       }
     }
-    inertia_.mass += mass;
+    inertia_.Add(m->body_mass[b], {r[0], r[1], r[2]}, inertia);
   }
-  for (int i = 0; i < 3; ++i) inertia_.com[i] = com[i] / inertia_.mass;
+  inertia_.Finish();
 }
 
 HeaveSample Vessel::HeaveAt(const mjModel* m, double t) const {
@@ -125,14 +121,6 @@ VesselPose Vessel::PoseAt(const mjModel* m, double t) const {
   return motion_stepper_->At(t);
 }
 
-namespace {
-
-std::array<double, 3> Cross(const std::array<double, 3>& a, const std::array<double, 3>& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-
-}  // namespace
-
 void Vessel::Compute(const mjModel* m, mjData* d, int instance, int capability) const {
   double z = 0;
   if (!free_) {
@@ -145,34 +133,12 @@ void Vessel::Compute(const mjModel* m, mjData* d, int instance, int capability) 
     const VesselPose p = PoseAt(m, d->time);
     z = p.q[2];
     if (capability & mjPLUGIN_PASSIVE) {
-      // Newton-Euler for the rigid subtree: F (world) at the origin, moment about it (body).
-      const Rotation r = Rotation::FromEuler(p.q[3], p.q[4], p.q[5]);
-      std::array<double, 3> w, alpha;
-      BodyRates(p, &w, &alpha);
-      const std::array<double, 3>& c = inertia_.com;
-      const double mass = inertia_.mass;
-      const std::array<double, 3> rel = [&] {  // alpha x c + w x (w x c), body frame
-        const std::array<double, 3> ac = Cross(alpha, c), wwc = Cross(w, Cross(w, c));
-        return std::array<double, 3>{ac[0] + wwc[0], ac[1] + wwc[1], ac[2] + wwc[2]};
-      }();
-      const std::array<double, 3> rel_world = r.Apply(rel);
-      std::array<double, 3> a_g;  // origin acceleration against gravity, world
-      for (int i = 0; i < 3; ++i) a_g[i] = p.qdd[i] - m->opt.gravity[i];
-      std::array<double, 3> a_g_body;  // R^T a_g
+      // The rigid subtree's Newton-Euler wrench: force (world) at the origin, moment (body).
+      const Wrench f = DriveWrench(inertia_, p, {m->opt.gravity[0], m->opt.gravity[1],
+                                                m->opt.gravity[2]});
       for (int i = 0; i < 3; ++i) {
-        a_g_body[i] = r.m[0][i] * a_g[0] + r.m[1][i] * a_g[1] + r.m[2][i] * a_g[2];
-      }
-      std::array<double, 3> iw{}, ia{};
-      for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-          iw[i] += inertia_.about_origin[i][j] * w[j];
-          ia[i] += inertia_.about_origin[i][j] * alpha[j];
-        }
-      }
-      const std::array<double, 3> gyro = Cross(w, iw), lever = Cross(c, a_g_body);
-      for (int i = 0; i < 3; ++i) {
-        d->qfrc_passive[dof_adr_ + i] += mass * (a_g[i] + rel_world[i]);
-        d->qfrc_passive[dof_adr_ + 3 + i] += ia[i] + gyro[i] + mass * lever[i];
+        d->qfrc_passive[dof_adr_ + i] += f.force[i];
+        d->qfrc_passive[dof_adr_ + 3 + i] += f.moment[i];
       }
     }
   }

@@ -44,12 +44,6 @@ class Vessel {
   bool free_joint() const { return free_; }
 
  private:
-  // The subtree's rigid-body properties in the vessel frame (free joint).
-  struct Inertia {
-    double mass = 0;
-    std::array<double, 3> com{};  // [m]
-    double about_origin[3][3] = {};  // [kg m^2]
-  };
   Vessel(SeaState sea, std::optional<VesselMotion> motion, int joint, const mjModel* m);
   Vessel(const Vessel&) = delete;  // the steppers point at sea_ and motion_
   Vessel& operator=(const Vessel&) = delete;
@@ -72,7 +66,7 @@ class Vessel {
   int dof_adr_;
   double subtree_mass_;
   std::array<double, 3> origin_{};  // the body's position at qpos0 [m]
-  Inertia inertia_;
+  RigidInertia inertia_;  // the subtree at qpos0, vessel frame (free joint)
 };
 
 }  // namespace ahc::plugin

@@ -333,6 +333,68 @@ void RollPitch(const Rotation& r, double* roll, double* pitch) {
   *roll = std::atan2(r.m[2][1], r.m[2][2]);
 }
 
+namespace {
+
+std::array<double, 3> Cross(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+}  // namespace
+
+void RigidInertia::Add(double m, const std::array<double, 3>& r, const double inertia[3][3]) {
+  const double r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+  for (int i = 0; i < 3; ++i) {
+    first_moment[i] += m * r[i];
+    for (int j = 0; j < 3; ++j) {
+      about_origin[i][j] += inertia[i][j] + m * ((i == j ? r2 : 0.0) - r[i] * r[j]);
+    }
+  }
+  mass += m;
+}
+
+void RigidInertia::Finish() {
+  for (int i = 0; i < 3; ++i) com[i] = mass > 0 ? first_moment[i] / mass : 0.0;
+}
+
+Wrench DriveWrench(const RigidInertia& body, const VesselPose& p,
+                   const std::array<double, 3>& gravity) {
+  const Rotation r = Rotation::FromEuler(p.q[3], p.q[4], p.q[5]);
+  std::array<double, 3> w, alpha;
+  BodyRates(p, &w, &alpha);
+  const std::array<double, 3>& c = body.com;
+  const std::array<double, 3> ac = Cross(alpha, c), wwc = Cross(w, Cross(w, c));
+  const std::array<double, 3> rel_world =
+      r.Apply({ac[0] + wwc[0], ac[1] + wwc[1], ac[2] + wwc[2]});
+  std::array<double, 3> a_g, a_g_body;  // the origin's acceleration against gravity; R^T of it
+  for (int i = 0; i < 3; ++i) a_g[i] = p.qdd[i] - gravity[i];
+  for (int i = 0; i < 3; ++i) {
+    a_g_body[i] = r.m[0][i] * a_g[0] + r.m[1][i] * a_g[1] + r.m[2][i] * a_g[2];
+  }
+  std::array<double, 3> iw{}, ia{};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      iw[i] += body.about_origin[i][j] * w[j];
+      ia[i] += body.about_origin[i][j] * alpha[j];
+    }
+  }
+  const std::array<double, 3> gyro = Cross(w, iw), lever = Cross(c, a_g_body);
+  Wrench out;
+  for (int i = 0; i < 3; ++i) {
+    out.force[i] = body.mass * (a_g[i] + rel_world[i]);
+    out.moment[i] = ia[i] + gyro[i] + body.mass * lever[i];
+  }
+  return out;
+}
+
+HeaveSample PointHeave(const Rotation& rot, double dz, const std::array<double, 3>& v,
+                       const std::array<double, 3>& a, const std::array<double, 3>& w,
+                       const std::array<double, 3>& alpha, const std::array<double, 3>& r) {
+  // World frame: r_w = R r, w_w = R w, alpha_w = R alpha (d(R w)/dt = R alpha, as R' = R [w]x).
+  const std::array<double, 3> rw = rot.Apply(r), ww = rot.Apply(w), aw = rot.Apply(alpha);
+  const std::array<double, 3> wr = Cross(ww, rw), ar = Cross(aw, rw), wwr = Cross(ww, wr);
+  return {dz + rw[2] - r[2], v[2] + wr[2], a[2] + ar[2] + wwr[2]};
+}
+
 double RemoteHeave(double heave, double roll, double pitch, const std::array<double, 3>& lever) {
   const double cf = std::cos(roll), sf = std::sin(roll);
   const double ct = std::cos(pitch), st = std::sin(pitch);

@@ -119,6 +119,37 @@ struct Rotation {
   static Rotation FromEuler(double roll, double pitch, double yaw);
   std::array<double, 3> Apply(const std::array<double, 3>& v) const;
 };
+// The rigid body the vessel drive moves (the vessel's subtree at qpos0): mass, centre of mass and
+// inertia about the body's origin, in its frame, accumulated body by body.
+struct RigidInertia {
+  double mass = 0;                  // [kg]
+  std::array<double, 3> com{};      // [m] (after Finish)
+  double about_origin[3][3] = {};   // [kg m^2]
+  // A body of `mass` at centre r, with `inertia` about that centre (both in the frame), row-major:
+  // the parallel-axis theorem.
+  void Add(double mass, const std::array<double, 3>& r, const double inertia[3][3]);
+  void Finish();  // the centre of mass from the first moment
+  std::array<double, 3> first_moment{};  // [kg m]
+};
+
+// Newton-Euler for a rigid body moving with pose p (its origin's acceleration, the Euler
+// angles' rates): the force at the origin (world frame) and the moment about it (body frame)
+// that give it that motion against gravity g (world, e.g. (0, 0, -9.81)), Coriolis included:
+//   F = m (a - g + R (alpha x c + w x (w x c))),  M = I_o alpha + w x I_o w + m c x R^T (a - g).
+struct Wrench {
+  std::array<double, 3> force{}, moment{};
+};
+Wrench DriveWrench(const RigidInertia& body, const VesselPose& p,
+                   const std::array<double, 3>& gravity);
+
+// The vertical motion of point r (body frame) of a rigid body whose origin is dz above its
+// reference height, with R its rotation, v and a the origin's velocity and acceleration (world)
+// and w, alpha its angular velocity and acceleration (body frame): the point's height change
+// from where it is at R = I, its vertical velocity and acceleration.
+HeaveSample PointHeave(const Rotation& rot, double dz, const std::array<double, 3>& v,
+                       const std::array<double, 3>& a, const std::array<double, 3>& w,
+                       const std::array<double, 3>& alpha, const std::array<double, 3>& r);
+
 // Body-frame angular velocity and acceleration from the Euler angles and their rates.
 void BodyRates(const VesselPose& p, std::array<double, 3>* omega, std::array<double, 3>* alpha);
 // Quaternion (w, x, y, z) of R.
