@@ -343,9 +343,11 @@ TEST(SixDof, BadInputIsRefusedByName) {
     EXPECT_NE(e.find(part), std::string::npos) << "message: " << e;
   };
   const Attrs six = {{"motion", "six_dof"}};
-  // The MRU outside the vessel (20 m above the deck).
+  // The MRU outside the vessel (20 m above the deck); not checked where the controller takes
+  // the true heave.
   refused(LoadError(six, {{"heave_source", "mru"}, {"mru_z", "23"}}),
           "mru_x, mru_y, mru_z = (0, 0, 23) m: outside the vessel");
+  EXPECT_EQ(LoadError(six, {{"heave_source", "joint"}, {"mru_z", "23"}}), "");
   // An RAO table with a missing period, a direction out of range, a negative amplitude.
   const std::string dir = ::testing::TempDir();
   const std::string table = OneMotionTable(2, 1.0, 0);

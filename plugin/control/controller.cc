@@ -190,13 +190,13 @@ std::unique_ptr<ControllerBlock> ControllerBlock::Create(const mjModel* m, int i
     p.rope_damping_ratio = st.rope_damping_ratio;
   }
   const double x_min = m->jnt_range[2 * joint], x_max = m->jnt_range[2 * joint + 1];
-  Geometry g = Locate(m, instance, w);
+  Geometry g = Locate(m, instance, w, layout.mru_enabled);
   return std::unique_ptr<ControllerBlock>(
       new ControllerBlock(VsController(p, x_min, x_max), w, layout, g));
 }
 
 ControllerBlock::Geometry ControllerBlock::Locate(const mjModel* m, int instance,
-                                                  const Wiring& w) {
+                                                  const Wiring& w, bool mru) {
   Geometry g;
   g.remote = RemoteHeaveParams::From(ReadConfig(m, instance, RemoteHeaveParams::Specs(), kName));
   if (!w.heave_free) return g;
@@ -221,7 +221,9 @@ ControllerBlock::Geometry ControllerBlock::Locate(const mjModel* m, int instance
     g.tip[i] = pos[i] + g.remote.lever_error[i];
     g.lever[i] = g.tip[i] - g.remote.mru_position[i];
   }
-  // The MRU is mounted on the vessel: inside one of its body's geoms.
+  // The MRU (where the controller measures through one) is mounted on the vessel: inside one of
+  // its body's geoms.
+  if (!mru) return g;
   const std::array<double, 3>& r = g.remote.mru_position;
   bool inside = false;
   for (int k = 0; k < m->ngeom && !inside; ++k) {
@@ -233,7 +235,9 @@ ControllerBlock::Geometry ControllerBlock::Locate(const mjModel* m, int instance
     mju_rotVecQuat(local, rel, inverse);
     const mjtNum* box = m->geom_aabb + 6 * k;
     inside = true;
-    for (int i = 0; i < 3; ++i) inside = inside && std::abs(local[i] - box[i]) <= box[3 + i] + 1e-9;
+    for (int i = 0; i < 3; ++i) {
+      inside = inside && std::abs(local[i] - box[i]) <= box[3 + i] + 1e-9;
+    }
   }
   if (!inside) {
     FailConfig(std::string(kName) + " attributes mru_x, mru_y, mru_z = (" + FormatNumber(r[0]) +

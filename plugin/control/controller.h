@@ -119,7 +119,8 @@ class ControllerBlock {
     std::array<double, 3> lever{};  // nominal crane tip - MRU [m]
   };
   ControllerBlock(VsController law, Wiring wiring, ControllerLayout layout, Geometry geometry);
-  static Geometry Locate(const mjModel* m, int instance, const Wiring& w);
+  // (The MRU's mounting is checked where the controller measures through it.)
+  static Geometry Locate(const mjModel* m, int instance, const Wiring& w, bool mru);
   // What the MRU senses at sample k on a six-DOF vessel: its heave, roll and pitch (with their
   // noise) turned into the crane tip's heave with the nominal lever arm (remote_heave on), or its
   // own heave (off). A slide joint's heave as it is.
