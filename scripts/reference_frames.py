@@ -50,6 +50,20 @@ def frame(scenario, t, fps, *sets):
     return png
 
 
+def show(ax, png, title, fontsize):
+    """One titled frame in a panel figure."""
+    ax.imshow(mpimg.imread(png))
+    ax.set_title(title, fontsize=fontsize)
+    ax.axis("off")
+
+
+def save(fig, title, name):
+    """A panel figure with its overall title, into renders/."""
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(renders, name), dpi=100)
+
+
 def main():
     shutil.copy(frame("default.yaml", 30, 1), os.path.join(renders, "overview_compensated_t30.png"))
     shutil.copy(frame("default.yaml", 30, 1, "render.quality=fast"),
@@ -76,13 +90,10 @@ def main():
         header, last = rows[0].split(","), rows[-2].split(",")
         x = float(last[header.index("piston_pos")])
         where = "on the +0.15 m end stop" if abs(x) > 0.145 else "inside the +-0.12 m bounds"
-        ax.imshow(mpimg.imread(png))
-        ax.set_title(f"{title}: rod {x:+.3f} m, {where}", fontsize=10)
-        ax.axis("off")
-    fig.suptitle("0.4 m / 8 s over-range sea at t = 14 s, stroke gauge: orange marks = the "
-                 "controller's +-0.12 m bounds, red = the +-0.15 m end stops", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(os.path.join(renders, "overrange_vs_left_backstepping_right.png"), dpi=100)
+        show(ax, png, f"{title}: rod {x:+.3f} m, {where}", 10)
+    save(fig, "0.4 m / 8 s over-range sea at t = 14 s, stroke gauge: orange marks = the "
+         "controller's +-0.12 m bounds, red = the +-0.15 m end stops",
+         "overrange_vs_left_backstepping_right.png")
     faults = [("pump trip (regular 0.2 m / 8 s)", "default.yaml", "pump_trip", 30),
               ("stuck valve (over range, moving)", "overrange.yaml", "stuck_valve", 33),
               ("tension signal lost", "default.yaml", "tension_sensor", 30),
@@ -94,13 +105,9 @@ def main():
         png = frame(scenario, t + 3, 1, f"fault.kind={kind}", f"fault.time={t}",
                     "fault.duration=3" if kind == "mru_dropout" else "fault.size=0.5",
                     "render.camera=closeup", "render.enabled=true")
-        ax.imshow(mpimg.imread(png))
-        ax.set_title(f"{title}, t = fault + 3 s", fontsize=9)
-        ax.axis("off")
-    fig.suptitle("Injected faults: the controller's mode and the detected fault in the overlay "
-                 "(src/core/faults.h)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(os.path.join(renders, "faults_safe_state.png"), dpi=100)
+        show(ax, png, f"{title}, t = fault + 3 s", 9)
+    save(fig, "Injected faults: the controller's mode and the detected fault in the overlay "
+         "(src/core/faults.h)", "faults_safe_state.png")
     print("wrote renders/overview_compensated_t30{,_fast}.png, closeup_ahc_t12.png, "
           "overview_overrange_vs_t14.png, jonswap_overrange_stroke_t990.png, "
           "splash_submerged_t40.png, overrange_vs_left_backstepping_right.png, "

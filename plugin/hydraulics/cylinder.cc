@@ -117,7 +117,7 @@ void CheckCapacity(const CylinderParams& p, const RodStatics& st, double v_up,
     msg += "; it needs relief_pressure >= " + FormatNumber(std::ceil(relief / 1e5) * 1e5) + " Pa";
   }
   const double bore = p.RequiredBore(st.force, v_up);
-  msg += bore > 0 ? ", or bore_diameter >= " + FormatNumber(bore) + " m"
+  msg += bore > 0 ? ", or bore_diameter >= " + FormatFigure(bore, 6) + " m"
                   : " (no larger bore helps with this valve: its flow at v_up limits it; a "
                     "larger valve_rated_flow is needed too)";
   FailConfig(msg);
