@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -423,6 +424,20 @@ TEST(Campaign, RayEngineMatchesTheLocalOne) {
   RunCampaign(LoadCampaign(file), local.string(), Quiet(2));
   const std::string temp = "/tmp/ahcray_" + std::to_string(getpid());
   const std::string port = std::to_string(20000 + getpid() % 20000);
+  // Ray (2.61) starts a head with token authentication and makes no token for it: this cluster's
+  // own, in its temp dir, for the head and the driver alike (they inherit the environment).
+  fs::create_directories(temp);
+  const std::string token_file = temp + "/auth_token";
+  {
+    std::random_device entropy;
+    std::ofstream token(token_file);
+    for (int i = 0; i < 8; ++i) {
+      char word[9];
+      std::snprintf(word, sizeof(word), "%08x", static_cast<unsigned>(entropy()));
+      token << word;
+    }
+  }
+  setenv("RAY_AUTH_TOKEN_PATH", token_file.c_str(), 1);
   std::string log;
   ASSERT_EQ(Spawn({ray, "start", "--head", "--node-ip-address=127.0.0.1", "--port=" + port,
                  "--num-cpus=2", "--temp-dir=" + temp, "--include-dashboard=false",
