@@ -31,6 +31,11 @@ ahc_mujoco_test(campaign_test)
 ahc_mujoco_test(hardening_test)
 ahc_mujoco_test(fault_test)
 ahc_mujoco_test(six_dof_test)
+# SMOPA and the MRU step allocate nothing once configured: counts every malloc of the process,
+# so not under ASan (which owns malloc there).
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+  ahc_mujoco_test(alloc_test)
+endif()
 
 # Benchmark: prints figures, never a pass/fail test. Run: build/bin/ahc_bench
 add_executable(ahc_bench bench.cc)

@@ -139,7 +139,7 @@ TEST(Mru, DropoutAndSpikeDoNotHitTheStopsAndThePredictorRecovers) {
                 r.metrics["endstop_hits"].get<int>(),
                 1e3 * r.metrics["payload_heave_peak"].get<double>(), 1e3 * r.late_peak);
     EXPECT_EQ(r.metrics["endstop_hits"], 0);
-    EXPECT_LE(r.late_peak, 10e-3);  // recovered within 30 s
+    EXPECT_LE(r.late_peak, 3.5e-3);  // recovered within 30 s (README: under 3.5 mm)
   }
 }
 

@@ -4,6 +4,7 @@
 #include <complex>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -74,6 +75,41 @@ TEST(Predictor, JonswapHeave) {
 // A sea whose spectrum changes slowly: the period drifts from 8 to 11 s over 20 minutes. The
 // sliding window follows it; after each identification the observer re-runs on the history, so
 // the frequency updates cost no transient.
+// A 2 s gap in the measurements (an MRU dropout at 200 s, 0.2 m / 8 s sea): coasting through it
+// keeps the time base, so 30 s on the prediction is as good as without the gap; skipping the
+// slots instead splices a quarter-period phase jump into the record.
+TEST(Predictor, CoastsThroughAGapWithoutAPhaseJump) {
+  const auto heave = [](double t) { return 0.2 * std::sin(2 * kPi * t / 8); };
+  ParamSet set(PredictorParams::Specs(), "");
+  PredictorParams p = PredictorParams::From(set);
+  p.horizon = kHorizon;
+  p.sample_rate = kRate;
+  double rms[3];  // no gap, coast, skip: H-ahead error over 230 .. 300 s
+  for (int mode = 0; mode < 3; ++mode) {
+    SmopaPredictor smopa(p);
+    double e = 0, n = 0;
+    for (long i = 0; i < std::lround(300 * kRate); ++i) {
+      const double t = i / kRate;
+      const bool gap = mode > 0 && t >= 200 && t < 202;
+      if (gap && mode == 2) continue;
+      const double pred =
+          gap ? smopa.Coast().w : smopa.Sample(heave(t) + kNoise * GaussianNoise(7, i)).w;
+      if (t < 230 || t + kHorizon > 300) continue;
+      e += std::pow(pred - heave(t + kHorizon), 2);
+      n += 1;
+    }
+    rms[mode] = std::sqrt(e / n);
+  }
+  std::printf("gap 200 .. 202 s, error over 230 .. 300 s: none %.2f mm, coasted %.2f mm, skipped "
+              "%.2f mm\n", 1e3 * rms[0], 1e3 * rms[1], 1e3 * rms[2]);
+  EXPECT_LE(rms[1], 1.25 * rms[0]);
+  EXPECT_GE(rms[2], 1.5 * rms[1]);
+  SmopaPredictor fresh(p);
+  const Prediction none = fresh.Coast();  // nothing to run on before the first sample
+  EXPECT_EQ(none.w, 0.0);
+  EXPECT_FALSE(none.locked);
+}
+
 TEST(Predictor, FollowsASlowlyDriftingPeriod) {
   const double t0 = 8, t1 = 11, duration = 1200, k = (t1 - t0) / duration;
   // Instantaneous frequency 1 / (t0 + k t); the phase is its integral.
@@ -93,17 +129,20 @@ TEST(Predictor, FollowsASlowlyDriftingPeriod) {
     ed += (y - future) * (y - future);
     rms += future * future;
   }
-  // The identification follows the drift: its lowest mode lies among the frequencies the last
-  // window saw (0.125 Hz at the start of the run). PEM may add a mode for the chirp.
+  // The identification follows the drift: a mode lies among the frequencies the last window saw,
+  // and none is left nearer the start's 0.125 Hz than that window (PEM may add a mode on either
+  // side for the chirp).
   const double f_end = 1.0 / t1, f_window = 1.0 / (t0 + k * (duration - p.window));
-  const double f_low = smopa.frequencies().front();
-  std::printf("period 8 -> 11 s: SMOPA %.4f, delayed %.4f; modes %zu, lowest %.5f Hz, last window "
-              "[%.5f, %.5f] Hz\n", std::sqrt(e / rms), std::sqrt(ed / rms),
-              smopa.frequencies().size(), f_low, f_end, f_window);
+  const std::vector<double>& f = smopa.frequencies();
+  std::printf("period 8 -> 11 s: SMOPA %.4f, delayed %.4f; modes", std::sqrt(e / rms),
+              std::sqrt(ed / rms));
+  for (double each : f) std::printf(" %.5f", each);
+  std::printf(" Hz; last window [%.5f, %.5f] Hz\n", f_end, f_window);
   EXPECT_LE(std::sqrt(e / rms), 0.05);
   EXPECT_LE(std::sqrt(e / rms), 0.5 * std::sqrt(ed / rms));
-  EXPECT_GE(f_low, f_end);
-  EXPECT_LE(f_low, f_window);
+  EXPECT_TRUE(
+      std::any_of(f.begin(), f.end(), [&](double x) { return x >= f_end && x <= f_window; }));
+  EXPECT_LT(f.back(), 0.5 * (f_window + 1.0 / t0));
 }
 
 TEST(Predictor, PemIsRobustToTheStartingPole) {
@@ -181,6 +220,87 @@ TEST(Predictor, MruNoiseIsWhiteGaussianAndReproducible) {
   EXPECT_NEAR(sum2 / n, 1.0, 0.01);
   EXPECT_NEAR(lag / n, 0.0, 0.01);
   EXPECT_NE(GaussianNoise(3, 5), GaussianNoise(4, 5));
+}
+
+// PemMinimize, the identification's own box-constrained Levenberg-Marquardt (with Broyden's
+// updates between finite-difference Jacobians), on problems whose optimum is known exactly.
+PemOptions TightPem() {
+  PemOptions o;
+  o.x_tol = 1e-10;
+  o.f_tol = 1e-14;
+  o.max_evals = 600;
+  return o;
+}
+
+TEST(Pem, FitsAnExponentialDecayExactly) {
+  // y = 2 exp(-0.7 t) + 0.3 sampled on [0, 5]: zero residual at (2, 0.7, 0.3).
+  constexpr long kRows = 101;
+  const auto cost = [](const PemVec& x, double* r) {
+    if (x(1) <= 0) return std::numeric_limits<double>::infinity();
+    double sse = 0;
+    for (long k = 0; k < kRows; ++k) {
+      const double t = 0.05 * k;
+      r[k] = x(0) * std::exp(-x(1) * t) + x(2) - (2 * std::exp(-0.7 * t) + 0.3);
+      sse += r[k] * r[k];
+    }
+    return sse;
+  };
+  PemVec x(3), lo(3), hi(3);
+  x << 1, 0.1, 0;
+  lo << -10, 1e-3, -10;
+  hi << 10, 10, 10;
+  std::vector<double> work(kRows * (3 + 3));
+  const PemResult res = PemMinimize(cost, x, lo, hi, kRows, work.data(), TightPem());
+  std::printf("exponential: %d evaluations, %d iterations, cost %.3g\n", res.evals,
+              res.iterations, res.cost);
+  EXPECT_NEAR(x(0), 2.0, 1e-6);
+  EXPECT_NEAR(x(1), 0.7, 1e-6);
+  EXPECT_NEAR(x(2), 0.3, 1e-6);
+  EXPECT_LT(res.cost, 1e-12);
+  EXPECT_LT(res.evals, 600);
+}
+
+TEST(Pem, ConvergesOnRosenbrocksValley) {
+  // r = (10 (x2 - x1^2), 1 - x1) from (-1.2, 1): the curved valley to (1, 1).
+  const auto cost = [](const PemVec& x, double* r) {
+    r[0] = 10 * (x(1) - x(0) * x(0));
+    r[1] = 1 - x(0);
+    return r[0] * r[0] + r[1] * r[1];
+  };
+  PemVec x(2), lo(2), hi(2);
+  x << -1.2, 1;
+  lo << -5, -5;
+  hi << 5, 5;
+  std::vector<double> work(2 * (3 + 2));
+  const PemResult res = PemMinimize(cost, x, lo, hi, 2, work.data(), TightPem());
+  std::printf("Rosenbrock: %d evaluations, cost %.3g\n", res.evals, res.cost);
+  EXPECT_NEAR(x(0), 1.0, 1e-5);
+  EXPECT_NEAR(x(1), 1.0, 1e-5);
+}
+
+TEST(Pem, StopsOnTheActiveBoundAtTheConstrainedOptimum) {
+  // r = (x1 - 3, x2 - 1, x1 + x2 - 5): free optimum (10/3, 4/3); with x1 <= 2 the optimum is
+  // (2, 2), cost 3, where the gradient in x1 (-4) points out of the box.
+  const auto cost = [](const PemVec& x, double* r) {
+    r[0] = x(0) - 3;
+    r[1] = x(1) - 1;
+    r[2] = x(0) + x(1) - 5;
+    return r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+  };
+  PemVec x(2), lo(2), hi(2);
+  x << 0, 0;
+  lo << -10, -10;
+  hi << 10, 10;
+  std::vector<double> work(3 * (3 + 2));
+  PemResult res = PemMinimize(cost, x, lo, hi, 3, work.data(), TightPem());
+  EXPECT_NEAR(x(0), 10.0 / 3, 1e-6);
+  EXPECT_NEAR(x(1), 4.0 / 3, 1e-6);
+  x << 0, 0;
+  hi(0) = 2;
+  res = PemMinimize(cost, x, lo, hi, 3, work.data(), TightPem());
+  EXPECT_EQ(x(0), 2.0);
+  EXPECT_NEAR(x(1), 2.0, 1e-6);
+  EXPECT_NEAR(res.cost, 3.0, 1e-9);
 }
 
 }  // namespace

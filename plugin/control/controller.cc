@@ -350,7 +350,7 @@ void ControllerBlock::SampleMru(const mjModel*, mjData* d, mjtNum* state, long s
     const double measured = layout_.mru.Sample(state + layout_.line, layout_.delay, k,
                                                MruInput(d, k), d->time, s.measured);
     // The receiver's checks (src/core/faults.h): a NaN sample (dropout) and a spike (a step from
-    // the last accepted sample faster than fault_mru_max_rate) do not reach SMOPA.
+    // the last accepted sample faster than fault_mru_max_rate) do not reach SMOPA, which coasts.
     const double since = s.accepted_time < 0 ? INFINITY : d->time - s.accepted_time;
     const FaultDetectionParams& f = law_.params().faults;
     const bool accepted = std::isfinite(measured) && !f.MruSpike(measured, s.accepted, since);
@@ -364,6 +364,13 @@ void ControllerBlock::SampleMru(const mjModel*, mjData* d, mjtNum* state, long s
       in->heave_raw_period = s.accepted_time < 0 ? 1.0 / layout_.mru.sample_rate : since;
       s = {s.count, d->time, measured, pr.w, pr.w_rate, pr.w_accel, pr.locked ? 1.0 : 0.0,
            measured, d->time};
+    } else {
+      // SMOPA keeps its time base through the gap (the held prediction above still serves the
+      // law, whose fault handling owns the gap).
+      double* smopa = state + layout_.smopa;
+      predictor_->Load(smopa);
+      predictor_->Coast();
+      predictor_->Save(smopa);
     }
     in->heave_raw_new = accepted || !std::isfinite(measured);
     in->heave_raw = measured;

@@ -11,8 +11,6 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/FFT>
 #include <unsupported/Eigen/MatrixFunctions>
-#include <unsupported/Eigen/NonLinearOptimization>
-#include <unsupported/Eigen/NumericalDiff>
 
 namespace ahc {
 namespace {
@@ -138,15 +136,30 @@ PredictorParams PredictorParams::From(const ParamSet& s) {
   return p;
 }
 
-SmopaPredictor::SmopaPredictor(const PredictorParams& p) : p_(p), n_(2 * p.modes) {
+struct SmopaPredictor::Fft {
+  Eigen::FFT<double> fft;
+};
+
+SmopaPredictor::SmopaPredictor(const PredictorParams& p)
+    : p_(p), n_(2 * p.modes), fft_(std::make_unique<Fft>()) {
   ts_ = 1.0 / p_.sample_rate;
-  history_.assign(static_cast<size_t>(std::lround(p_.window * p_.sample_rate)), 0.0);
+  const size_t len = static_cast<size_t>(std::lround(p_.window * p_.sample_rate));
+  history_.assign(len, 0.0);
   size_t nfft = 1;
-  while (nfft < 8 * history_.size()) nfft *= 2;
+  while (nfft < 8 * len) nfft *= 2;
   fft_in_.assign(nfft, 0.0);
   fft_out_.resize(nfft);
+  fft_->fft.fwd(fft_out_, fft_in_);  // builds the plan once: identifications reuse it
+  peaks_.reserve(nfft / 2);
+  freq_.reserve(kMaxModes);
+  window_.assign(len, 0.0);
+  target_.assign(len, 0.0);
+  pem_work_.assign(len * (3 + kMaxPemParams), 0.0);
   Reset();
 }
+
+SmopaPredictor::~SmopaPredictor() = default;
+SmopaPredictor::SmopaPredictor(SmopaPredictor&&) noexcept = default;
 
 void SmopaPredictor::Reset() {
   count_ = 0;
@@ -158,24 +171,25 @@ void SmopaPredictor::Reset() {
   }
   poles_ = {p_.observer_pole, kPoleSpread};
   xhat_ = Vec::Zero(n_);
+  plausible_mean_ = plausible_span_ = 0;
   Rebuild();
 }
 
-SmoModel SmopaPredictor::BuildModel(const std::vector<double>& freq,
+SmoModel SmopaPredictor::BuildModel(std::span<const double> freq,
                                    const ObserverPoles& poles) const {
   const int n = 2 * static_cast<int>(freq.size());
   SmoModel m;
   m.n = n;
-  // prod (s^2 + w_i^2), ascending coefficients a_0 .. a_n.
-  std::vector<double> poly = {1.0};
+  // prod (s^2 + w_i^2), ascending coefficients a_0 .. a_n (in place, highest first).
+  std::array<double, kMaxOrder + 1> poly{};
+  poly[0] = 1.0;
+  int degree = 0;
   for (double f : freq) {
     const double w2 = std::pow(2 * kPi * f, 2);
-    std::vector<double> next(poly.size() + 2, 0.0);
-    for (size_t j = 0; j < poly.size(); ++j) {
-      next[j] += w2 * poly[j];
-      next[j + 2] += poly[j];
+    for (int j = degree + 2; j >= 0; --j) {
+      poly[j] = (j >= 2 ? poly[j - 2] : 0.0) + (j <= degree ? w2 * poly[j] : 0.0);
     }
-    poly = next;
+    degree += 2;
   }
   Mat az = Mat::Zero(n, n);  // z' = A_z z, z = (w, w', ...)
   for (int k = 0; k + 1 < n; ++k) az(k, k + 1) = 1.0;
@@ -242,14 +256,17 @@ struct FixedObserver {
   explicit FixedObserver(const SmoModel& m)
       : phi(m.phi), phi_cl(m.phi_cl), gamma(m.gamma), gamma_cl(m.gamma_cl),
         boundary(m.boundary) {}
-  // Eq. (7): sliding-mode injection outside the boundary layer, linear inside it.
+  // Eq. (7): sliding-mode injection outside the boundary layer, linear inside it. The product
+  // as a sum of columns: packet operations down each column (Eigen sends an 8 x 8 product to its
+  // general kernel, and a coefficient-wise one walks the rows).
   void Step(Eigen::Matrix<double, N, 1>& x, double y) const {
     const double e = x(N - 1) - y;
-    if (std::abs(e) > boundary) {
-      x = (phi * x).eval() + gamma * (e > 0 ? boundary : -boundary);
-    } else {
-      x = (phi_cl * x).eval() + gamma_cl * y;
-    }
+    const bool outside = std::abs(e) > boundary;
+    const Eigen::Matrix<double, N, N>& a = outside ? phi : phi_cl;
+    Eigen::Matrix<double, N, 1> next =
+        outside ? (gamma * (e > 0 ? boundary : -boundary)).eval() : (gamma_cl * y).eval();
+    for (int j = 0; j < N; ++j) next += a.col(j) * x(j);
+    x = next;
   }
 };
 
@@ -292,106 +309,218 @@ long SmopaPredictor::WindowRows(long settle) const {
   return std::max<long>(0, have - lead_i - 1 - settle);
 }
 
-double SmopaPredictor::WindowError(const SmoModel& m, long settle, double* residuals,
-                                   long rows) const {
-  // The identification window: the last `have` samples. The observer starts on the first one,
-  // settles, then each prediction is compared with the measurement H later (linear
-  // interpolation between samples); that measurement's noise is independent of the prediction,
-  // so it only adds a constant. Returns the mean square; residuals past the end are zero.
+void SmopaPredictor::LinearizeWindow(long have) {
+  const long first = count_ - have;
+  for (long i = 0; i < have; ++i) window_[i] = History(first + i);
+  // The measurement H after sample k, interpolated linearly between samples.
+  const double lead = p_.horizon * p_.sample_rate;
+  const long lead_i = static_cast<long>(std::floor(lead));
+  const double frac = lead - lead_i;
+  for (long k = 0; k + lead_i + 1 < have; ++k) {
+    target_[k] = (1 - frac) * window_[k + lead_i] + frac * window_[k + lead_i + 1];
+  }
+}
+
+double SmopaPredictor::WindowError(const SmoModel& m, long settle, double* residuals) const {
+  // The identification window (LinearizeWindow): the observer starts on its first sample,
+  // settles, then each prediction is compared with the measurement H later; that measurement's
+  // noise is independent of the prediction, so it only adds a constant. Returns the mean square.
   return WithOrder(m.n, [&]<int N>() {
     const long have = std::min<long>(history_.size(), count_);
-    const long first = count_ - have;
-    const double lead = p_.horizon * p_.sample_rate;
-    const long lead_i = static_cast<long>(std::floor(lead));
-    const double frac = lead - lead_i;
+    const long end = have - static_cast<long>(std::floor(p_.horizon * p_.sample_rate)) - 1;
     const FixedObserver<N> obs(m);
     double predict_row[N];  // first row of exp(A_z H), applied to z = reverse(xhat)
     for (int j = 0; j < N; ++j) predict_row[j] = m.predict(0, j);
+    const double* y = window_.data();
+    const double* target = target_.data();
     Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();
-    x(N - 1) = History(first);
+    x(N - 1) = y[0];
+    for (long k = 0; k < std::min(settle, end); ++k) obs.Step(x, y[k]);
     double sse = 0;
-    long r = 0;
-    for (long k = first; k + lead_i + 1 < count_; ++k) {
-      obs.Step(x, History(k));
-      if (k - first < settle) continue;
+    for (long k = settle; k < end; ++k) {
+      obs.Step(x, y[k]);
       double w = 0;
       for (int j = 0; j < N; ++j) w += predict_row[j] * x(N - 1 - j);
-      const double e = w - ((1 - frac) * History(k + lead_i) + frac * History(k + lead_i + 1));
-      if (residuals && r < rows) residuals[r] = e;
+      const double e = w - target[k];
+      if (residuals) residuals[k - settle] = e;
       sse += e * e;
-      ++r;
     }
-    for (; residuals && r < rows; ++r) residuals[r] = 0;
-    return r > 0 ? sse / r : std::numeric_limits<double>::infinity();
+    return end > settle ? sse / (end - settle) : std::numeric_limits<double>::infinity();
   });
 }
 
-// Prediction-error refinement (PEM) of the mode frequencies and the observer poles:
-// parameters (log f_1 .. log f_N, log lambda, log spread), residuals the window's H-ahead
-// prediction errors, all over the same rows (the settling length fixed at the start). Outside the
-// admissible set (band, 5 % spacing, pole ranges) every residual is large, so the
-// Levenberg-Marquardt step is rejected.
-struct PemFunctor {
-  using Scalar = double;
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
-  const SmopaPredictor* self;
-  long settle, rows;
-  double f_lo, f_hi, penalty;
-  int values() const { return static_cast<int>(rows); }
-  static constexpr double kLambdaLo = 0.05, kLambdaHi = 10.0, kSpreadLo = 0.02, kSpreadHi = 2.0;
-  int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& fvec) const {
-    const int n_modes = static_cast<int>(x.size()) - 2;
-    std::vector<double> f(n_modes);
-    for (int i = 0; i < n_modes; ++i) f[i] = std::exp(x(i));
-    std::sort(f.begin(), f.end());
-    const ObserverPoles poles{std::exp(x(n_modes)), std::exp(x(n_modes + 1))};
-    bool ok = f.front() >= f_lo && f.back() <= f_hi && poles.lambda >= kLambdaLo &&
-              poles.lambda <= kLambdaHi && poles.spread >= kSpreadLo && poles.spread <= kSpreadHi;
-    for (int i = 1; ok && i < n_modes; ++i) ok = f[i] > 1.05 * f[i - 1];
-    if (ok) {
-      const SmoModel m = self->BuildModel(f, poles);
-      ok = m.predict.allFinite() && m.phi_cl.allFinite() && m.phi.allFinite();
-      if (ok) {
-        self->WindowError(m, settle, fvec.data(), rows);
-        ok = fvec.allFinite();
+PemResult PemMinimize(PemCostFn cost_fn, const void* context, PemVec& x, const PemVec& lo,
+                      const PemVec& hi, long rows, double* work, const PemOptions& o) {
+  const auto cost = [&](const PemVec& v, double* res) { return cost_fn(context, v, res); };
+  using Col = Eigen::Map<Eigen::VectorXd>;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const int np = static_cast<int>(x.size());
+  double* r = work;              // residuals at x
+  double* trial = work + rows;   // at the trial point
+  double* u = work + 2 * rows;   // Broyden's correction
+  double* jac = work + 3 * rows;  // column j: d r / d x_j
+  const auto col = [&](int j) { return Col(jac + j * rows, rows); };
+  PemResult out;
+  x = x.cwiseMax(lo).cwiseMin(hi);
+  double f = cost(x, r);
+  out.evals = 1;
+  if (!(f < kInf)) return {kInf, out.evals, 0};
+  double mu = o.mu0, nu = 2;
+  PemMat a(np, np), m(np, np);
+  PemVec g(np), d(np), xn(np), diag(np), rhs(np);
+  // exact: jac is a finite-difference Jacobian at x; refresh: rebuild it before the next step.
+  bool exact = false, refresh = true;
+  int refusals = 0;
+  while (true) {
+    if (refresh) {
+      if (out.evals + np >= o.max_evals) break;
+      // Forward differences, stepping inward from an upper bound; a column that stays
+      // inadmissible both ways is zero (that parameter is held).
+      for (int j = 0; j < np; ++j) {
+        double h = o.fd_step * std::max(1.0, std::abs(x(j)));
+        if (x(j) + h > hi(j)) h = -h;
+        PemVec xp = x;
+        xp(j) += h;
+        double fj = cost(xp, jac + j * rows);
+        ++out.evals;
+        if (!(fj < kInf)) {
+          h = -h;
+          xp(j) = x(j) + h;
+          fj = cost(xp, jac + j * rows);
+          ++out.evals;
+        }
+        if (fj < kInf) {
+          col(j) = (col(j) - Col(r, rows)) / h;
+        } else {
+          col(j).setZero();
+        }
+      }
+      exact = true;
+      refresh = false;
+      refusals = 0;
+    }
+    for (int i = 0; i < np; ++i) {
+      g(i) = col(i).dot(Col(r, rows));
+      for (int j = 0; j <= i; ++j) a(i, j) = a(j, i) = col(i).dot(col(j));
+    }
+    ++out.iterations;
+    const double diag_floor = 1e-12 * std::max(a.diagonal().maxCoeff(), 1e-300);
+    for (int i = 0; i < np; ++i) diag(i) = std::max(a(i, i), diag_floor);
+    // Held: a parameter on a bound whose descent direction (-g) leaves the box.
+    m = a;
+    rhs = -g;
+    for (int i = 0; i < np; ++i) {
+      m(i, i) += mu * diag(i);
+      if ((x(i) <= lo(i) && g(i) > 0) || (x(i) >= hi(i) && g(i) < 0) || a(i, i) == 0) {
+        m.row(i).setZero();
+        m.col(i).setZero();
+        m(i, i) = 1;
+        rhs(i) = 0;
       }
     }
-    if (!ok) fvec.setConstant(penalty);
-    return 0;
+    d = m.ldlt().solve(rhs);
+    xn = (x + d).cwiseMax(lo).cwiseMin(hi);
+    d = xn - x;
+    if (!d.allFinite() || d.cwiseAbs().maxCoeff() < o.x_tol) {
+      if (exact) break;  // converged; a step from an updated Jacobian is checked on a fresh one
+      refresh = true;
+      continue;
+    }
+    if (out.evals >= o.max_evals) break;
+    const double fn = cost(xn, trial);
+    ++out.evals;
+    const bool was_exact = exact;
+    if (fn < kInf) {
+      // Broyden's rank-one update: the Jacobian then maps d onto the change it saw.
+      Col(u, rows) = Col(trial, rows) - Col(r, rows);
+      for (int j = 0; j < np; ++j) Col(u, rows) -= col(j) * d(j);
+      const double dd = d.squaredNorm();
+      for (int j = 0; j < np; ++j) col(j) += Col(u, rows) * (d(j) / dd);
+      exact = false;
+    }
+    if (fn < f) {
+      // Gain ratio against the linear model's reduction; Nielsen's update.
+      const double predicted = -(2 * g.dot(d) + d.dot(a * d));
+      const double rho = predicted > 0 ? (f - fn) / predicted : 0.0;
+      mu *= std::max(1.0 / 3, 1 - std::pow(2 * rho - 1, 3));
+      nu = 2;
+      refusals = 0;
+      const bool small = f - fn < o.f_tol * f;
+      x = xn;
+      f = fn;
+      std::swap(r, trial);
+      if (small) {
+        if (was_exact) break;  // stalled on a fresh Jacobian: converged
+        refresh = true;        // a stall on an updated one is checked against a fresh one
+      }
+      continue;
+    }
+    mu *= nu;
+    nu *= 2;
+    // Two refusals in a row on an updated Jacobian: rebuild it rather than shrink the step.
+    if (++refusals >= 2 && !was_exact) refresh = true;
   }
-};
+  out.cost = f;
+  return out;
+}
 
-double SmopaPredictor::Refine(std::vector<double>* freq, ObserverPoles* poles) const {
+namespace {
+void SortModes(ModeSet* m) {  // ascending (insertion sort: at most kMaxModes values)
+  for (int i = 1; i < m->count; ++i) {
+    for (int j = i; j > 0 && m->f[j] < m->f[j - 1]; --j) std::swap(m->f[j], m->f[j - 1]);
+  }
+}
+}  // namespace
+
+double SmopaPredictor::PemCost(const PemVec& x, int n_modes, long settle, double* r) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  ModeSet f;
+  f.count = n_modes;
+  for (int i = 0; i < n_modes; ++i) f.f[i] = std::exp(x(i));
+  SortModes(&f);
+  for (int i = 1; i < n_modes; ++i) {
+    if (!(f.f[i] > 1.05 * f.f[i - 1])) return kInf;
+  }
+  const SmoModel m = BuildModel(f.span(), {std::exp(x(n_modes)), std::exp(x(n_modes + 1))});
+  if (!(m.predict.allFinite() && m.phi_cl.allFinite() && m.phi.allFinite())) return kInf;
+  const double ms = WindowError(m, settle, r);
+  return ms < kInf ? ms * WindowRows(settle) : kInf;
+}
+
+// Prediction-error refinement (PEM) of the mode frequencies and the observer poles: parameters
+// (log f_1 .. log f_N, log lambda, log spread) in the box band_low .. 2 band_high, lambda
+// 0.05 .. 10 1/s, spread 0.02 .. 2; residuals the window's H-ahead prediction errors, all over
+// the same rows (the settling length fixed at the start).
+double SmopaPredictor::Refine(ModeSet* freq, ObserverPoles* poles) {
+  constexpr double kLambdaLo = 0.05, kLambdaHi = 10.0, kSpreadLo = 0.02, kSpreadHi = 2.0;
   const long settle = Settle(*poles), rows = WindowRows(settle);
   if (rows < 8 * p_.sample_rate) return std::numeric_limits<double>::infinity();
-  const long have = std::min<long>(history_.size(), count_);
-  double ms = 0;
-  for (long i = count_ - have; i < count_; ++i) ms += History(i) * History(i) / have;
-  PemFunctor fn{this, settle, rows, p_.band_low, 2 * p_.band_high, 10 * std::sqrt(ms) + 1e-3};
-  const int n_modes = static_cast<int>(freq->size());
-  Eigen::VectorXd x(n_modes + 2);
-  for (int i = 0; i < n_modes; ++i) x(i) = std::log((*freq)[i]);
+  const int n_modes = freq->count, np = n_modes + 2;
+  PemVec x(np), lo(np), hi(np);
+  for (int i = 0; i < n_modes; ++i) {
+    x(i) = std::log(freq->f[i]);
+    lo(i) = std::log(p_.band_low);
+    hi(i) = std::log(2 * p_.band_high);
+  }
   x(n_modes) = std::log(poles->lambda);
+  lo(n_modes) = std::log(kLambdaLo);
+  hi(n_modes) = std::log(kLambdaHi);
   x(n_modes + 1) = std::log(poles->spread);
-  Eigen::NumericalDiff<PemFunctor> diff(fn, 1e-8);
-  Eigen::LevenbergMarquardt<Eigen::NumericalDiff<PemFunctor>> lm(diff);
-  lm.parameters.maxfev = 30 * (n_modes + 3);
-  lm.parameters.xtol = 1e-4;
-  lm.parameters.ftol = 1e-6;
-  lm.minimize(x);
-  Eigen::VectorXd fvec(rows);
-  fn(x, fvec);
-  for (int i = 0; i < n_modes; ++i) (*freq)[i] = std::exp(x(i));
-  std::sort(freq->begin(), freq->end());
+  lo(n_modes + 1) = std::log(kSpreadLo);
+  hi(n_modes + 1) = std::log(kSpreadHi);
+  PemOptions o;
+  o.max_evals = 12 * (np + 1);
+  const PemResult res = PemMinimize(
+      [&](const PemVec& v, double* r) { return PemCost(v, n_modes, settle, r); }, x, lo, hi,
+      rows, pem_work_.data(), o);
+  for (int i = 0; i < n_modes; ++i) freq->f[i] = std::exp(x(i));
+  SortModes(freq);
   *poles = {std::exp(x(n_modes)), std::exp(x(n_modes + 1))};
-  return fvec.squaredNorm() / rows;
+  return res.cost / rows;
 }
 
 // Identification candidates: the distinct peaks of the windowed spectrum of the history [Hz].
-std::vector<double> SmopaPredictor::SpectralPeaks(size_t have, double mean) {
+ModeSet SmopaPredictor::SpectralPeaks(size_t have, double mean) {
   const size_t len = history_.size();
   const size_t nfft = fft_in_.size();
   std::fill(fft_in_.begin(), fft_in_.end(), 0.0);
@@ -399,15 +528,14 @@ std::vector<double> SmopaPredictor::SpectralPeaks(size_t have, double mean) {
     const double wnd = 0.5 - 0.5 * std::cos(2 * kPi * i / (have - 1));
     fft_in_[i] = (history_[(count_ - have + i) % len] - mean) * wnd;
   }
-  Eigen::FFT<double> fft;
-  fft.fwd(fft_out_, fft_in_);
+  fft_->fft.fwd(fft_out_, fft_in_);
   const double df = p_.sample_rate / nfft;
   const size_t lo = std::max<size_t>(2, static_cast<size_t>(p_.band_low / df));
   const size_t hi = std::min(nfft / 2 - 2, static_cast<size_t>(p_.band_high / df));
   // Distinct modes only: closely spaced ones are barely observable apart and make the observer
   // gain ill-conditioned, and weak side peaks are noise.
   const double cell = p_.sample_rate / have;  // resolution [Hz]
-  std::vector<std::pair<double, double>> peaks;  // (magnitude, refined frequency)
+  peaks_.clear();  // (magnitude, refined frequency)
   for (size_t k = lo; k <= hi; ++k) {
     const double m0 = std::abs(fft_out_[k - 1]), m1 = std::abs(fft_out_[k]);
     const double m2 = std::abs(fft_out_[k + 1]);
@@ -415,19 +543,22 @@ std::vector<double> SmopaPredictor::SpectralPeaks(size_t have, double mean) {
       const double a = std::log(m0 + 1e-300), b = std::log(m1), c = std::log(m2 + 1e-300);
       const double den = a - 2 * b + c;
       const double shift = den != 0 ? 0.5 * (a - c) / den : 0.0;
-      peaks.emplace_back(m1, (k + shift) * df);
+      peaks_.emplace_back(m1, (k + shift) * df);
     }
   }
-  std::sort(peaks.begin(), peaks.end(), [](auto& x, auto& y) { return x.first > y.first; });
-  std::vector<double> chosen;
-  for (const auto& [mag, f] : peaks) {
-    if (static_cast<int>(chosen.size()) == p_.modes) break;
-    if (mag < 0.1 * peaks.front().first) break;
+  std::sort(peaks_.begin(), peaks_.end(), [](auto& x, auto& y) { return x.first > y.first; });
+  ModeSet chosen;
+  for (const auto& [mag, f] : peaks_) {
+    if (chosen.count == p_.modes) break;
+    if (mag < 0.1 * peaks_.front().first) break;
     bool far = true;
-    for (double c : chosen) far &= std::abs(c - f) > std::max(4 * cell, 0.2 * std::min(c, f));
-    if (far) chosen.push_back(f);
+    for (int i = 0; i < chosen.count; ++i) {
+      const double c = chosen.f[i];
+      far &= std::abs(c - f) > std::max(4 * cell, 0.2 * std::min(c, f));
+    }
+    if (far) chosen.f[chosen.count++] = f;
   }
-  std::sort(chosen.begin(), chosen.end());
+  SortModes(&chosen);
   return chosen;
 }
 
@@ -436,14 +567,14 @@ std::vector<double> SmopaPredictor::SpectralPeaks(size_t have, double mean) {
 // a short-horizon prediction. The candidate with the smallest window error wins, among the raw
 // peaks, the refined ones and the model in use, refined too (so an identification does not trade
 // a good model for a worse start). Each is scored over the window after its observer has settled.
-void SmopaPredictor::PickCandidate(std::vector<double>* chosen, ObserverPoles* poles) const {
-  const SmoModel raw = BuildModel(*chosen, *poles);
+void SmopaPredictor::PickCandidate(ModeSet* chosen, ObserverPoles* poles) {
+  const SmoModel raw = BuildModel(chosen->span(), *poles);
   double best = raw.predict.allFinite() && raw.phi.allFinite()
-                    ? WindowError(raw, Settle(*poles), nullptr, 0)
+                    ? WindowError(raw, Settle(*poles), nullptr)
                     : std::numeric_limits<double>::infinity();
-  std::vector<double> pick = *chosen;
+  ModeSet pick = *chosen;
   ObserverPoles pick_poles = *poles;
-  const auto consider = [&](std::vector<double> f, ObserverPoles pl) {
+  const auto consider = [&](ModeSet f, ObserverPoles pl) {
     const double ms = Refine(&f, &pl);
     if (ms < best) {
       best = ms;
@@ -451,11 +582,17 @@ void SmopaPredictor::PickCandidate(std::vector<double>* chosen, ObserverPoles* p
       pick_poles = pl;
     }
   };
-  if (locked_) consider(freq_, poles_);  // the model in use, refined on the new window
+  if (locked_) {  // the model in use, refined on the new window
+    ModeSet in_use;
+    in_use.count = static_cast<int>(freq_.size());
+    std::copy(freq_.begin(), freq_.end(), in_use.f.begin());
+    consider(in_use, poles_);
+  }
   consider(*chosen, *poles);
-  if (static_cast<int>(chosen->size()) < p_.modes) {
-    std::vector<double> tail = *chosen;
-    tail.push_back(std::min(2 * chosen->back(), 1.9 * p_.band_high));
+  if (chosen->count < p_.modes) {
+    ModeSet tail = *chosen;
+    tail.f[tail.count] = std::min(2 * chosen->back(), 1.9 * p_.band_high);
+    ++tail.count;
     consider(tail, *poles);
   }
   *chosen = pick;
@@ -467,11 +604,11 @@ void SmopaPredictor::PickCandidate(std::vector<double>* chosen, ObserverPoles* p
 // constants to forget them. Re-run the new observer over the recent history instead: 20 time
 // constants of its slowest pole (at most the window). False (the model in use kept) when the
 // re-run goes astray.
-bool SmopaPredictor::Adopt(const std::vector<double>& freq, const ObserverPoles& poles,
-                           size_t have, double mean) {
+bool SmopaPredictor::Adopt(const ModeSet& freq, const ObserverPoles& poles, size_t have,
+                           double mean) {
   const size_t len = history_.size();
-  const SmoModel model = BuildModel(freq, poles);
-  const int n = 2 * static_cast<int>(freq.size());
+  const SmoModel model = BuildModel(freq.span(), poles);
+  const int n = 2 * freq.count;
   const size_t rerun = std::min<size_t>(have, Settle(poles) * 2);
   double peak = 0;
   Vec x = Vec::Zero(n);
@@ -486,7 +623,7 @@ bool SmopaPredictor::Adopt(const std::vector<double>& freq, const ObserverPoles&
   // caller then steps them on this sample.
   const double w = (model.predict.row(0) * x.reverse())(0);
   if (!x.allFinite() || !(std::abs(w - mean) <= 10 * peak + 1e-6)) return false;
-  freq_ = freq;
+  freq_.assign(freq.f.begin(), freq.f.begin() + freq.count);
   poles_ = poles;
   n_ = n;
   model_ = model;
@@ -501,10 +638,11 @@ bool SmopaPredictor::Identify() {
   double mean = 0;
   for (size_t i = 0; i < have; ++i) mean += history_[(count_ - have + i) % len];
   mean /= have;
-  std::vector<double> chosen = SpectralPeaks(have, mean);
-  if (chosen.empty()) return false;
+  ModeSet chosen = SpectralPeaks(have, mean);
+  if (chosen.count == 0) return false;
   ObserverPoles poles{p_.observer_pole, kPoleSpread};
   if (p_.identification == PredictorParams::kPem && p_.horizon >= ts_) {
+    LinearizeWindow(static_cast<long>(have));
     PickCandidate(&chosen, &poles);
   }
   return Adopt(chosen, poles, have, mean);
@@ -516,32 +654,36 @@ void SmopaPredictor::Forecast(double* out, int count) const {
   Vec z(n_), next(n_);
   for (int k = 0; k < n_; ++k) z(k) = xhat_(n_ - 1 - k);
   z = model_.predict * z;
-  double mean, bound;
-  PlausibleRange(&mean, &bound);
+  const double bound = kPlausibleFactor * plausible_span_;
   for (int i = 0; i < count; ++i) {
     next.noalias() = model_.step * z;
     z = next;
-    out[i] = std::clamp(z(0), mean - bound, mean + bound);
+    out[i] = std::clamp(z(0), plausible_mean_ - bound, plausible_mean_ + bound);
   }
 }
 
-void SmopaPredictor::PlausibleRange(double* mean, double* bound) const {
+void SmopaPredictor::UpdatePlausible(double y) {
   // What the measurements make plausible: within kPlausibleFactor of the largest excursion from
-  // their mean over the kept history.
+  // their mean over the kept history (O(history) only once per update_interval).
+  const long per_update = std::lround(p_.update_interval * p_.sample_rate);
+  const long first = std::lround(std::min(p_.window, 30.0) * p_.sample_rate);
+  if (count_ > first && (count_ - first) % per_update != 0) {
+    plausible_span_ = std::max(plausible_span_, std::abs(y - plausible_mean_));
+    return;
+  }
   const long kept = std::min<long>(count_, static_cast<long>(history_.size()));
   double m = 0;
   for (long i = 0; i < kept; ++i) m += history_[i];
   m /= std::max(1L, kept);
   double span = 0;
   for (long i = 0; i < kept; ++i) span = std::max(span, std::abs(history_[i] - m));
-  *mean = m;
-  *bound = kPlausibleFactor * span;
+  plausible_mean_ = m;
+  plausible_span_ = span;
 }
 
 Prediction SmopaPredictor::Plausible(Prediction p) const {
   // Within the plausible range, and rates that a motion in the band can have.
-  double mean, bound;
-  PlausibleRange(&mean, &bound);
+  const double bound = kPlausibleFactor * plausible_span_, mean = plausible_mean_;
   const double omega = 2 * kPi * p_.band_high;
   p.w = std::clamp(p.w, mean - bound, mean + bound);
   p.w_rate = std::clamp(p.w_rate, -omega * bound, omega * bound);
@@ -552,6 +694,7 @@ Prediction SmopaPredictor::Plausible(Prediction p) const {
 Prediction SmopaPredictor::Sample(double y) {
   history_[count_ % history_.size()] = y;
   ++count_;
+  UpdatePlausible(y);
   const long per_update = std::lround(p_.update_interval * p_.sample_rate);
   const long first = std::lround(std::min(p_.window, 30.0) * p_.sample_rate);
   if (count_ == 1) xhat_(n_ - 1) = y;  // start on the first measurement
@@ -567,6 +710,12 @@ Prediction SmopaPredictor::Sample(double y) {
   out.w_accel = n_ > 2 ? zp(2) : -std::pow(2 * kPi * freq_[0], 2) * zp(0);
   out.locked = locked_;
   return Plausible(out);
+}
+
+Prediction SmopaPredictor::Coast() {
+  if (count_ == 0) return {};
+  // The a-priori output estimate: no output error, so eq. (7) injects nothing.
+  return Sample(xhat_(n_ - 1));
 }
 
 ArPredictor::ArPredictor(int order, double rate, double sample_rate, double window, double refit,
@@ -610,7 +759,7 @@ double ArPredictor::Sample(double y) {
 namespace ahc {
 
 int SmopaPredictor::StateSize() const {
-  return static_cast<int>(history_.size()) + 5 + kMaxModes + kMaxOrder;
+  return static_cast<int>(history_.size()) + 7 + kMaxModes + kMaxOrder;
 }
 
 void SmopaPredictor::Save(double* out) const {
@@ -623,6 +772,8 @@ void SmopaPredictor::Save(double* out) const {
   for (int i = 0; i < kMaxOrder; ++i) p[3 + kMaxModes + i] = i < n_ ? xhat_(i) : 0;
   p[3 + kMaxModes + kMaxOrder] = poles_.lambda;
   p[4 + kMaxModes + kMaxOrder] = poles_.spread;
+  p[5 + kMaxModes + kMaxOrder] = plausible_mean_;
+  p[6 + kMaxModes + kMaxOrder] = plausible_span_;
 }
 
 void SmopaPredictor::Load(const double* in) {
@@ -635,14 +786,14 @@ void SmopaPredictor::Load(const double* in) {
   }
   count_ = static_cast<long>(p[0]);
   locked_ = p[2] > 0;
-  std::vector<double> freq(n / 2);
-  for (int i = 0; i < n / 2; ++i) freq[i] = p[3 + i];
   const ObserverPoles poles{p[3 + kMaxModes + kMaxOrder], p[4 + kMaxModes + kMaxOrder]};
-  const bool same = n == n_ && freq == freq_ && poles.lambda == poles_.lambda &&
-                    poles.spread == poles_.spread;
+  const bool same = n == n_ && std::equal(freq_.begin(), freq_.end(), p + 3) &&
+                    poles.lambda == poles_.lambda && poles.spread == poles_.spread;
   n_ = n;
-  freq_ = freq;
+  freq_.assign(p + 3, p + 3 + n / 2);  // within the reserved capacity: no allocation
   poles_ = poles;
+  plausible_mean_ = p[5 + kMaxModes + kMaxOrder];
+  plausible_span_ = p[6 + kMaxModes + kMaxOrder];
   xhat_.resize(n_);
   for (int i = 0; i < n_; ++i) xhat_(i) = p[3 + kMaxModes + i];
   if (!same) Rebuild();

@@ -13,22 +13,24 @@
 // Mode frequencies (identification, which the paper leaves open): every `update_interval`, a
 // Hann-windowed, zero-padded FFT (Eigen) of the last `window` seconds; the N largest local maxima
 // in the band, refined by a parabola through the log-magnitude (the peak search, `peaks`). With
-// `pem` (the default) these peaks only start a prediction-error minimization (Ljung's PEM):
-// Levenberg-Marquardt (Eigen) adjusts the frequencies and the observer poles (lambda, spread) so
-// that the observer, run over the window, predicts the measurement H ahead with the least mean
-// square error. A candidate with one more mode above the peaks is refined too (a broadband sea's
-// tail is what a short-horizon prediction misses most); the best of the raw peaks and the
-// refined candidates is kept. A slowly changing spectrum is followed because the window slides;
-// after each identification the new observer re-runs over the recent history, so its state is
-// settled for the new model at once.
+// `pem` (the default) these peaks only start a prediction-error minimization (Ljung's PEM): a
+// box-constrained Levenberg-Marquardt (PemMinimize below) adjusts the frequencies and the
+// observer poles (lambda, spread) so that the observer, run over the window, predicts the
+// measurement H ahead with the least mean square error. A candidate with one more mode above the
+// peaks is refined too (a broadband sea's tail is what a short-horizon prediction misses most);
+// the best of the raw peaks and the refined candidates is kept. A slowly changing spectrum is
+// followed because the window slides; after each identification the new observer re-runs over
+// the recent history, so its state is settled for the new model at once.
 // Prediction at horizon H: z(t + H) = exp(A_z H) z(t), so w, w', w'' come out together; the
 // forecast further on (Forecast(), for the controller's planner) runs the same modes on.
 #ifndef AHC_CORE_PREDICTOR_H_
 #define AHC_CORE_PREDICTOR_H_
 
+#include <array>
 #include <complex>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -127,17 +129,68 @@ struct SmoModel {
   double boundary = 1.0;  // phi = M / k [m]
 };
 
-// One SMOPA instance. Configure allocates (history, FFT buffers); Sample() allocates nothing
-// between identifications. An identification tick (every update_interval) allocates inside the
-// FFT and Levenberg-Marquardt (their work arrays, sized by the window) and builds the observer.
+// A set of mode frequencies [Hz], ascending, in fixed storage (identification allocates nothing).
+struct ModeSet {
+  int count = 0;
+  std::array<double, kMaxModes> f{};
+  std::span<const double> span() const { return {f.data(), static_cast<size_t>(count)}; }
+  double back() const { return f[count - 1]; }
+};
+
+// The PEM parameters: log f_1 .. log f_N, log lambda, log spread.
+constexpr int kMaxPemParams = kMaxModes + 2;
+using PemVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPemParams, 1>;
+using PemMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPemParams,
+                             kMaxPemParams>;
+
+// Box-constrained Levenberg-Marquardt on sum r(x)^2 with a forward-difference Jacobian, in the
+// caller's storage: `cost(x, r)` writes the `rows` residuals at x to r and returns their sum of
+// squares, or infinity where x is inadmissible (that step is then refused). Marquardt's scaling
+// (J'J + mu diag J'J), Nielsen's damping update, and projection onto [lo, hi]: a parameter on a
+// bound whose gradient points out of the box is held for that step. Between finite-difference
+// Jacobians, Broyden's rank-one update follows each trial (one evaluation per step instead of
+// 1 + size(x)); the Jacobian is refreshed after two refusals in a row and before any stop. It
+// stops, on a fresh Jacobian, when a step moves no parameter by more than x_tol or an accepted step
+// lowers the cost by less than f_tol of it; or after max_evals evaluations. `work` holds
+// 3 + size(x) columns of `rows`. Allocates nothing.
+struct PemOptions {
+  double x_tol = 1e-3, f_tol = 1e-4, fd_step = 1e-4, mu0 = 1e-3;
+  int max_evals = 100;
+};
+struct PemResult {
+  double cost = 0;  // sum of squares at x
+  int evals = 0, iterations = 0;
+};
+using PemCostFn = double (*)(const void* context, const PemVec& x, double* r);
+PemResult PemMinimize(PemCostFn cost, const void* context, PemVec& x, const PemVec& lo,
+                      const PemVec& hi, long rows, double* work, const PemOptions& o);
+// The same with any callable `double cost(const PemVec& x, double* r)` (no copy, no allocation).
+template <typename Cost>
+PemResult PemMinimize(const Cost& cost, PemVec& x, const PemVec& lo, const PemVec& hi, long rows,
+                      double* work, const PemOptions& o) {
+  const PemCostFn fn = [](const void* c, const PemVec& v, double* r) {
+    return (*static_cast<const Cost*>(c))(v, r);
+  };
+  return PemMinimize(fn, &cost, x, lo, hi, rows, work, o);
+}
+
+// One SMOPA instance. Configure allocates (history, FFT plan, the identification's work arrays);
+// after that neither Sample() nor an identification tick (every update_interval) allocates.
 // The observer steps at a compile-time order (2N = 2 .. kMaxOrder): the window scoring, ~10^6
 // steps per identification, is then unrolled products instead of general matrix-vector calls.
 class SmopaPredictor {
  public:
   explicit SmopaPredictor(const PredictorParams& p);
+  ~SmopaPredictor();
+  SmopaPredictor(SmopaPredictor&&) noexcept;
   void Reset();
   // Feeds one measurement (taken every 1 / sample_rate) and returns the prediction.
   Prediction Sample(double y);
+  // A sample period without a usable measurement (an MRU dropout, a rejected spike): the modes
+  // run on open loop and the history keeps the model's own estimate in that slot, so the time
+  // base stays whole (skipping the slot would splice the record: a phase jump that the observer
+  // and the next identifications' windows then carry). Nothing before the first sample.
+  Prediction Coast();
   // The model's forecast beyond the prediction: w at t + H + k forecast_step, k = 1..count, from
   // the state after the last Sample() (the modes run on; plausibility-clamped like Sample()).
   // Allocation-free; needs forecast_step > 0.
@@ -156,25 +209,33 @@ class SmopaPredictor {
   bool Identify();  // false when no mode was found (the model is kept)
   // Its parts: the candidate frequencies (spectral peaks of the last `have` samples, mean
   // removed), the PEM scoring among candidates, and adopting the winner (observer re-run).
-  std::vector<double> SpectralPeaks(size_t have, double mean);
-  void PickCandidate(std::vector<double>* freq, ObserverPoles* poles) const;
-  bool Adopt(const std::vector<double>& freq, const ObserverPoles& poles, size_t have,
-             double mean);
+  ModeSet SpectralPeaks(size_t have, double mean);
+  void PickCandidate(ModeSet* freq, ObserverPoles* poles);
+  bool Adopt(const ModeSet& freq, const ObserverPoles& poles, size_t have, double mean);
   // p clamped to what the kept measurements make plausible.
   Prediction Plausible(Prediction p) const;
-  void PlausibleRange(double* mean, double* bound) const;
+  // The plausible range's mean and largest excursion: recomputed over the kept history at each
+  // update_interval (every sample before the first identification), widened by each sample in
+  // between (so for up to one interval a sample that has left the history still counts).
+  void UpdatePlausible(double y);
   void Rebuild();
   static void Step(const SmoModel& m, Vec& x, double y);  // one observer step, eq. (7)
   double History(long i) const;                            // sample i (of those kept)
-  // Mean squared H-ahead prediction error of model m over the window after `settle` samples;
-  // writes up to `rows` residuals when given. WindowRows(settle) is how many there are.
-  double WindowError(const SmoModel& m, long settle, double* residuals, long rows) const;
+  // Copies the last `have` samples into window_ (oldest first) and the measurement H after each
+  // (interpolated) into target_, for the scoring below.
+  void LinearizeWindow(long have);
+  // Mean squared H-ahead prediction error of model m over the linearized window after `settle`
+  // samples; writes the WindowRows(settle) residuals when given.
+  double WindowError(const SmoModel& m, long settle, double* residuals) const;
   long Settle(const ObserverPoles& poles) const;  // 10 time constants, at most half the window
   long WindowRows(long settle) const;
   // PEM refinement of freq and poles in place; returns the window's mean squared error.
-  double Refine(std::vector<double>* freq, ObserverPoles* poles) const;
-  SmoModel BuildModel(const std::vector<double>& freq, const ObserverPoles& poles) const;
-  friend struct PemFunctor;
+  double Refine(ModeSet* freq, ObserverPoles* poles);
+  // The PEM cost of parameters x (n_modes frequencies, then the poles): the window's residuals
+  // into r and their sum of squares, or infinity where x is inadmissible (modes closer than 5 %,
+  // a model that is not finite).
+  double PemCost(const PemVec& x, int n_modes, long settle, double* r) const;
+  SmoModel BuildModel(std::span<const double> freq, const ObserverPoles& poles) const;
 
   PredictorParams p_;
   int n_;                       // 2N
@@ -188,9 +249,15 @@ class SmopaPredictor {
   // Observer in canonical coordinates.
   Vec xhat_;
   SmoModel model_;
-  // FFT scratch.
+  double plausible_mean_ = 0, plausible_span_ = 0;  // UpdatePlausible()
+  // Identification scratch, sized at configure; nothing in it outlives one identification.
+  struct Fft;
+  std::unique_ptr<Fft> fft_;  // the FFT and its plan
   std::vector<double> fft_in_;
   std::vector<std::complex<double>> fft_out_;
+  std::vector<std::pair<double, double>> peaks_;  // (magnitude, frequency)
+  std::vector<double> window_, target_;
+  std::vector<double> pem_work_;  // PemMinimize's columns
 };
 
 // Least-squares autoregressive baseline: AR(order) on samples decimated to `rate`, refitted every
