@@ -17,7 +17,9 @@
 //     the compensation switch (<= -0.5 off). For fault detection (src/core/faults.h) it also
 //     reads the supply-line pressure and the spool position, as a transducer and an LVDT would
 //     (the cylinder's own values), and its MRU and tension inputs carry their injected faults
-//     (mru_fault, tension_fault). It never reads the plant's parameters.
+//     (mru_fault, tension_fault). An MRU sample the receiver rejects (NaN, a spike) does not
+//     reach SMOPA, which coasts through its slot (SmopaPredictor::Coast). It never reads the
+//     plant's parameters.
 //   Output channel: the valve command u, held until the next tick, and the blocking valves'
 //     opening (1 open, 0 shut; the safe state's lock), in this instance's state
 //     (ControllerOutputs). The cylinder reads them there; no plugin writes another's state.
