@@ -89,6 +89,9 @@
         <config key="velocity_min" value="-0.7"/>
         <config key="velocity_max" value="0.7"/>
         <config key="acceleration_max" value="0.8"/>
+        <!-- the plan keeps 5 % off the position and velocity bounds (the rig 2 %): these softer
+             loops overshoot the plan's velocity by up to 5 % where it rides the bound -->
+        <config key="plan_margin" value="0.05"/>
         <!-- Gains for this plant: the force loop (k2) and the velocity loop (rho over its
              boundary layer, 1 1/s; k1 and phi3's derivative filter softer) stay well below the
              rod's 24 Hz mode on its oil columns, which they would otherwise drive into a limit

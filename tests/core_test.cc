@@ -15,6 +15,7 @@
 #include "tests/test_util.h"
 
 #include "core/cable.h"
+#include "core/controller.h"
 #include "core/params.h"
 #include "core/sea_state.h"
 #include "core/spectrum.h"
@@ -97,6 +98,41 @@ TEST(Rope, ExplicitStableTimestepIsTheEdgeOfTheRecurrence) {
     EXPECT_LT(below, 50);  // bounded (undamped near the edge the discrete orbit is elongated)
     EXPECT_GT(above, 1e3);
   }
+}
+
+// The VS law's position-bound approach curves, eq. (22)-(26): each slope is the derivative of its
+// curve (the bound controller's phi2' = slope x'), on both sides of the tangency x_A, and the
+// curves are C1 there.
+TEST(Controller, ApproachSlopesAreTheCurvesDerivatives) {
+  ParamSet set(ControllerParams::Specs(), "");
+  set.Set("nominal_mass", "16400");
+  set.Set("nominal_rod_mass", "400");
+  const VsController c(ControllerParams::From(set), -0.15, 0.15);
+  const double k = c.params().k_oa, a = c.params().acceleration_max, h = 1e-7;
+  const double xa_up = c.params().position_max - a / (k * k);
+  const double xa_lo = c.params().position_min + a / (k * k);
+  int checked = 0;
+  for (double x = -0.119; x <= 0.119; x += 0.0005) {
+    double up_slope = 0, lo_slope = 0;
+    c.UpperApproach(x, &up_slope);
+    c.LowerApproach(x, &lo_slope);
+    const double up_num = (c.UpperApproach(x + h) - c.UpperApproach(x - h)) / (2 * h);
+    const double lo_num = (c.LowerApproach(x + h) - c.LowerApproach(x - h)) / (2 * h);
+    if (std::abs(x - xa_up) > 2 * h) EXPECT_NEAR(up_slope, up_num, 1e-5 * (1 + std::abs(up_num)));
+    if (std::abs(x - xa_lo) > 2 * h) EXPECT_NEAR(lo_slope, lo_num, 1e-5 * (1 + std::abs(lo_num)));
+    ++checked;
+  }
+  EXPECT_GT(checked, 400);
+  // C1 at the tangency: both sides give k.
+  double left = 0, right = 0;
+  c.LowerApproach(xa_lo - 1e-9, &left);
+  c.LowerApproach(xa_lo + 1e-9, &right);
+  EXPECT_NEAR(left, k, 1e-6);
+  EXPECT_NEAR(right, k, 1e-3);
+  c.UpperApproach(xa_up - 1e-9, &left);
+  c.UpperApproach(xa_up + 1e-9, &right);
+  EXPECT_NEAR(left, -k, 1e-3);
+  EXPECT_NEAR(right, -k, 1e-6);
 }
 
 TEST(SeaState, RegularRmsAndDerivativesAreAnalytic) {

@@ -83,7 +83,12 @@ TEST(Mru, JonswapInRangeWithPrediction) {
                 1e3 * on.metrics["payload_heave_rms"].get<double>(),
                 1e3 * off.metrics["payload_heave_rms"].get<double>());
     EXPECT_EQ(on.metrics["endstop_hits"], 0);
-    EXPECT_GE(r_on, std::string(kind) == "vs" ? 0.84 : 0.85);
+    // vs plans on the forecast and holds the acceleration bound (a measured heave never blends
+    // into the direct reference, which took the rod to 2.3x the bound here for a reduction of
+    // 0.85); vs_published tracks x_d = -w/2, noise and all.
+    const bool vs = std::string(kind) == "vs";
+    EXPECT_GE(r_on, vs ? 0.75 : 0.85);
+    if (vs) EXPECT_LE(on.metrics["piston_acceleration_max"].get<double>(), 1.1 * 0.1);
     EXPECT_LT(1 - r_on, 0.5 * (1 - r_off));  // the residual at most half of the delayed one's
   }
 }

@@ -91,7 +91,7 @@ constexpr ParamSpec kControllerSpecs[] = {
          "fraction of acceleration_max the plan may use (the rest is the tracking loop's)"),
     Real("plan_blend_time", "s", 5.0, 0.0, 600.0,
          "where neither the plan nor the sea needs the bounds, the reference blends into the "
-         "direct one over this time"),
+         "direct one over this time (true heave only: a measured one never blends)"),
     Real("frequency_time", "s", 60.0, 1.0, 3600.0,
          "averaging time of the heave's mean frequency (the planner's forecast)"),
     Real("rope_period", "s", 0.0, 0.0, 60.0,
@@ -126,6 +126,7 @@ constexpr ControllerState::Field kStateFields[] = {
     {"accel_peak", &ControllerState::accel_peak, 0.0, "m/s^2"},
     {"plan_target", &ControllerState::plan_target, 0.0, "1"},
     {"plan_blend", &ControllerState::plan_blend, 0.0, "1"},
+    {"plan_blend_rate", &ControllerState::plan_blend_rate, 0.0, "1/s"},
     {"shaper_x", &ControllerState::shaper_x, 0.0, "m"},
     {"shaper_v", &ControllerState::shaper_v, 0.0, "m/s"},
     {"shaper_a", &ControllerState::shaper_a, 0.0, "m/s^2"},
@@ -205,7 +206,6 @@ double SmoothRate(double s) { return s <= 0 || s >= 1 ? 0 : 6 * s * (1 - s); }
 // Forecast over the planner's horizon: one harmonic at the heave's mean frequency through the
 // present w, w' (the frequency from the running mean squares: omega^2 = E[w'^2] / E[w^2]).
 constexpr double kHeadroom = 1.1;  // on the recent peaks, for a sea that grows
-constexpr double kAccelerationHeadroom = 1.25;  // more for a measured w'': the noisiest of the three
 constexpr double kMinOmega = 2 * std::numbers::pi / 30, kMaxOmega = 2 * std::numbers::pi / 2;
 
 double Sign(double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; }
@@ -362,7 +362,7 @@ double VsController::LowerApproach(double x, double* slope) const {
   const double a = p_.acceleration_max, k = p_.k_oa, xb = p_.position_min;
   const double x_a = xb + a / (k * k), x_p = xb + a / (2 * k * k);
   if (x <= x_a) {
-    if (slope) *slope = -k;
+    if (slope) *slope = k;  // d/dx of k (x - xb)
     return k * (x - xb);
   }
   const double r = std::sqrt(2 * a * (x - x_p));
@@ -434,44 +434,74 @@ void VsController::ForecastTarget(const ControlInput& in, const Reference& r, do
 bool VsController::Calm(const ControlInput& in, double g, const ControllerState& next) const {
   // A sea whose reference, with kHeadroom on the largest w, w', w'' showed over about
   // frequency_time (decaying peak holds), stays inside the bounds.
+  // A measured heave never is: the direct reference would hand the MRU's noisy w'' (and
+  // SMOPA's lock-on) to the rod unbounded, past the acceleration bound (1.9x in mru.yaml), where
+  // the plan on the same forecast keeps within it (0.88x) for a 0.5 mm larger residual.
+  if (in.heave_measured) return false;
   const double keep = 1 - p_.planner.margin;
   const double px = kHeadroom * 0.5 * g * next.heave_peak;
   const double pv = kHeadroom * 0.5 * g * next.rate_peak;
-  const double pa = (in.heave_measured ? kAccelerationHeadroom : kHeadroom) * 0.5 * g *
-                    next.accel_peak;
+  const double pa = kHeadroom * 0.5 * g * next.accel_peak;
   return next.engaged >= 0.25 * p_.frequency_time &&
          px <= keep * std::min(-p_.position_min, p_.position_max) &&
          pv <= keep * std::min(-p_.velocity_min, p_.velocity_max) &&
          pa <= p_.planner.acceleration_share * p_.acceleration_max;
 }
 
+void VsController::HandOver(double x, double v, ControllerState* next) const {
+  // The shaped plan (now X + late C, C the copy D behind) starts at (x, v): X = x + late v D,
+  // C = x - now v D; the copy's queued accelerations were the old plan's.
+  const double d = shaper_delay_ * p_.control_period;
+  next->plan_x = x + shaper_late_ * v * d;
+  next->plan_v = v;
+  next->shaper_x = x - shaper_now_ * v * d;
+  next->shaper_v = v;
+  next->shaper_a = 0;
+  for (double ControllerState::*due : kShaperDue) next->*due = 0;
+  next->plan_blend = 0;
+  next->plan_blend_rate = 0;
+}
+
 double VsController::Replan(const ControllerState& s, const ControlInput& in, const Reference& r,
                             double g, double lead, ControllerState* next,
                             ReferencePlanner* planner, bool* failed) const {
   const double tc = p_.control_period;
+  constexpr int kMax = 100;  // plan_steps' upper limit
+  double target[kMax], target_accel[kMax];
+  ForecastTarget(in, r, g, lead, *next, target, target_accel);
+  const size_t k = static_cast<size_t>(p_.planner.steps);
+  // The reference of this tick as blended so far (b, b' of the blend before this tick's move).
+  const double b = next->plan_blend, b_dot = next->plan_blend_rate;
   if (s.plan_ticks >= 0) {  // the step is over: where the reference is now starts the next
     const double elapsed = next->plan_ticks * tc;  // D, or a little more waiting for a forecast
     next->plan_x += next->plan_v * elapsed + 0.5 * next->plan_a * elapsed * elapsed;
     next->plan_v += next->plan_a * elapsed;
-    if (next->plan_blend > 0) {  // the reference was (partly) the direct one: start there
-      // (where the plan aims lead ahead of the reference: at the direct one there)
-      const double b = Smooth(next->plan_blend);
-      const double dx = b * (r.x + (r.v + 0.5 * r.a * lead) * lead - next->plan_x);
-      const double dv = b * (r.v + r.a * lead - next->plan_v);
+    if (b >= 1) {  // the reference is the direct one: the plan starts there
+      // (where the plan aims lead ahead of the reference: at the direct one there). Only at a
+      // full blend: in a partial one, moving the plan would step the blended reference by
+      // (1 - b) dx at each plan step, a jerk the rod follows (0.19 m/s^2 over 100 ms in a slow
+      // sea); the plan runs on there, and the direct reference only blends in.
+      const double dx = r.x + (r.v + 0.5 * r.a * lead) * lead - next->plan_x;
+      const double dv = r.v + r.a * lead - next->plan_v;
       next->plan_x += dx;
       next->plan_v += dv;
       next->shaper_x += dx - dv * shaper_delay_ * tc;  // its copy: the same jump, d later
       next->shaper_v += dv;
     }
   }
-  constexpr int kMax = 100;  // plan_steps' upper limit
-  double target[kMax], target_accel[kMax];
-  ForecastTarget(in, r, g, lead, *next, target, target_accel);
-  const size_t k = static_cast<size_t>(p_.planner.steps);
-  const PlanResult plan =
+  PlanResult plan =
       planner->Plan(next->plan_x, next->plan_v, next->plan_a, {target, k}, {target_accel, k});
+  const bool calm = Calm(in, g, *next);
+  if (b > 0 && !plan.free) {
+    // The sea needs the bounds now: the plan takes over at once from where the blended
+    // reference is (x and x' continuous, x'' the plan's own, within the bound).
+    const double x = shaper_now_ * next->plan_x + shaper_late_ * next->shaper_x;
+    const double v = shaper_now_ * next->plan_v + shaper_late_ * next->shaper_v;
+    HandOver(x + b * (r.x - x), v + b * (r.v - v) + b_dot * (r.x - x), next);
+    plan = planner->Plan(next->plan_x, next->plan_v, next->plan_a, {target, k}, {target_accel, k});
+  }
   next->plan_a = plan.a;
-  next->plan_target = plan.free && Calm(in, g, *next) ? 1 : 0;
+  next->plan_target = plan.free && calm ? 1 : 0;
   next->plan_ticks = 0;
   *failed = !plan.ok;
   return plan.a;
@@ -504,16 +534,30 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
   if (next->plan_ticks >= plan_period_ && (fresh || !in.forecast_expected)) {
     a_new = Replan(s, in, r, g, lead, next, planner, failed);
   }
-  // Where neither the plan nor the sea needs the bounds, the reference blends (C1, over
-  // plan_blend_time) into the direct one: there the rod tracks the measured heave itself, with
-  // no forecast error; the VS law's bound controllers stay the safety net.
-  // (Out ten times faster than in: a growing sea needs the plan back at once.)
-  const double rate = p_.plan_blend_time > 0 ? tc / p_.plan_blend_time : 1.0;
-  next->plan_blend = std::clamp(next->plan_target, next->plan_blend - 10 * rate,
-                                next->plan_blend + rate);
-  const double moving = next->plan_blend != s.plan_blend ? (next->plan_blend - s.plan_blend) / tc
-                                                          : 0.0;
-  const double b = Smooth(next->plan_blend), b_dot = SmoothRate(next->plan_blend) * moving;
+  // Where neither the plan nor the sea needs the bounds, the reference blends into the direct
+  // one: there the rod tracks the measured heave itself, with no forecast error; the VS law's
+  // bound controllers stay the safety net. The blend b moves with |b'| <= 1 / plan_blend_time
+  // and |b''| <= 5 / plan_blend_time^2, so that blending adds at most b'' |x_d - x_p| +
+  // 2 |b'| |x_d' - x_p'| to the reference's acceleration (and b' is continuous: x' is); where
+  // the plan is needed it takes over at once (Replan).
+  const double b_rate = p_.plan_blend_time > 0 ? 1 / p_.plan_blend_time : 1 / tc;
+  const double b_accel = 5 * b_rate * b_rate;
+  const double rate0 = next->plan_blend_rate;
+  {
+    const double e = next->plan_target - next->plan_blend;
+    const double want = std::copysign(std::min(b_rate, std::sqrt(2 * b_accel * std::abs(e))), e);
+    double rate = std::clamp(want, next->plan_blend_rate - b_accel * tc,
+                             next->plan_blend_rate + b_accel * tc);
+    double blend = next->plan_blend + rate * tc;
+    if (blend <= 0 || blend >= 1 || std::abs(e) <= b_accel * tc * tc) {
+      blend = std::clamp(std::abs(e) <= b_accel * tc * tc ? next->plan_target : blend, 0.0, 1.0);
+      if (blend == 0 || blend == 1) rate = 0;
+    }
+    next->plan_blend = blend;
+    next->plan_blend_rate = rate;
+  }
+  const double b = next->plan_blend, b_dot = next->plan_blend_rate;
+  const double b_ddot = (next->plan_blend_rate - rate0) / tc;
   const double tau = next->plan_ticks * tc;
   double px = next->plan_x + next->plan_v * tau + 0.5 * next->plan_a * tau * tau;
   double pv = next->plan_v + next->plan_a * tau, pa = next->plan_a;
@@ -524,7 +568,7 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
     pa = shaper_now_ * pa + shaper_late_ * next->shaper_a;
   }
   r = {px + b * (r.x - px), pv + b * (r.v - pv) + b_dot * (r.x - px),
-       pa + b * (r.a - pa) + 2 * b_dot * (r.v - pv)};
+       pa + b * (r.a - pa) + 2 * b_dot * (r.v - pv) + b_ddot * (r.x - px)};
   next->plan_ticks += 1;
   return r;
 }

@@ -31,7 +31,9 @@
 // Reference (kind vs, the default): x_d is not -w/2 but a planned reference (planner.h): every
 // plan step a receding-horizon QP fits the heave forecast into the bounds (the VS law's bound
 // controllers stay as the safety net); where neither the plan nor the recent sea needs the
-// bounds, x_d blends into the direct -w/2. kind vs_published is the paper's law on x_d = -w/2.
+// bounds and the heave is the true one, x_d blends into the direct -w/2 (b' and b'' bounded:
+// x_d' continuous); where the plan is needed again it takes over at once from the blended x_d,
+// x_d'. kind vs_published is the paper's law on x_d = -w/2.
 // Start-up: until the heave estimate is valid (ControlInput::heave_valid) the reference is 0
 // (mid-stroke); then the heave fades in over engage_time (g = smoothstep, x_d = -g w / 2).
 // Friction observer, eq. (11)-(13), per unit of the rod's mass m_rod (its free body carries the
@@ -149,6 +151,7 @@ struct ControllerState {
   double heave_peak = 0, rate_peak = 0, accel_peak = 0;  // decaying peak holds of |w|, |w'|, |w''|
   double plan_target = 0;  // 1: neither the plan nor the sea needs the bounds
   double plan_blend = 0;   // 0: the planned reference .. 1: the direct one
+  double plan_blend_rate = 0;  // its rate [1/s] (C1: the blended reference's x' is continuous)
   // Input shaper: the planned reference run on with its accelerations delayed by half the rope
   // mode's period (x, v now, the acceleration in effect), and the accelerations still to come
   // with the ticks until each applies (0: empty slot).
@@ -174,7 +177,7 @@ struct ControllerState {
 
   using Field = StateField<ControllerState>;
   static std::span<const Field> Fields();
-  static constexpr int kSize = 23 + 2 * 16 + 15;
+  static constexpr int kSize = 24 + 2 * 16 + 15;
   static constexpr int kShaperSlots = 16;
   void Save(double* out) const;
   static ControllerState Load(const double* in);
@@ -250,6 +253,9 @@ class VsController {
   void ForecastTarget(const ControlInput& in, const Reference& r, double g, double lead,
                       const ControllerState& next, double* target, double* target_accel) const;
   bool Calm(const ControlInput& in, double g, const ControllerState& next) const;
+  // The plan (and the shaper's copy) restarted so that the shaped reference is at x, v now; the
+  // blend into the direct reference ends.
+  void HandOver(double x, double v, ControllerState* next) const;
   double Replan(const ControllerState& s, const ControlInput& in, const Reference& r, double g,
                 double lead, ControllerState* next, ReferencePlanner* planner,
                 bool* failed) const;
