@@ -379,6 +379,41 @@ TEST(Params, ResolvedParamsOfTheScene) {
   EXPECT_EQ(j["crane_tip_z"]["plugin"], "ahc.heave");  // a sensor instance, by its sensor
 }
 
+TEST(Params, DerivedAttributesShowTheValuesThePluginsUse) {
+  // Left out (0: derived), they read as what the plugins derived at load, marked derived; each
+  // against its physics: the rig's 400 kg rod under a 4 t payload on a 2:1 pulley (dL/dx = 2).
+  const nlohmann::json j = ResolvedParams(kSource + "/models/ahc_scene.xml");
+  const auto& c = j["controller"]["attributes"];
+  const double g = 9.81, m_rod = 400, m_p = 4000;
+  EXPECT_EQ(c["nominal_mass"]["given"], false);
+  EXPECT_EQ(c["nominal_mass"]["derived"], true);
+  EXPECT_NEAR(c["nominal_rod_mass"]["value"].get<double>(), m_rod, 1e-9);
+  EXPECT_NEAR(c["nominal_mass"]["value"].get<double>(), m_rod + 4 * m_p, 1e-6);
+  // The rope's axial mode on the derived unstretched length: 2 pi sqrt(m L0 / EA).
+  const auto& rope = j["cable"]["attributes"];
+  const double l0 = rope["unstretched_length"]["value"].get<double>();
+  const double ea = rope["ea"]["value"].get<double>();
+  EXPECT_EQ(rope["unstretched_length"]["derived"], true);
+  EXPECT_FALSE(rope["ea"].contains("derived"));  // given
+  EXPECT_NEAR(c["rope_period"]["value"].get<double>(), 2 * M_PI * std::sqrt(m_p * l0 / ea), 1e-9);
+  // The cap pressure that holds the rod still: A_cap p_cap - A_rod p_rod = 2 m_p g + m_rod g.
+  const auto& cyl = j["cylinder"]["attributes"];
+  const double bore = cyl["bore_diameter"]["value"].get<double>();
+  const double rod = cyl["rod_diameter"]["value"].get<double>();
+  const double a_cap = M_PI / 4 * bore * bore, a_rod = a_cap - M_PI / 4 * rod * rod;
+  const double p_cap = cyl["initial_cap_pressure"]["value"].get<double>();
+  const double p_rod = cyl["initial_rod_pressure"]["value"].get<double>();
+  EXPECT_EQ(cyl["initial_cap_pressure"]["derived"], true);
+  EXPECT_NEAR(a_cap * p_cap - a_rod * p_rod, (2 * m_p + m_rod) * g, 1e-6 * m_p * g);
+  // The deep scene's wire rope: EA, mass and MBL from its 25 mm diameter (6x36 IWRC catalogue).
+  const nlohmann::json deep = ResolvedParams(kSource + "/models/deep_scene.xml");
+  const auto& wr = deep["rope"]["attributes"];
+  const double d = wr["diameter"]["value"].get<double>();
+  EXPECT_NEAR(wr["ea"]["value"].get<double>(), 0.58 * d * d * 110e9, 1.0);
+  EXPECT_NEAR(wr["mass_per_length"]["value"].get<double>(), 4160 * d * d, 1e-9);
+  EXPECT_NEAR(wr["mbl"]["value"].get<double>(), 0.356 * d * d * 1960e6, 1.0);
+}
+
 std::string Between(const std::string& text, const std::string& begin, const std::string& end) {
   const size_t b = text.find(begin), e = text.find(end);
   if (b == std::string::npos || e == std::string::npos) return "<markers missing>";

@@ -101,6 +101,14 @@ RopeStatics Cable::Statics(const mjModel* m, const mjData* d, int instance) {
   return st;
 }
 
+std::vector<std::pair<std::string, double>> Cable::Derived(const mjModel* m, int instance) {
+  if (!RopeParams::From(ReadConfig(m, instance, RopeParams::Specs(), kName)).derived_length()) {
+    return {};
+  }
+  const ReferencePose ref(m);
+  return {{"unstretched_length", Statics(m, ref.data(), instance).rope.unstretched_length}};
+}
+
 std::unique_ptr<Cable> Cable::Create(const mjModel* m, int instance) {
   if (InReferenceScratch()) {  // the scratch only needs kinematics: no length to derive
     RopeParams rope = RopeParams::From(ReadConfig(m, instance, RopeParams::Specs(), kName));

@@ -16,6 +16,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -63,6 +65,8 @@ class Cable {
   static std::unique_ptr<Cable> Create(const mjModel* m, int instance);  // throws ConfigError
   // The statics of ahc.cable instance `instance` at the reference pose `ref`.
   static RopeStatics Statics(const mjModel* m, const mjData* ref, int instance);
+  // The attributes given as 0 and derived at load (unstretched_length), as Create derives them.
+  static std::vector<std::pair<std::string, double>> Derived(const mjModel* m, int instance);
 
   void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
 

@@ -30,6 +30,16 @@ Vec3 SiteVelocity(const mjModel* m, const mjData* d, int site) {
 
 }  // namespace
 
+std::vector<std::pair<std::string, double>> Rope::Derived(const mjModel* m, int instance) {
+  const ParamSet given = ReadConfig(m, instance, WireRopeParams::Specs(), kName);
+  const WireRopeParams p = WireRopeParams::From(given);
+  std::vector<std::pair<std::string, double>> out;
+  if (given.Real("ea") == 0) out.emplace_back("ea", p.ea);
+  if (given.Real("mass_per_length") == 0) out.emplace_back("mass_per_length", p.mass_per_length);
+  if (given.Real("mbl") == 0) out.emplace_back("mbl", p.mbl);
+  return out;
+}
+
 WireRopeStatics Rope::Statics(const mjModel* m, int instance) {
   WireRopeStatics st;
   st.params = WireRopeParams::From(ReadConfig(m, instance, WireRopeParams::Specs(), kName));

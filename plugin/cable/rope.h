@@ -36,6 +36,8 @@
 #define AHC_PLUGIN_CABLE_ROPE_H_
 
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -67,6 +69,8 @@ class Rope {
   static std::unique_ptr<Rope> Create(const mjModel* m, int instance);  // throws ConfigError
   // The statics of `instance` at the reference pose, checked (throws ConfigError).
   static WireRopeStatics Statics(const mjModel* m, int instance);
+  // The attributes given as 0 and derived from the diameter (ea, mass_per_length, mbl).
+  static std::vector<std::pair<std::string, double>> Derived(const mjModel* m, int instance);
 
   void Reset(mjtNum* state) const;
   void Compute(const mjModel* m, mjData* d, int instance, int capability) const;

@@ -170,10 +170,11 @@ ControllerBlock::Wiring ControllerBlock::Wire(const mjModel* m, int instance,
   return w;
 }
 
-std::unique_ptr<ControllerBlock> ControllerBlock::Create(const mjModel* m, int instance) {
+ControllerParams ControllerBlock::Resolve(const mjModel* m, int instance,
+                                          const ControllerLayout& layout, Wiring* wiring) {
   ControllerParams p = Parse(m, instance);
-  const ControllerLayout layout = ControllerLayout::Of(m, instance);
   const Wiring w = Wire(m, instance, p, layout);
+  *wiring = w;
   const int joint = CylinderActuator::Wire(m, w.cylinder).joint;
   // In the reference-pose scratch only the kinematics matter: placeholders for what is derived.
   RodStatics st;
@@ -189,6 +190,29 @@ std::unique_ptr<ControllerBlock> ControllerBlock::Create(const mjModel* m, int i
     p.rope_period = st.rope_period;
     p.rope_damping_ratio = st.rope_damping_ratio;
   }
+  return p;
+}
+
+std::vector<std::pair<std::string, double>> ControllerBlock::Derived(const mjModel* m,
+                                                                     int instance) {
+  const ControllerParams given = Parse(m, instance);
+  Wiring w;
+  const ControllerParams p = Resolve(m, instance, ControllerLayout::Of(m, instance), &w);
+  std::vector<std::pair<std::string, double>> out;
+  if (given.mass == 0) out.emplace_back("nominal_mass", p.mass);
+  if (given.rod_mass == 0) out.emplace_back("nominal_rod_mass", p.rod_mass);
+  if (given.rope_period == 0) {
+    out.emplace_back("rope_period", p.rope_period);
+    out.emplace_back("rope_damping_ratio", p.rope_damping_ratio);
+  }
+  return out;
+}
+
+std::unique_ptr<ControllerBlock> ControllerBlock::Create(const mjModel* m, int instance) {
+  const ControllerLayout layout = ControllerLayout::Of(m, instance);
+  Wiring w;
+  const ControllerParams p = Resolve(m, instance, layout, &w);
+  const int joint = CylinderActuator::Wire(m, w.cylinder).joint;
   const double x_min = m->jnt_range[2 * joint], x_max = m->jnt_range[2 * joint + 1];
   Geometry g = Locate(m, instance, w, layout.mru_enabled);
   return std::unique_ptr<ControllerBlock>(

@@ -34,6 +34,8 @@
 #include <array>
 #include <memory>
 #include <span>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -93,6 +95,8 @@ class ControllerBlock {
   static std::unique_ptr<ControllerBlock> Create(const mjModel* m, int instance);  // throws
   // Parses the block of `instance` (also read by ahc.cylinder for its capacity check).
   static ControllerParams Parse(const mjModel* m, int instance);  // throws ConfigError
+  // The attributes given as 0 and derived at load, with the values Create derives for them.
+  static std::vector<std::pair<std::string, double>> Derived(const mjModel* m, int instance);
 
   // Reads of an instance's state in d, through the layout (the cylinder and the sensor).
   static ControllerOutputs Outputs(const mjModel* m, const mjData* d, int instance);
@@ -131,6 +135,9 @@ class ControllerBlock {
   void TipHeave(const mjData* d, ControlInput* in) const;
   static Wiring Wire(const mjModel* m, int instance, const ControllerParams& p,
                      const ControllerLayout& layout);
+  // Parse, wired, with what is derived at load filled in (Create's parameters).
+  static ControllerParams Resolve(const mjModel* m, int instance, const ControllerLayout& layout,
+                                  Wiring* wiring);
   // The MRU sample at this tick (a new one every MRU period) and the heave it gives the law.
   void SampleMru(const mjModel* m, mjData* d, mjtNum* state, long step, ControlInput* in) const;
 

@@ -174,6 +174,22 @@ Cylinder CylinderActuator::PlantModel(const mjModel* m, int instance) {
                   m->jnt_range[2 * joint + 1], m->opt.timestep);
 }
 
+namespace {
+// The cap pressure that holds the rod's static load (never below cavitation).
+double HoldingCapPressure(const CylinderParams& params, const RodStatics& statics) {
+  return std::max(params.cavitation_pressure, params.StaticCapPressure(statics.force));
+}
+}  // namespace
+
+std::vector<std::pair<std::string, double>> CylinderActuator::Derived(const mjModel* m,
+                                                                      int instance) {
+  const CylinderParams params =
+      CylinderParams::From(ReadConfig(m, instance, CylinderParams::Specs(), kName),
+                           ReadConfig(m, instance, LuGreParams::Specs(), kName));
+  if (params.initial_cap_pressure != 0) return {};
+  return {{"initial_cap_pressure", HoldingCapPressure(params, Statics(m, Wire(m, instance).joint))}};
+}
+
 std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int instance) {
   const ParamSet cyl = ReadConfig(m, instance, CylinderParams::Specs(), kName);
   const ParamSet fric = ReadConfig(m, instance, LuGreParams::Specs(), kName);
@@ -189,8 +205,7 @@ std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int
     statics = Statics(m, w.joint);
   }
   if (params.initial_cap_pressure == 0) {
-    params.initial_cap_pressure =
-        std::max(params.cavitation_pressure, params.StaticCapPressure(statics.force));
+    params.initial_cap_pressure = HoldingCapPressure(params, statics);
   }
   if (!scratch) {
     const double v_up = w.controller >= 0 ? ControllerBlock::Parse(m, w.controller).velocity_max : 0.0;

@@ -33,6 +33,9 @@
 #define AHC_PLUGIN_HYDRAULICS_CYLINDER_H_
 
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -67,6 +70,8 @@ class CylinderActuator {
 
   static CylinderWiring Wire(const mjModel* m, int instance);  // throws ConfigError
   static RodStatics Statics(const mjModel* m, int joint);      // at the reference pose
+  // The attributes given as 0 and derived at load (initial_cap_pressure), as Create derives them.
+  static std::vector<std::pair<std::string, double>> Derived(const mjModel* m, int instance);
   // The plant model of `instance` as configured (pressures as given, nothing derived).
   static Cylinder PlantModel(const mjModel* m, int instance);  // throws ConfigError
   // The state of `instance` in d, through CylinderState::Fields().

@@ -2,6 +2,9 @@
 
 #include "src/app/campaign.h"
 
+#include <dlfcn.h>
+
+#include <cstdlib>
 #include <map>
 #include <sstream>
 
@@ -38,6 +41,31 @@ std::string Range(const ParamSpec& spec) {
   return "";
 }
 
+// What the plugin library derived at load for instance i (plugin/register.cc's
+// ahc_derived_attributes): key -> value.
+std::map<std::string, double> DerivedAttributes(const mjModel* m, int i) {
+  using Fn = int (*)(const mjModel*, int, char*, int);
+  void* lib = dlopen(PluginLibraryPath().c_str(), RTLD_NOW | RTLD_NOLOAD);
+  Fn fn = lib ? reinterpret_cast<Fn>(dlsym(lib, "ahc_derived_attributes")) : nullptr;
+  if (lib) dlclose(lib);  // LoadModel keeps its own reference
+  if (!fn) FailConfig("plugin library \"" + PluginLibraryPath() + "\" has no ahc_derived_attributes");
+  std::string text(4096, '\0');
+  int n = fn(m, i, text.data(), static_cast<int>(text.size()));
+  if (n >= static_cast<int>(text.size())) {
+    text.assign(n + 1, '\0');
+    n = fn(m, i, text.data(), static_cast<int>(text.size()));
+  }
+  if (n < 0) FailConfig(text.c_str());
+  std::map<std::string, double> out;
+  std::istringstream lines(text.substr(0, n));
+  for (std::string line; std::getline(lines, line);) {
+    const size_t eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    out[line.substr(0, eq)] = std::strtod(line.c_str() + eq + 1, nullptr);
+  }
+  return out;
+}
+
 }  // namespace
 
 // An instance's name: its own, else that of the sensor or actuator it is declared in.
@@ -65,6 +93,7 @@ nlohmann::json ResolvedParams(const std::string& model_path) {
     for (const auto& pa : all) {
       if (pa.plugin != p->name) continue;
       nlohmann::json attributes = nlohmann::json::object();
+      const std::map<std::string, double> derived = DerivedAttributes(m, i);
       for (const auto& table : pa.tables) {
         ParamSet set(table, std::string(pa.plugin) + " attribute ");
         for (const ParamSpec& spec : table) {
@@ -79,6 +108,11 @@ nlohmann::json ResolvedParams(const std::string& model_path) {
                               {"given", set.IsSet(spec.name)},
                               {"meaning", std::string(spec.meaning)}};
           if (spec.required && !set.IsSet(spec.name)) e["value"] = nullptr;
+          // Given as 0 (or left out) and derived at load: the value the plugin uses.
+          if (const auto d = derived.find(std::string(spec.name)); d != derived.end()) {
+            e["value"] = d->second;
+            e["derived"] = true;
+          }
           attributes[std::string(spec.name)] = e;
         }
       }
