@@ -61,7 +61,7 @@ constexpr ParamSpec kControllerSpecs[] = {
     Real("k2", "1/s", 60.0, 1.0e-3, 1.0e5, "force-error gain k2, eq. (39)"),
     Real("rho", "m/s^2", 0.5, 0.0, 1.0e3, "robust gain rho, eq. (36)"),
     Real("rho_boundary", "m/s", 0.02, 1.0e-5, 10.0, "boundary layer of tanh(alpha2 / .) in nu"),
-    Real("derivative_time", "s", 0.02, 0.0, 1.0, "filter time constant of phi3'"),
+    Real("derivative_time", "s", 0.03, 0.0, 1.0, "filter time constant of phi3'"),
     Real("k_oa", "1/s", 2.0, 1.0e-3, 1.0e3, "slope k_OA of the linear approach, eq. (23)"),
     Real("position_min", "m", -0.12, -100.0, 100.0, "lower compensation bound x1_Lb"),
     Real("position_max", "m", 0.12, -100.0, 100.0, "upper compensation bound x1_Ub"),
