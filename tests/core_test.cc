@@ -17,6 +17,7 @@
 #include "core/cable.h"
 #include "core/controller.h"
 #include "core/params.h"
+#include "core/planner.h"
 #include "core/sea_state.h"
 #include "core/spectrum.h"
 
@@ -97,6 +98,44 @@ TEST(Rope, ExplicitStableTimestepIsTheEdgeOfTheRecurrence) {
                 w, dt, below, above);
     EXPECT_LT(below, 50);  // bounded (undamped near the edge the discrete orbit is elongated)
     EXPECT_GT(above, 1e3);
+  }
+}
+
+// A plan that starts outside its (tightened) position bounds, as a hand-over from the direct
+// reference can start it, comes back inside and plans again, with the heave still asking for
+// more: the reference, stepped as the controller steps it (x'' = a over each step D), never
+// stays outside (it once rested 5 mm out for the rest of a run, the rod on its bound).
+TEST(Planner, StartedOutsideTheBoundsItComesBackIn) {
+  const PlannerParams p;  // the rig's: +-0.12 m, +-0.09 m/s, 0.1 m/s^2, 2 % margin
+  const double x_lo = (1 - p.margin) * p.position_min, x_hi = (1 - p.margin) * p.position_max;
+  const double a_max = p.acceleration_share * p.acceleration_max, d = p.step;
+  for (const double sign : {-1.0, 1.0}) {
+    ReferencePlanner planner(p);
+    const std::vector<double> target(p.steps, sign * 0.2), accel(p.steps, 0.0);
+    double x = sign * 0.1227, v = sign * 0.01, a = 0;  // outside, still moving out
+    int first_ok = -1;
+    double peak = 0;
+    for (int step = 0; step < 100; ++step) {
+      const PlanResult r = planner.Plan(x, v, a, target, accel);
+      if (r.ok && first_ok < 0) first_ok = step;
+      if (first_ok >= 0) EXPECT_TRUE(r.ok) << "sign " << sign << ", step " << step;
+      EXPECT_LE(std::abs(r.a), p.acceleration_max + 1e-12);
+      a = r.a;
+      x += v * d + 0.5 * a * d * d;
+      v += a * d;
+      peak = std::max(peak, std::abs(x));
+    }
+    // Back inside within a few seconds (the distance at sqrt(a' dist)), then held at the bound
+    // it is asked past, at rest.
+    EXPECT_GE(first_ok, 0) << "sign " << sign;
+    EXPECT_LE(first_ok * d, 4.0) << "sign " << sign;
+    EXPECT_LT(peak, 0.1227 + 0.01 * 0.01 / (2 * a_max) + 1e-9) << "sign " << sign;
+    EXPECT_GE(x, x_lo - 1e-9);
+    EXPECT_LE(x, x_hi + 1e-9);
+    EXPECT_NEAR(std::abs(x), x_hi, 0.002) << "sign " << sign;
+    EXPECT_LT(std::abs(v), 1e-3) << "sign " << sign;
+    std::printf("started at %+.4f m: plans again after %.1f s, ends at %+.4f m, %+.5f m/s\n",
+                sign * 0.1227, first_ok * d, x, v);
   }
 }
 

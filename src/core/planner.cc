@@ -146,11 +146,15 @@ PlanResult ReferencePlanner::Plan(double x0, double v0, double a_prev,
     }
     return out;
   }
-  // No plan keeps the bounds from here: brake the rod toward rest, away from a near bound.
-  double a = std::clamp(-v0 / d, -p_.acceleration_max, p_.acceleration_max);
-  if (x0 > x_hi) a = std::min(a, 0.0);
-  if (x0 < x_lo) a = std::max(a, 0.0);
-  out.a = a;
+  // No plan keeps the bounds from here: brake the reference toward rest. Outside the tightened
+  // position bounds (a hand-over from the direct reference can start it there), rest is not
+  // enough: no plan would ever start inside again and the rod would stay on its bound. There
+  // it comes back in at sqrt(a' (distance)), half the speed it could still stop from by the
+  // bound, and the plan takes over once inside.
+  double v_want = 0;
+  if (x0 < x_lo) v_want = std::sqrt(a_max * (x_lo - x0));
+  if (x0 > x_hi) v_want = -std::sqrt(a_max * (x0 - x_hi));
+  out.a = std::clamp((v_want - v0) / d, -p_.acceleration_max, p_.acceleration_max);
   return out;
 }
 
