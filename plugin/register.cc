@@ -52,7 +52,9 @@ extern "C" __attribute__((visibility("default"))) int ahc_derived_attributes(con
   std::string text;
   int status = 0;
   try {
-    if (!m || instance < 0 || instance >= m->nplugin) throw std::invalid_argument("no such instance");
+    if (!m || instance < 0 || instance >= m->nplugin) {
+      throw std::invalid_argument("no such instance");
+    }
     const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[instance]);
     const std::string name = p && p->name ? p->name : "";
     Values values;

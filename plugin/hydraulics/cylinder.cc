@@ -187,7 +187,8 @@ std::vector<std::pair<std::string, double>> CylinderActuator::Derived(const mjMo
       CylinderParams::From(ReadConfig(m, instance, CylinderParams::Specs(), kName),
                            ReadConfig(m, instance, LuGreParams::Specs(), kName));
   if (params.initial_cap_pressure != 0) return {};
-  return {{"initial_cap_pressure", HoldingCapPressure(params, Statics(m, Wire(m, instance).joint))}};
+  const RodStatics statics = Statics(m, Wire(m, instance).joint);
+  return {{"initial_cap_pressure", HoldingCapPressure(params, statics)}};
 }
 
 std::unique_ptr<CylinderActuator> CylinderActuator::Create(const mjModel* m, int instance) {

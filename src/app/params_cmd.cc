@@ -48,7 +48,9 @@ std::map<std::string, double> DerivedAttributes(const mjModel* m, int i) {
   void* lib = dlopen(PluginLibraryPath().c_str(), RTLD_NOW | RTLD_NOLOAD);
   Fn fn = lib ? reinterpret_cast<Fn>(dlsym(lib, "ahc_derived_attributes")) : nullptr;
   if (lib) dlclose(lib);  // LoadModel keeps its own reference
-  if (!fn) FailConfig("plugin library \"" + PluginLibraryPath() + "\" has no ahc_derived_attributes");
+  if (!fn) {
+    FailConfig("plugin library \"" + PluginLibraryPath() + "\" has no ahc_derived_attributes");
+  }
   std::string text(4096, '\0');
   int n = fn(m, i, text.data(), static_cast<int>(text.size()));
   if (n >= static_cast<int>(text.size())) {
