@@ -149,8 +149,8 @@ PlanResult ReferencePlanner::Plan(double x0, double v0, double a_prev,
   // No plan keeps the bounds from here: brake the reference toward rest. Outside the tightened
   // position bounds (a hand-over from the direct reference can start it there), rest is not
   // enough: no plan would ever start inside again and the rod would stay on its bound. There
-  // it comes back in at sqrt(a' (distance)), half the speed it could still stop from by the
-  // bound, and the plan takes over once inside.
+  // it comes back in at sqrt(a' (distance)), 1/sqrt(2) of the speed it could still stop from
+  // by the bound, and the plan takes over once inside.
   double v_want = 0;
   if (x0 < x_lo) v_want = std::sqrt(a_max * (x_lo - x0));
   if (x0 > x_hi) v_want = -std::sqrt(a_max * (x0 - x_hi));
