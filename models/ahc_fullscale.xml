@@ -93,18 +93,23 @@
              loops overshoot the plan's velocity by up to 5 % where it rides the bound -->
         <config key="plan_margin" value="0.05"/>
         <!-- Gains for this plant: the force loop (k2) and the velocity loop (rho over its
-             boundary layer, 1 1/s; k1 and phi3's derivative filter softer) stay well below the
+             boundary layer, 10 1/s; k1 and phi3's derivative filter softer) stay well below the
              rod's 24 Hz mode on its oil columns, which they would otherwise drive into a limit
-             cycle through the 20 Hz valve; the tension is filtered
-             below the 1.4 Hz payload-on-rope mode, which an unfiltered force feed-forward makes
-             unstable (the rig's rope mode is 2.5 Hz, its rod mode 54 Hz) -->
+             cycle through the 20 Hz valve (the velocity loop starts one between 25 and 50 1/s);
+             the tension fed forward is filtered below the 1.4 Hz payload-on-rope mode, which an
+             unfiltered force feed-forward makes unstable (the rig's rope mode is 2.5 Hz, its rod
+             mode 54 Hz) -->
         <config key="k1" value="3"/>
         <config key="k2" value="10"/>
         <config key="derivative_time" value="0.1"/>
         <config key="rho" value="0.5"/>
-        <config key="rho_boundary" value="0.5"/>
+        <config key="rho_boundary" value="0.05"/>
         <config key="tension_filter_time" value="0.5"/>
         <config key="observer_eps" value="0.04"/>
+        <!-- the rod sticks for seconds in the start-up hold (24 kN of static friction against
+             the deck's tension swings): as published, the observer winds up and lets go as a
+             300 kN spike when the rod slips (1.2x the acceleration bound in Hs 5, Tp 11 s) -->
+        <config key="observer" value="stick_aware"/>
         <!-- the nominal valve's lag, 2 zeta / omega of its 20 Hz, zeta 0.7 spool -->
         <config key="fault_spool_lag" value="0.0111"/>
         <config key="heave_joint" value="vessel_motion"/>

@@ -139,6 +139,102 @@ TEST(Planner, StartedOutsideTheBoundsItComesBackIn) {
   }
 }
 
+// The friction observer, eq. (11)-(13), on the rod's free body: m_rod x'' = x3 - 2T - m_rod g - F.
+// The rod follows a prescribed velocity; its chamber pressures give what that body needs.
+struct ObserverTrace {
+  double max_abs = 0;  // largest |F_hat| [N]
+  double max_error = 0;  // largest |F_hat - F| over [check_from, end] [N]
+  double final_error = 0;
+};
+
+ObserverTrace RunObserver(const char* observer, double tension_filter_time, double duration,
+                          double check_from,
+                          const std::function<void(double t, double* v, double* a, double* f,
+                                                   double* tension)>& rod) {
+  ParamSet set(ControllerParams::Specs(), "");
+  // The full-scale scene's cylinder and masses.
+  set.Set("nominal_bore_diameter", "0.315");
+  set.Set("nominal_rod_diameter", "0.22");
+  set.Set("nominal_mass", "203000");
+  set.Set("nominal_rod_mass", "3000");
+  set.Set("observer_eps", "0.04");
+  set.Set("observer", observer);
+  set.Set("tension_filter_time", std::to_string(tension_filter_time));
+  const ControllerParams p = ControllerParams::From(set);
+  const VsController c(p, -1.5, 1.5);
+  const double a_cap = kPi / 4 * 0.315 * 0.315, a_rod = a_cap - kPi / 4 * 0.22 * 0.22;
+  const double m = 3000, g = 9.81, tc = p.control_period;
+  ControllerState s, next;
+  ObserverTrace out;
+  double x = -1.0;
+  for (int i = 0; i * tc < duration; ++i) {
+    const double t = i * tc;
+    double v = 0, a = 0, f = 0, tension = 0;
+    rod(t, &v, &a, &f, &tension);
+    ControlInput in;
+    in.x = x;
+    in.v = v;
+    in.tension = tension;
+    in.p_rod = 1e6;
+    in.p_cap = (2 * tension + m * g + f + m * a + a_rod * in.p_rod) / a_cap;
+    const double est = c.Update(s, in, &next).friction_est;
+    s = next;
+    x += v * tc;
+    out.max_abs = std::max(out.max_abs, std::abs(est));
+    if (t >= check_from) out.max_error = std::max(out.max_error, std::abs(est - f));
+    out.final_error = std::abs(est - f);
+  }
+  return out;
+}
+
+// With the tension fed forward low-passed (the full-scale scene's 0.5 s), the observer still
+// balances the rod on the tension as measured: the rope's dynamic tension is not friction.
+TEST(Controller, FrictionObserverSeesTheRodsTensionAsMeasured) {
+  const double friction = 20e3;
+  for (const char* observer : {"on", "stick_aware"}) {
+    const ObserverTrace r = RunObserver(observer, 0.5, 5.0, 2.0,
+        [&](double t, double* v, double* a, double* f, double* tension) {
+          *v = 0.2;
+          *a = 0;
+          *f = friction;
+          *tension = 500e3 + 60e3 * std::sin(2 * kPi * 0.9 * t);  // the payload bouncing
+        });
+    std::printf("observer %s, +-60 kN of rope tension at 0.9 Hz: largest error %.1f N of %.0f N\n",
+                observer, r.max_error, friction);
+    EXPECT_LT(r.max_error, 0.01 * friction) << observer;
+  }
+}
+
+// A rod that slides, sticks for 4 s under a static force above the sliding friction, then slips
+// back. As published, the observer integrates the static force while tanh(v / eps) ~ 0 and lets
+// go of it as a spike at the slip; stick-aware, it holds its estimate, and both end at the
+// sliding friction.
+TEST(Controller, StickAwareObserverDoesNotWindUpWhileTheRodSticks) {
+  const double coulomb = 18e3, stuck = 22e3;
+  auto rod = [&](double t, double* v, double* a, double* f, double* tension) {
+    *tension = 500e3;
+    if (t < 2) {  // sliding up
+      *v = 0.1, *a = 0, *f = coulomb;
+    } else if (t < 6) {  // stuck, creeping at 0.1 mm/s
+      *v = 1e-4, *a = 0, *f = stuck;
+    } else if (t < 6.2) {  // slipping back, at -1 m/s^2
+      *v = 1e-4 - (t - 6), *a = -1, *f = -coulomb;
+      if (*v > 0) *f = stuck;
+    } else {
+      *v = 1e-4 - 0.2, *a = 0, *f = -coulomb;
+    }
+  };
+  const ObserverTrace published = RunObserver("on", 0, 9.0, 8.0, rod);
+  const ObserverTrace aware = RunObserver("stick_aware", 0, 9.0, 8.0, rod);
+  std::printf("stuck 4 s under %.0f N: largest |F_hat| %.0f N as published, %.0f N stick-aware; "
+              "error 1 s after the slip %.1f N and %.1f N\n", stuck, published.max_abs,
+              aware.max_abs, published.final_error, aware.final_error);
+  EXPECT_GT(published.max_abs, 3 * stuck);
+  EXPECT_LE(aware.max_abs, 1.1 * stuck);  // its slow creep (tanh = 0.0025) still counts a little
+  EXPECT_LT(aware.max_error, 0.02 * coulomb);
+  EXPECT_LT(published.final_error, 0.02 * coulomb);
+}
+
 // The VS law's position-bound approach curves, eq. (22)-(26): each slope is the derivative of its
 // curve (the bound controller's phi2' = slope x'), on both sides of the tangency x_A, and the
 // curves are C1 there.

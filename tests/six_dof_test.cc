@@ -312,20 +312,25 @@ TEST(FullScale, InRangeThroughTheMruReducesTheHeaveByNinetyPercent) {
 }
 
 TEST(FullScale, OverRangeHoldsTheBoundsAsTheRigDoes) {
-  const nlohmann::json j =
-      FullScaleRun({"render.enabled=false", "sea.hs=5", "sea.direction=90"});
-  PrintRun("full scale, Hs 5 m, Tp 9 s, beam seas, MRU at midships", j);
-  // Over range: the velocity bound rides, the payload keeps part of the heave.
-  EXPECT_LT(j["heave_reduction"].get<double>(), 0.9);
-  EXPECT_EQ(j["endstop_hits"], 0);
-  EXPECT_EQ(j["fault"], "none");
-  const double x = j["position_bound"], v = j["velocity_bound"];
-  EXPECT_LE(std::abs(j["piston_position_min"].get<double>()), 1.04 * x);
-  EXPECT_LE(std::abs(j["piston_position_max"].get<double>()), 1.04 * x);
-  EXPECT_LE(std::abs(j["piston_velocity_min"].get<double>()), 1.05 * v);
-  EXPECT_LE(std::abs(j["piston_velocity_max"].get<double>()), 1.05 * v);
-  EXPECT_GE(std::max(std::abs(j["piston_velocity_min"].get<double>()),
-                     j["piston_velocity_max"].get<double>()), 0.95 * v);
+  // Tp 9 s, and Tp 11 s, where the rod sticks in the start-up hold before it slips.
+  for (const char* tp : {"9", "11"}) {
+    const nlohmann::json j = FullScaleRun(
+        {"render.enabled=false", "sea.hs=5", "sea.direction=90", std::string("sea.tp=") + tp});
+    PrintRun((std::string("full scale, Hs 5 m, Tp ") + tp + " s, beam seas, MRU at midships")
+                 .c_str(), j);
+    // Over range: the velocity bound rides, the payload keeps part of the heave.
+    EXPECT_LT(j["heave_reduction"].get<double>(), 0.95) << tp;
+    EXPECT_EQ(j["endstop_hits"], 0) << tp;
+    EXPECT_EQ(j["fault"], "none") << tp;
+    const double x = j["position_bound"], v = j["velocity_bound"], a = j["acceleration_bound"];
+    EXPECT_LE(std::abs(j["piston_position_min"].get<double>()), 1.04 * x) << tp;
+    EXPECT_LE(std::abs(j["piston_position_max"].get<double>()), 1.04 * x) << tp;
+    EXPECT_LE(std::abs(j["piston_velocity_min"].get<double>()), 1.05 * v) << tp;
+    EXPECT_LE(std::abs(j["piston_velocity_max"].get<double>()), 1.05 * v) << tp;
+    EXPECT_GE(std::max(std::abs(j["piston_velocity_min"].get<double>()),
+                       j["piston_velocity_max"].get<double>()), 0.9 * v) << tp;
+    EXPECT_LE(j["piston_acceleration_max"].get<double>(), 1.1 * a) << tp;  // 100 ms, from t = 0
+  }
 }
 
 

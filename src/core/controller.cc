@@ -42,7 +42,8 @@ constexpr ParamSpec kControllerSpecs[] = {
          "m_eq: inertia reflected to the piston, rod + 4 x payload (the payload moves 2x); "
          "0: derived from the model's masses and the rope's path"),
     Real("tension_filter_time", "s", 0.0, 0.0, 100.0,
-         "low-pass time constant on the measured tension fed to f2 (0: raw)"),
+         "low-pass time constant on the measured tension fed forward in f2 (the friction observer "
+         "takes it raw; 0: raw)"),
     Real("nominal_bulk_modulus", "Pa", 1.2e9, 1.0e7, 3.0e9, "nominal effective bulk modulus"),
     Real("nominal_bore_diameter", "m", 0.09, 0.01, 1.0, "nominal bore"),
     Real("nominal_rod_diameter", "m", 0.063, 0.005, 1.0, "nominal rod diameter"),
@@ -70,7 +71,10 @@ constexpr ParamSpec kControllerSpecs[] = {
     Real("acceleration_max", "m/s^2", 0.1, 1.0e-4, 100.0, "acceleration bound |x2'|"),
     Real("velocity_approach_time", "s", 0.1, 0.0, 10.0,
          "phi2 approaches a velocity bound no faster than (bound - phi2) / this (0: at a_max)"),
-    Choice("observer", "on", "on|off", "friction observer, eq. (11)-(13)"),
+    Choice("observer", "on", "on|stick_aware|off",
+           "friction observer, eq. (11)-(13). on: as published; stick_aware: abs(v) smoothed to "
+           "eps log cosh(v / eps) and the update weighted by tanh(v / eps), not sign(v): the same "
+           "while the rod slides, but it cannot wind up while the rod sticks; off: none"),
     Real("observer_gain", "1/s", 20.0, 0.0, 1.0e4, "observer gain k"),
     Real("observer_exponent", "1", 1.0, 0.1, 5.0, "observer exponent mu"),
     Real("observer_eps", "m/s", 0.005, 1.0e-6, 1.0, "eps of tanh(v / eps), eq. (11)"),
@@ -266,7 +270,8 @@ ControllerParams ControllerParams::From(const ParamSet& s) {
   p.velocity_max = s.Real("velocity_max");
   p.acceleration_max = s.Real("acceleration_max");
   p.velocity_approach_time = s.Real("velocity_approach_time");
-  p.observer = s.Text("observer") == "on";
+  p.observer = s.Text("observer") != "off";
+  p.observer_stick_aware = s.Text("observer") == "stick_aware";
   p.observer_gain = s.Real("observer_gain");
   p.observer_exponent = s.Real("observer_exponent");
   p.observer_eps = s.Real("observer_eps");
@@ -573,16 +578,30 @@ VsController::Reference VsController::MakeReference(const ControllerState& s,
   return r;
 }
 
+namespace {
+double LogCosh(double z) {  // log(cosh z), without overflow
+  const double a = std::abs(z);
+  return a + std::log1p(std::exp(-2 * a)) - std::log(2.0);
+}
+}  // namespace
+
 double VsController::ObserveFriction(const ControllerState& s, const ControlInput& in, double x3,
                                      double f2, ControllerState* next) const {
   // Friction observer, eq. (12)-(13), explicit over the tick. It watches the rod's free body
   // (the measured tension is one of its forces), so its mass is the rod's.
   if (!p_.observer) return 0.0;
   const double k = p_.observer_gain, mu = p_.observer_exponent, mo = p_.rod_mass;
-  const double av = std::abs(in.v), th = std::tanh(in.v / p_.observer_eps);
+  const bool stick_aware = p_.observer_stick_aware;
+  const double th = std::tanh(in.v / p_.observer_eps);
+  // As published, a rod that sticks (tanh ~ 0) under a static force integrates z_f without bound
+  // and lets it go as a force spike when it slips. Stick-aware, z_f's rate is the gradient of the
+  // smoothed |v|: it fades with tanh(v / eps) and the estimate holds while the rod sticks.
+  const double av = stick_aware ? p_.observer_eps * LogCosh(in.v / p_.observer_eps)
+                                : std::abs(in.v);
   const double a_hat = s.z_f - k * std::pow(av, mu);
   const double w_f = (x3 + f2) / mo;
-  const double rate = av > 0 ? k * mu * std::pow(av, mu - 1) * (w_f - a_hat * th) * Sign(in.v)
+  const double rate = av > 0 ? k * mu * std::pow(av, mu - 1) * (w_f - a_hat * th) *
+                                   (stick_aware ? th : Sign(in.v))
                              : 0.0;
   next->z_f = s.z_f + p_.control_period * rate;
   return mo * a_hat * th;
@@ -804,7 +823,10 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   next->tension = tension;
   next->primed_tension = 1;
   const double f2 = -2.0 * tension - p_.rod_mass * (kGravity + in.heave_accel);
-  const double friction = ObserveFriction(s, in, x3, f2, next);
+  // The observer balances the rod's free body on the tension as measured: on the filtered one
+  // it would take the rope's dynamic tension for friction and flip it with the rod's velocity.
+  const double f2_raw = -2.0 * in.tension - p_.rod_mass * (kGravity + in.heave_accel);
+  const double friction = ObserveFriction(s, in, x3, f2_raw, next);
   next->friction_last = friction;
   out.friction_est = friction;
   if (!mru_fault) WatchSea(s, in, next);

@@ -87,6 +87,7 @@ struct ControllerParams {
   double velocity_approach_time = 0.1;  // [s]
   // Friction observer.
   bool observer = true;
+  bool observer_stick_aware = false;  // the stick-aware form, not eq. (12)-(13) as published
   double observer_gain = 0, observer_exponent = 0, observer_eps = 0;
   // Start-up: compensation fades in over engage_time once the heave estimate is valid.
   double engage_time = 10;  // [s]
