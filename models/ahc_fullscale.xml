@@ -106,10 +106,6 @@
         <config key="rho_boundary" value="0.05"/>
         <config key="tension_filter_time" value="0.5"/>
         <config key="observer_eps" value="0.04"/>
-        <!-- the rod sticks for seconds in the start-up hold (24 kN of static friction against
-             the deck's tension swings): as published, the observer winds up and lets go as a
-             300 kN spike when the rod slips (1.2x the acceleration bound in Hs 5, Tp 11 s) -->
-        <config key="observer" value="stick_aware"/>
         <!-- the nominal valve's lag, 2 zeta / omega of its 20 Hz, zeta 0.7 spool -->
         <config key="fault_spool_lag" value="0.0111"/>
         <config key="heave_joint" value="vessel_motion"/>

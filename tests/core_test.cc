@@ -139,20 +139,27 @@ TEST(Planner, StartedOutsideTheBoundsItComesBackIn) {
   }
 }
 
-// The friction observer, eq. (11)-(13), on the rod's free body: m_rod x'' = x3 - 2T - m_rod g - F.
-// The rod follows a prescribed velocity; its chamber pressures give what that body needs.
+// The friction observer, eq. (11)-(13), on the rod's free body:
+// m_rod (x'' + w'') = x3 - F - 2T - m_rod g. The rod follows a prescribed motion, and its chamber
+// pressures give what that body needs; the reference x_d = -w/2 (kind backstepping, no bounds)
+// moves at v_ref, with the rod where v_ref = v.
 struct ObserverTrace {
-  double max_abs = 0;  // largest |F_hat| [N]
+  double max_abs = 0;    // largest |F_hat| [N]
   double max_error = 0;  // largest |F_hat - F| over [check_from, end] [N]
   double final_error = 0;
+  double min_est = 1e300, max_est = -1e300;  // F_hat's range over [check_from, end] [N]
+};
+
+struct RodMotion {
+  double v = 0, a = 0, friction = 0, tension = 500e3, v_ref = 0;
 };
 
 ObserverTrace RunObserver(const char* observer, double tension_filter_time, double duration,
-                          double check_from,
-                          const std::function<void(double t, double* v, double* a, double* f,
-                                                   double* tension)>& rod) {
+                          double check_from, const std::function<RodMotion(double t)>& rod) {
   ParamSet set(ControllerParams::Specs(), "");
   // The full-scale scene's cylinder and masses.
+  set.Set("kind", "backstepping");
+  set.Set("engage_time", "0");
   set.Set("nominal_bore_diameter", "0.315");
   set.Set("nominal_rod_diameter", "0.22");
   set.Set("nominal_mass", "203000");
@@ -166,23 +173,29 @@ ObserverTrace RunObserver(const char* observer, double tension_filter_time, doub
   const double m = 3000, g = 9.81, tc = p.control_period;
   ControllerState s, next;
   ObserverTrace out;
-  double x = -1.0;
+  double x = -1.0, x_d = -1.0;
   for (int i = 0; i * tc < duration; ++i) {
     const double t = i * tc;
-    double v = 0, a = 0, f = 0, tension = 0;
-    rod(t, &v, &a, &f, &tension);
+    const RodMotion r = rod(t);
     ControlInput in;
     in.x = x;
-    in.v = v;
-    in.tension = tension;
+    in.v = r.v;
+    in.heave = -2 * x_d;
+    in.heave_rate = -2 * r.v_ref;
+    in.tension = r.tension;
     in.p_rod = 1e6;
-    in.p_cap = (2 * tension + m * g + f + m * a + a_rod * in.p_rod) / a_cap;
+    in.p_cap = (2 * r.tension + m * g + r.friction + m * r.a + a_rod * in.p_rod) / a_cap;
     const double est = c.Update(s, in, &next).friction_est;
     s = next;
-    x += v * tc;
+    x += r.v * tc;
+    x_d += r.v_ref * tc;
     out.max_abs = std::max(out.max_abs, std::abs(est));
-    if (t >= check_from) out.max_error = std::max(out.max_error, std::abs(est - f));
-    out.final_error = std::abs(est - f);
+    if (t >= check_from) {
+      out.max_error = std::max(out.max_error, std::abs(est - r.friction));
+      out.min_est = std::min(out.min_est, est);
+      out.max_est = std::max(out.max_est, est);
+    }
+    out.final_error = std::abs(est - r.friction);
   }
   return out;
 }
@@ -191,14 +204,14 @@ ObserverTrace RunObserver(const char* observer, double tension_filter_time, doub
 // balances the rod on the tension as measured: the rope's dynamic tension is not friction.
 TEST(Controller, FrictionObserverSeesTheRodsTensionAsMeasured) {
   const double friction = 20e3;
-  for (const char* observer : {"on", "stick_aware"}) {
-    const ObserverTrace r = RunObserver(observer, 0.5, 5.0, 2.0,
-        [&](double t, double* v, double* a, double* f, double* tension) {
-          *v = 0.2;
-          *a = 0;
-          *f = friction;
-          *tension = 500e3 + 60e3 * std::sin(2 * kPi * 0.9 * t);  // the payload bouncing
-        });
+  for (const char* observer : {"published", "on"}) {
+    const ObserverTrace r = RunObserver(observer, 0.5, 5.0, 2.0, [&](double t) {
+      RodMotion r;
+      r.v = r.v_ref = 0.2;
+      r.friction = friction;
+      r.tension = 500e3 + 60e3 * std::sin(2 * kPi * 0.9 * t);  // the payload bouncing
+      return r;
+    });
     std::printf("observer %s, +-60 kN of rope tension at 0.9 Hz: largest error %.1f N of %.0f N\n",
                 observer, r.max_error, friction);
     EXPECT_LT(r.max_error, 0.01 * friction) << observer;
@@ -207,25 +220,26 @@ TEST(Controller, FrictionObserverSeesTheRodsTensionAsMeasured) {
 
 // A rod that slides, sticks for 4 s under a static force above the sliding friction, then slips
 // back. As published, the observer integrates the static force while tanh(v / eps) ~ 0 and lets
-// go of it as a spike at the slip; stick-aware, it holds its estimate, and both end at the
+// go of it as a spike at the slip; the default form holds its estimate, and both end at the
 // sliding friction.
-TEST(Controller, StickAwareObserverDoesNotWindUpWhileTheRodSticks) {
+TEST(Controller, FrictionObserverDoesNotWindUpWhileTheRodSticks) {
   const double coulomb = 18e3, stuck = 22e3;
-  auto rod = [&](double t, double* v, double* a, double* f, double* tension) {
-    *tension = 500e3;
+  auto rod = [&](double t) {
+    RodMotion r;
     if (t < 2) {  // sliding up
-      *v = 0.1, *a = 0, *f = coulomb;
+      r.v = 0.1, r.friction = coulomb;
     } else if (t < 6) {  // stuck, creeping at 0.1 mm/s
-      *v = 1e-4, *a = 0, *f = stuck;
+      r.v = 1e-4, r.friction = stuck;
     } else if (t < 6.2) {  // slipping back, at -1 m/s^2
-      *v = 1e-4 - (t - 6), *a = -1, *f = -coulomb;
-      if (*v > 0) *f = stuck;
+      r.v = 1e-4 - (t - 6), r.a = -1, r.friction = r.v > 0 ? stuck : -coulomb;
     } else {
-      *v = 1e-4 - 0.2, *a = 0, *f = -coulomb;
+      r.v = 1e-4 - 0.2, r.friction = -coulomb;
     }
+    r.v_ref = r.v;
+    return r;
   };
-  const ObserverTrace published = RunObserver("on", 0, 9.0, 8.0, rod);
-  const ObserverTrace aware = RunObserver("stick_aware", 0, 9.0, 8.0, rod);
+  const ObserverTrace published = RunObserver("published", 0, 9.0, 8.0, rod);
+  const ObserverTrace aware = RunObserver("on", 0, 9.0, 8.0, rod);
   std::printf("stuck 4 s under %.0f N: largest |F_hat| %.0f N as published, %.0f N stick-aware; "
               "error 1 s after the slip %.1f N and %.1f N\n", stuck, published.max_abs,
               aware.max_abs, published.final_error, aware.final_error);
@@ -233,6 +247,35 @@ TEST(Controller, StickAwareObserverDoesNotWindUpWhileTheRodSticks) {
   EXPECT_LE(aware.max_abs, 1.1 * stuck);  // its slow creep (tanh = 0.0025) still counts a little
   EXPECT_LT(aware.max_error, 0.02 * coulomb);
   EXPECT_LT(published.final_error, 0.02 * coulomb);
+}
+
+// The rod slides, then sticks (its velocity dithering about 0 by 10 um/s) while the reference
+// moves on at 20 mm/s. The default form pushes the way phi2 asks, with the sliding friction it
+// has learnt, times tanh(phi2 / eps) (phi2 >= v_ref as the rod falls behind); as published, the
+// estimate follows the dithering sign and is ~0.
+TEST(Controller, FrictionObserverPushesTheWayTheRodIsAskedToGo) {
+  const double coulomb = 18e3, v_ref = 0.02, eps = 0.04;
+  auto rod = [&](double t) {
+    RodMotion r;
+    if (t < 2) {
+      r.v = r.v_ref = 0.1, r.friction = coulomb;
+    } else if (t < 2.2) {  // stopping at 0.5 m/s^2
+      r.v = r.v_ref = 0.1 - 0.5 * (t - 2), r.a = -0.5, r.friction = coulomb;
+    } else {
+      r.v = (static_cast<int>(t * 1000) % 2 ? 1e-5 : -1e-5), r.v_ref = v_ref;
+      r.friction = coulomb;  // stuck: the static friction holds what the rod is pushed with
+    }
+    return r;
+  };
+  const ObserverTrace published = RunObserver("published", 0, 3.5, 2.4, rod);
+  const ObserverTrace aware = RunObserver("on", 0, 3.5, 2.4, rod);
+  std::printf("stuck, asked to move at 20 mm/s: F_hat in [%.0f, %.0f] N as published, "
+              "[%.0f, %.0f] N on the commanded direction\n", published.min_est,
+              published.max_est, aware.min_est, aware.max_est);
+  EXPECT_GT(aware.min_est, 0.99 * coulomb * std::tanh(v_ref / eps));
+  // Bounded: a_hat grew on the way to rest, where tanh(v / eps) < 1 under a constant friction.
+  EXPECT_LE(aware.max_est, 1.5 * coulomb);
+  EXPECT_LT(std::max(-published.min_est, published.max_est), 0.05 * coulomb);
 }
 
 // The VS law's position-bound approach curves, eq. (22)-(26): each slope is the derivative of its

@@ -71,10 +71,11 @@ constexpr ParamSpec kControllerSpecs[] = {
     Real("acceleration_max", "m/s^2", 0.1, 1.0e-4, 100.0, "acceleration bound |x2'|"),
     Real("velocity_approach_time", "s", 0.1, 0.0, 10.0,
          "phi2 approaches a velocity bound no faster than (bound - phi2) / this (0: at a_max)"),
-    Choice("observer", "on", "on|stick_aware|off",
-           "friction observer, eq. (11)-(13). on: as published; stick_aware: abs(v) smoothed to "
-           "eps log cosh(v / eps) and the update weighted by tanh(v / eps), not sign(v): the same "
-           "while the rod slides, but it cannot wind up while the rod sticks; off: none"),
+    Choice("observer", "on", "on|published|off",
+           "friction observer, eq. (11)-(13). on: kind vs_published's as published, the other "
+           "kinds' in the stick-aware form (controller.h: it cannot wind up while the rod sticks, "
+           "and it pushes the way phi2 asks; the same while the rod slides); published: as "
+           "published with any kind; off: none"),
     Real("observer_gain", "1/s", 20.0, 0.0, 1.0e4, "observer gain k"),
     Real("observer_exponent", "1", 1.0, 0.1, 5.0, "observer exponent mu"),
     Real("observer_eps", "m/s", 0.005, 1.0e-6, 1.0, "eps of tanh(v / eps), eq. (11)"),
@@ -271,7 +272,8 @@ ControllerParams ControllerParams::From(const ParamSet& s) {
   p.acceleration_max = s.Real("acceleration_max");
   p.velocity_approach_time = s.Real("velocity_approach_time");
   p.observer = s.Text("observer") != "off";
-  p.observer_stick_aware = s.Text("observer") == "stick_aware";
+  p.observer_published = s.Text("observer") == "published" ||
+                         (s.Text("observer") == "on" && p.kind == ControllerKind::kVsPublished);
   p.observer_gain = s.Real("observer_gain");
   p.observer_exponent = s.Real("observer_exponent");
   p.observer_eps = s.Real("observer_eps");
@@ -591,11 +593,8 @@ double VsController::ObserveFriction(const ControllerState& s, const ControlInpu
   // (the measured tension is one of its forces), so its mass is the rod's.
   if (!p_.observer) return 0.0;
   const double k = p_.observer_gain, mu = p_.observer_exponent, mo = p_.rod_mass;
-  const bool stick_aware = p_.observer_stick_aware;
+  const bool stick_aware = !p_.observer_published;  // the forms: controller.h
   const double th = std::tanh(in.v / p_.observer_eps);
-  // As published, a rod that sticks (tanh ~ 0) under a static force integrates z_f without bound
-  // and lets it go as a force spike when it slips. Stick-aware, z_f's rate is the gradient of the
-  // smoothed |v|: it fades with tanh(v / eps) and the estimate holds while the rod sticks.
   const double av = stick_aware ? p_.observer_eps * LogCosh(in.v / p_.observer_eps)
                                 : std::abs(in.v);
   const double a_hat = s.z_f - k * std::pow(av, mu);
@@ -604,7 +603,9 @@ double VsController::ObserveFriction(const ControllerState& s, const ControlInpu
                                    (stick_aware ? th : Sign(in.v))
                              : 0.0;
   next->z_f = s.z_f + p_.control_period * rate;
-  return mo * a_hat * th;
+  // The direction: phi2 as last commanded (the measured velocity before the law has run).
+  const bool commanded = stick_aware && s.primed > 0;
+  return mo * a_hat * (commanded ? std::tanh(s.phi2 / p_.observer_eps) : th);
 }
 
 void VsController::WatchSea(const ControllerState& s, const ControlInput& in,

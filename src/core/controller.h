@@ -37,9 +37,17 @@
 // Start-up: until the heave estimate is valid (ControlInput::heave_valid) the reference is 0
 // (mid-stroke); then the heave fades in over engage_time (g = smoothstep, x_d = -g w / 2).
 // Friction observer, eq. (11)-(13), per unit of the rod's mass m_rod (its free body carries the
-// measured tension, so that is the mass that the forces accelerate):
+// measured tension, so that is the mass that the forces accelerate). As published:
 //   w_F = (x3 + f2) / m_rod,  a_hat = z_f - k |v|^mu,
 //   z_f' = k mu |v|^(mu-1) (w_F - a_hat tanh(v/eps)) sign(v),  F_f_hat = m_rod a_hat tanh(v / eps).
+// The default form (kinds vs and backstepping) changes two things where the rod sticks, and
+// nothing while it slides (|v| >> eps):
+// - |v| is smoothed to s = eps log cosh(v / eps) and sign(v) becomes tanh(v / eps), ds/dv: z_f'
+//   is the gradient of the same error and fades as the rod sticks, where as published it
+//   integrates the static force without bound and lets it go as a spike at the slip;
+// - F_f_hat takes its direction from phi2, the velocity the rod is asked for, not the one it
+//   has: stuck, the rod is pushed the way it is to go, not held back by a sign that dithers
+//   about 0 (friction compensation on the desired velocity).
 #ifndef AHC_CORE_CONTROLLER_H_
 #define AHC_CORE_CONTROLLER_H_
 
@@ -87,7 +95,7 @@ struct ControllerParams {
   double velocity_approach_time = 0.1;  // [s]
   // Friction observer.
   bool observer = true;
-  bool observer_stick_aware = false;  // the stick-aware form, not eq. (12)-(13) as published
+  bool observer_published = false;  // eq. (12)-(13) as published, not the stick-aware form
   double observer_gain = 0, observer_exponent = 0, observer_eps = 0;
   // Start-up: compensation fades in over engage_time once the heave estimate is valid.
   double engage_time = 10;  // [s]
