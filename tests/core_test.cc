@@ -158,15 +158,13 @@ ObserverTrace RunObserver(const char* observer, double tension_filter_time, doub
                           double check_from, const std::function<RodMotion(double t)>& rod) {
   ParamSet set(ControllerParams::Specs(), "");
   // The full-scale scene's cylinder and masses.
-  set.Set("kind", "backstepping");
-  set.Set("engage_time", "0");
-  set.Set("nominal_bore_diameter", "0.315");
-  set.Set("nominal_rod_diameter", "0.22");
-  set.Set("nominal_mass", "203000");
-  set.Set("nominal_rod_mass", "3000");
-  set.Set("observer_eps", "0.04");
-  set.Set("observer", observer);
-  set.Set("tension_filter_time", std::to_string(tension_filter_time));
+  const std::pair<const char*, std::string> config[] = {
+      {"kind", "backstepping"},         {"engage_time", "0"},
+      {"nominal_bore_diameter", "0.315"}, {"nominal_rod_diameter", "0.22"},
+      {"nominal_mass", "203000"},       {"nominal_rod_mass", "3000"},
+      {"observer_eps", "0.04"},         {"observer", observer},
+      {"tension_filter_time", std::to_string(tension_filter_time)}};
+  for (const auto& [key, value] : config) set.Set(key, value);
   const ControllerParams p = ControllerParams::From(set);
   const VsController c(p, -1.5, 1.5);
   const double a_cap = kPi / 4 * 0.315 * 0.315, a_rod = a_cap - kPi / 4 * 0.22 * 0.22;
