@@ -160,14 +160,18 @@ TEST(Fault, HardwareFaultsAreDetectedAndEndInTheSafeState) {
   }
 }
 
-// MRU faults at t = 120 s through the MRU (0.5 s delay, prediction): a freeze is declared after
-// fault_freeze_time of identical samples (the first repeat counts one period), a dropout at its
-// first missing sample; the rod stops and holds, and once the MRU is healthy for 5 s compensation
-// fades in again. A spike is rejected and is no fault. No end-stop hit in any.
+// MRU faults at t = 120 s through the MRU (0.5 s delay, prediction): a freeze (3 s) is declared
+// after fault_freeze_time of identical samples (the first repeat counts one period), a dropout
+// (6 s) at its first missing sample; the rod stops and holds (the dropout after riding through
+// fault_mru_ride_through, 3 s, on SMOPA's coast), and once the MRU is healthy for 5 s
+// compensation fades in again. A spike is rejected and is no fault. No end-stop hit in any.
 TEST(Fault, MruFaultsStopHoldAndRecover) {
   for (const char* kind : {"mru_freeze", "mru_dropout", "mru_spike"}) {
-    const Outcome o = RunFault("mru", kind, 120, 170, {"fault.duration=3"});
-    Row(kind, "MRU (0.5 s delay), regular, 120 s", o);
+    const bool dropout = std::string(kind) == "mru_dropout";
+    const Outcome o =
+        RunFault("mru", kind, 120, 170, {dropout ? "fault.duration=6" : "fault.duration=3"});
+    Row(kind, dropout ? "MRU (0.5 s delay), regular, 120 s, for 6 s"
+                      : "MRU (0.5 s delay), regular, 120 s", o);
     EXPECT_EQ(o.hits, 0) << kind;
     EXPECT_LE(o.x_max, kBound) << kind;
     EXPECT_EQ(o.final_fault, kNoFault) << kind;
@@ -179,10 +183,26 @@ TEST(Fault, MruFaultsStopHoldAndRecover) {
     EXPECT_EQ(o.code, std::string(kind) == "mru_freeze" ? kMruFrozen : kMruLost);
     EXPECT_LE(o.detected, std::string(kind) == "mru_freeze" ? 0.5 : 0.05 + 1e-9);
     EXPECT_LE(o.a_stop, 1.1 * kAccelBound) << kind;
-    // Stopped and held during the fault, then tracking again.
+    // Stopped and held during the fault (a dropout from 3 s on), then tracking again.
     bool held = false;
-    for (size_t i = 0; i < o.series.t.size(); ++i) held = held || o.series.mode[i] == kHolding;
+    double stopped = NAN;
+    for (size_t i = 0; i < o.series.t.size(); ++i) {
+      held = held || o.series.mode[i] == kHolding;
+      if (std::isnan(stopped) && o.series.mode[i] == kStopping) stopped = o.series.t[i] - 120;
+    }
     EXPECT_TRUE(held) << kind;
+    if (dropout) EXPECT_NEAR(stopped, 3.0, 0.05) << "rides through fault_mru_ride_through";
+    else EXPECT_LE(stopped, 0.5 + 0.05) << kind;
+    // Cleared fault_recovery_time (5 s) after the MRU is healthy again, not sooner: the first
+    // sample after a gap spans the gap, and counts no healthy time.
+    double cleared = NAN;
+    for (size_t i = 0; i < o.series.t.size(); ++i) {
+      if (o.series.t[i] > 120 + o.detected && o.series.fault[i] == kNoFault) {
+        cleared = o.series.t[i] - (120 + (dropout ? 6.0 : 3.0));
+        break;
+      }
+    }
+    EXPECT_NEAR(cleared, 5.0, 0.1) << kind;
   }
 }
 

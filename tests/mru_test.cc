@@ -132,20 +132,33 @@ TEST(Mru, AccelerometerMruLeavesItsHighPassErrorOnThePayload) {
   EXPECT_EQ(acc.metrics["endstop_hits"], 0);
 }
 
-TEST(Mru, DropoutAndSpikeDoNotHitTheStopsAndThePredictorRecovers) {
+// At 200 s (SMOPA locked): a 2 s MRU dropout is ridden through on SMOPA's coast (faults.h), so
+// the payload's peak residual over [150, 300] s stays within 2x the healthy run's; stopping and
+// holding at once instead (fault_mru_ride_through = 0) lets the heave through, >= 10x as much. A
+// 0.5 m spike is rejected. No run hits a stop; each is back under 3.5 mm within 30 s.
+TEST(Mru, DropoutIsRiddenThroughSpikeRejectedAndThePredictorRecovers) {
+  const Attrs dropout = {{"mru_fault", "dropout"}, {"mru_fault_time", "200"},
+                         {"mru_fault_duration", "2"}};
+  const Outcome healthy = Simulate(kRegular, kMru, 300, 230);
+  const double healthy_peak = healthy.metrics["payload_heave_peak"].get<double>();
+  double ridden_peak = 0, held_peak = 0;
   for (const Attrs& fault :
-       std::vector<Attrs>{{{"mru_fault", "dropout"}, {"mru_fault_time", "200"},
-                           {"mru_fault_duration", "2"}},
+       std::vector<Attrs>{dropout, With(dropout, {{"fault_mru_ride_through", "0"}}),
                           {{"mru_fault", "spike"}, {"mru_fault_time", "200"},
                            {"mru_fault_size", "0.5"}}}) {
     const Outcome r = Simulate(kRegular, With(kMru, fault), 300, 230);
-    std::printf("%s at 200 s: end-stop hits %d, payload peak over the run %.1f mm, "
-                "after 230 s %.2f mm\n", fault[0].second.c_str(),
-                r.metrics["endstop_hits"].get<int>(),
-                1e3 * r.metrics["payload_heave_peak"].get<double>(), 1e3 * r.late_peak);
+    const double peak = r.metrics["payload_heave_peak"].get<double>();
+    const bool held = fault.size() > 3;
+    std::printf("%s%s at 200 s: end-stop hits %d, payload peak over [150, 300] s %.1f mm "
+                "(healthy %.1f mm), after 230 s %.2f mm\n", fault[0].second.c_str(),
+                held ? " (stop and hold at once)" : "", r.metrics["endstop_hits"].get<int>(),
+                1e3 * peak, 1e3 * healthy_peak, 1e3 * r.late_peak);
     EXPECT_EQ(r.metrics["endstop_hits"], 0);
     EXPECT_LE(r.late_peak, 3.5e-3);  // recovered within 30 s (README: under 3.5 mm)
+    if (fault[0].second == "dropout") (held ? held_peak : ridden_peak) = peak;
   }
+  EXPECT_LE(ridden_peak, 2 * healthy_peak);
+  EXPECT_GE(held_peak, 10 * healthy_peak);
 }
 
 

@@ -389,18 +389,23 @@ void ControllerBlock::SampleMru(const mjModel*, mjData* d, mjtNum* state, long s
       s = {s.count, d->time, measured, pr.w, pr.w_rate, pr.w_accel, pr.locked ? 1.0 : 0.0,
            measured, d->time};
     } else {
-      // SMOPA keeps its time base through the gap (the held prediction above still serves the
-      // law, whose fault handling owns the gap).
+      // SMOPA keeps its time base through the gap, and its coast is the heave estimate there
+      // (the law's fault handling decides whether to ride a dropout through on it).
       double* smopa = state + layout_.smopa;
       predictor_->Load(smopa);
-      predictor_->Coast();
+      const Prediction pr = predictor_->Coast();
       predictor_->Save(smopa);
+      s.time = d->time;
+      s.pred = pr.w;
+      s.pred_rate = pr.w_rate;
+      s.pred_accel = pr.w_accel;
+      s.locked = pr.locked ? 1.0 : 0.0;
     }
     in->heave_raw_new = accepted || !std::isfinite(measured);
     in->heave_raw = measured;
     if (!std::isfinite(measured)) in->heave_raw_period = 1.0 / layout_.mru.sample_rate;
     SaveFields(MruSample::Fields(), s, state + ControllerLayout::kMru);
-    if (forecast_ && accepted) {
+    if (forecast_) {  // accepted or coasted: the planner waits for a forecast at every sample
       predictor_->Forecast(forecast_->data(), static_cast<int>(forecast_->size()));
       in->forecast = *forecast_;
     }
@@ -414,6 +419,7 @@ void ControllerBlock::SampleMru(const mjModel*, mjData* d, mjtNum* state, long s
   // Valid once the delay line holds a real sample and, with prediction, SMOPA has locked on.
   const bool filled = s.count > layout_.delay;
   in->heave_valid = filled && (layout_.predictor.horizon <= 0 || held.locked);
+  in->heave_can_coast = filled && held.locked;
   in->heave_measured = true;
 }
 

@@ -78,7 +78,8 @@ constexpr ParamSpec kControllerSpecs[] = {
            "published with any kind; off: none"),
     Real("observer_gain", "1/s", 20.0, 0.0, 1.0e4, "observer gain k"),
     Real("observer_exponent", "1", 1.0, 0.1, 5.0, "observer exponent mu"),
-    Real("observer_eps", "m/s", 0.005, 1.0e-6, 1.0, "eps of tanh(v / eps), eq. (11)"),
+    Real("observer_eps", "m/s", 0.002, 1.0e-6, 1.0,
+         "eps of tanh(v / eps), eq. (11): the width of friction's sign change at reversal"),
     Real("engage_time", "s", 10.0, 0.0, 600.0,
          "start-up: compensation fades in over this time once the heave estimate is valid"),
     Real("plan_step", "s", 0.2, 1.0e-3, 1.0, "planner step D (a multiple of control_period)"),
@@ -176,6 +177,8 @@ constexpr ControllerState::Field kStateFields[] = {
     {"mru_last", &ControllerState::mru_last, 0.0, "m"},
     {"mru_same", &ControllerState::mru_same, 0.0, "s"},
     {"mru_healthy", &ControllerState::mru_healthy, 0.0, "s"},
+    {"mru_gap", &ControllerState::mru_gap, 0.0, "s"},
+    {"mru_riding", &ControllerState::mru_riding, 0.0, "1"},
     {"stop_x", &ControllerState::stop_x, 0.0, "m"},
     {"stop_v", &ControllerState::stop_v, 0.0, "m/s"},
     {"stop_time", &ControllerState::stop_time, 0.0, "s"},
@@ -753,17 +756,19 @@ int VsController::MonitorFaults(const ControllerState& s, const ControlInput& in
   next->mru_same = same ? s.mru_same + in.heave_raw_period : 0.0;
   if (!lost) next->mru_last = in.heave_raw;
   const bool frozen = next->mru_same >= f.freeze_time - 1e-9 && s.heave_peak > 0.01;
+  next->mru_gap = lost ? s.mru_gap + in.heave_raw_period : 0.0;
   if (lost || frozen) {
     next->mru_healthy = 0;
     return lost ? kMruLost : kMruFrozen;
   }
-  next->mru_healthy = same ? 0.0 : s.mru_healthy + in.heave_raw_period;
+  // Healthy time counts from the first sample after a gap (that sample's period is the gap).
+  next->mru_healthy = same || s.mru_gap > 0 ? 0.0 : s.mru_healthy + in.heave_raw_period;
   if (fault != kNoFault && next->mru_healthy >= f.recovery_time - 1e-9) fault = kNoFault;
   return fault;
 }
 
 VsController::Reference VsController::StopReference(const ControllerState& s, int fault,
-                                                    ControllerState* next,
+                                                    bool entering, ControllerState* next,
                                                     ControlOutput* out) const {
   // Decelerate at kStopFraction of the bound (tracking adds its overshoot), harder only as the
   // position bound ahead needs, never beyond the bound.
@@ -774,7 +779,7 @@ VsController::Reference VsController::StopReference(const ControllerState& s, in
   const double a_stop = std::clamp(needed, kStopFraction * a_bound, a_bound);
   const double t_stop = std::abs(v0) / a_stop;
   const double a = v0 > 0 ? -a_stop : a_stop;
-  if (s.fault == fault) next->stop_time = s.stop_time + tc;
+  if (!entering) next->stop_time = s.stop_time + tc;
   const double tau = std::min(next->stop_time, t_stop);
   Reference r{next->stop_x + v0 * tau + 0.5 * a * tau * tau, v0 + a * tau,
               next->stop_time < t_stop ? a : 0.0};
@@ -812,7 +817,13 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   // a lost or frozen MRU gives no heave (the safe state does not use it) nor deck acceleration.
   ControlInput in = measured;
   if (fault == kTensionSensorLost) in.tension = BalanceTension(s, measured, x3, true);
-  const bool mru_fault = fault == kMruFrozen || fault == kMruLost;
+  // A dropout from healthy compensation, with the predictor locked, is ridden through on its
+  // coast for up to fault_mru_ride_through (then, or if it started otherwise, the safe state).
+  const bool riding = fault == kMruLost && in.heave_can_coast &&
+                      next->mru_gap <= p_.faults.mru_ride_through + 1e-9 &&
+                      (static_cast<int>(s.fault) == kNoFault || s.mru_riding > 0);
+  next->mru_riding = riding ? 1.0 : 0.0;
+  const bool mru_fault = (fault == kMruFrozen || fault == kMruLost) && !riding;
   if (mru_fault) in.heave = in.heave_rate = in.heave_accel = 0.0;
   // Measured tension, optionally low-passed (state), and the rod's own weight and deck accel.
   double tension = in.tension;
@@ -842,15 +853,17 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   }
 
   Reference ref;
-  if (fault != kNoFault) {
-    // The safe state (faults.h): from where the fault found the rod, to rest and held.
-    if (s.fault != fault) {
+  if (fault != kNoFault && !riding) {
+    // The safe state (faults.h): from where the fault found the rod (or the ride-through left
+    // it), to rest and held.
+    const bool entering = s.fault != fault || s.mru_riding > 0;
+    if (entering) {
       next->stop_x = in.x;
       next->stop_v = in.v;
       next->stop_time = 0;
       if (!LatchingFault(fault)) next->lock_elapsed = -1;
     }
-    ref = StopReference(s, fault, next, &out);
+    ref = StopReference(s, fault, entering, next, &out);
     next->engaged = 0;      // after an MRU fault compensation fades in again
     next->plan_ticks = -1;  // and plans from where the rod is then
   } else {
@@ -865,7 +878,7 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   out.x_ref = ref.x;
   const Velocity w = BoundedVelocity(s, in, ref);
   next->phi2 = w.phi2;
-  if (fault == kNoFault) out.mode = w.mode;
+  if (fault == kNoFault || riding) out.mode = w.mode;
   out.phi2 = w.phi2;
 
   // Force level, eq. (36).

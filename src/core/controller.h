@@ -140,6 +140,9 @@ struct ControlInput {
   bool heave_raw_new = false;
   double heave_raw = NAN;
   double heave_raw_period = 0;
+  // Through a gap in the samples the heave estimate is the predictor's coast, and the predictor
+  // is locked (identified): the law may ride a dropout through on it (faults.h).
+  bool heave_can_coast = false;
 };
 
 // Discrete state, changed only at control ticks. Its layout in a flat array (a host's
@@ -174,19 +177,21 @@ struct ControllerState {
   double shaper_due15 = 0;
   // Fault monitor (faults.h) and the safe state's stop: the fault code, persistence timers, the
   // command through the valve's lag, the MRU's last sample and how long it repeated, the time
-  // the MRU has been healthy since a fault, the stop's start (x, v), the time since, the
+  // the MRU has been healthy since a fault, the time since its last sample (a dropout's gap) and
+  // 1 while a dropout is ridden through, the stop's start (x, v), the time since, the
   // blocking valves' closing time (-1: open), the last friction estimate.
   double fault = 0;
   double supply_timer = 0, spool_timer = 0, tension_timer = 0;
   double u_last = 0, u_lag = 0;
   double mru_last = 0, mru_same = 0, mru_healthy = 0;
+  double mru_gap = 0, mru_riding = 0;
   double stop_x = 0, stop_v = 0, stop_time = 0, lock_elapsed = -1;
   double friction_last = 0;
   double v_last = 0;  // the rod velocity of the last tick [m/s]
 
   using Field = StateField<ControllerState>;
   static std::span<const Field> Fields();
-  static constexpr int kSize = 24 + 2 * 16 + 15;
+  static constexpr int kSize = 24 + 2 * 16 + 17;
   static constexpr int kShaperSlots = 16;
   void Save(double* out) const;
   static ControllerState Load(const double* in);
@@ -246,9 +251,9 @@ class VsController {
   double BalanceTension(const ControllerState& s, const ControlInput& in, double x3,
                         bool with_friction) const;
   // The safe state's reference: to rest at the acceleration bound from the fault's (x, v), then
-  // held; sets the mode and the blocking valves' command in out.
-  Reference StopReference(const ControllerState& s, int fault, ControllerState* next,
-                          ControlOutput* out) const;
+  // held; sets the mode and the blocking valves' command in out. entering: its first tick.
+  Reference StopReference(const ControllerState& s, int fault, bool entering,
+                          ControllerState* next, ControlOutput* out) const;
   void WatchSea(const ControllerState& s, const ControlInput& in, ControllerState* next) const;
   Velocity BoundedVelocity(const ControllerState& s, const ControlInput& in,
                            const Reference& ref) const;

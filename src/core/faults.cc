@@ -39,6 +39,9 @@ constexpr ParamSpec kDetectionSpecs[] = {
     Real("fault_lock_time", "s", 1.0, 0.0, 60.0, "the blocking valves close over this time"),
     Real("fault_recovery_time", "s", 5.0, 0.0, 600.0,
          "MRU healthy this long after a fault: compensation fades in again"),
+    Real("fault_mru_ride_through", "s", 3.0, 0.0, 60.0,
+         "MRU lost: compensate on the locked predictor's coast for up to this long, then stop "
+         "and hold (0: stop at once)"),
 };
 
 }  // namespace
@@ -91,6 +94,7 @@ FaultDetectionParams FaultDetectionParams::From(const ParamSet& s) {
   p.tension_error = s.Real("fault_tension_error");
   p.lock_time = s.Real("fault_lock_time");
   p.recovery_time = s.Real("fault_recovery_time");
+  p.mru_ride_through = s.Real("fault_mru_ride_through");
   return p;
 }
 

@@ -20,7 +20,8 @@
 //                   seen through the nominal valve lag fault_spool_lag, for fault_confirm_time;
 //   MRU frozen      fault_freeze_time of bit-identical MRU samples while the sea moves (the
 //                   controller's peak heave above 10 mm): a live MRU never repeats exactly;
-//   MRU lost        a NaN sample (at once);
+//   MRU lost        a NaN sample (at once); with SMOPA locked, compensation first rides through
+//                   the gap on its coast (its modes on open loop) for fault_mru_ride_through;
 //   MRU spike       a sample whose step from the last accepted one exceeds what
 //                   fault_mru_max_rate allows over a sample period: rejected (held), not a fault
 //                   state: compensation goes on;
@@ -40,7 +41,11 @@
 //                   locked where it stops;
 //   MRU frozen/lost decelerate within the acceleration bound to rest and hold there (the valve
 //                   still works); once the MRU has been healthy for fault_recovery_time,
-//                   compensation fades in again as at start-up;
+//                   compensation fades in again as at start-up. A dropout that SMOPA, locked,
+//                   can coast through is ridden through first: the law goes on tracking the
+//                   coasted heave (a sea's modes hold their phase for seconds) within all its
+//                   bounds; it stops only if the gap outlasts fault_mru_ride_through (samples
+//                   back in time: it never stops, and the fault clears after recovery_time);
 //   tension sensor the force balance's tension replaces the lost signal; decelerate to rest and
 //                   hold.
 // Hardware faults (supply, valve, tension sensor) latch until mj_resetData; MRU faults recover.
@@ -101,6 +106,7 @@ struct FaultDetectionParams {
   double tension_error = 0.3;    // [1] of the nominal static tension
   double lock_time = 1.0;        // [s]
   double recovery_time = 5.0;    // [s]
+  double mru_ride_through = 3.0;  // [s]
   static std::span<const ParamSpec> Specs();  // names prefixed "fault_"
   static FaultDetectionParams From(const ParamSet& set);
   // An MRU sample stepping from the last accepted one (`since` seconds ago; infinite: none yet)
