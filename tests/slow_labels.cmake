@@ -15,7 +15,7 @@ set(ahc_slow_tests
   Mru.OverRangeWithDelayStillHoldsTheBounds
   Mru.OverRangeBimodalSeaReachesSixTenthsOfTheIdeal
   Mru.OverRangeJonswapReachesSixTenthsOfTheIdeal
-  Mru.DropoutAndSpikeDoNotHitTheStopsAndThePredictorRecovers
+  Mru.DropoutIsRiddenThroughSpikeRejectedAndThePredictorRecovers
   Runner.MemoryIsConstantInTheRunsDuration
   Campaign.RayEngineMatchesTheLocalOne
   Campaign.ResumesAfterAKillByteIdentically
