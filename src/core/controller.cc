@@ -834,10 +834,11 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   }
   next->tension = tension;
   next->primed_tension = 1;
-  const double f2 = -2.0 * tension - p_.rod_mass * (kGravity + in.heave_accel);
+  const double rod_weight = p_.rod_mass * (kGravity + in.heave_accel);  // with the deck's accel
+  const double f2 = -2.0 * tension - rod_weight;
   // The observer balances the rod's free body on the tension as measured: on the filtered one
   // it would take the rope's dynamic tension for friction and flip it with the rod's velocity.
-  const double f2_raw = -2.0 * in.tension - p_.rod_mass * (kGravity + in.heave_accel);
+  const double f2_raw = -2.0 * in.tension - rod_weight;
   const double friction = ObserveFriction(s, in, x3, f2_raw, next);
   next->friction_last = friction;
   out.friction_est = friction;
