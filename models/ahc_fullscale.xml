@@ -16,7 +16,7 @@
 <mujoco model="ahc_fullscale">
   <compiler angle="degree" autolimits="true"/>
   <option timestep="0.001" integrator="implicitfast" gravity="0 0 -9.81">
-    <flag contact="disable"/>
+    <!-- Contacts: only the <pair>s below (every geom's contype and conaffinity is 0) -->
   </option>
   <size memory="8M"/>
   <statistic center="-20 12 14" extent="60"/>
@@ -172,6 +172,9 @@
     <camera name="overview" pos="-68 50 26" xyaxes="-0.5615 -0.8275 0 0.1561 -0.1059 0.9820"/>
     <camera name="payload" pos="-46 46 22" xyaxes="-0.6814 -0.7319 0 0.0735 -0.0684 0.9949"/>
 
+    <!-- from astern, world-fixed, looking forward: the swing across the ship and the roll -->
+    <camera name="astern" pos="-80 12 21" xyaxes="0 -1 0 0 0 1"/>
+
     <body name="vessel">
       <freejoint name="vessel_motion"/>
       <!-- ~25000 t displacement of a 130 m x 28 m construction vessel, 7 m draught -->
@@ -279,6 +282,21 @@
     </spatial>
   </tendon>
 
+  <!-- The payload against the vessel: a payload that swings into the hull, the deck, the bulwark,
+       the A-frame or the deck machinery strikes it, and the impacts are counted (metrics
+       payload_impacts, payload_contact_force_max), as a lift analysis needs them. -->
+  <contact>
+    <pair geom1="payload" geom2="hull"/>
+    <pair geom1="payload" geom2="deck"/>
+    <pair geom1="payload" geom2="bulwark_port"/>
+    <pair geom1="payload" geom2="aframe_leg_fwd"/>
+    <pair geom1="payload" geom2="aframe_leg_aft"/>
+    <pair geom1="payload" geom2="aframe_beam"/>
+    <pair geom1="payload" geom2="winch_drum"/>
+    <pair geom1="payload" geom2="barrel"/>
+    <pair geom1="payload" geom2="superstructure"/>
+  </contact>
+
   <actuator>
     <!-- ctrl is the compensation switch: ctrl <= -0.5 off (valve centred), else on -->
     <plugin name="cylinder" joint="rod" plugin="ahc.cylinder" instance="cylinder"
@@ -310,6 +328,10 @@
     <jointpos name="piston_pos" joint="rod"/>
     <jointvel name="piston_vel" joint="rod"/>
     <plugin name="cable_tension" instance="cable"/>
+    <!-- the payload's contacts with the vessel: how many, and their net force on it -->
+    <contact name="payload_contacts" geom1="payload" subtree2="vessel" data="found"/>
+    <contact name="payload_contact_force" geom1="payload" subtree2="vessel" data="force"
+             reduce="netforce"/>
     <plugin name="cylinder_signals" plugin="ahc.cylinder_sensor">
       <config key="actuator" value="cylinder"/>
     </plugin>

@@ -17,7 +17,7 @@
   <!-- 1 ms: the rope-pulley mode (4 EA/L0 on the 400 kg rod, ~115 rad/s) and, later, the
        hydraulics need it. -->
   <option timestep="0.001" integrator="implicitfast" gravity="0 0 -9.81">
-    <flag contact="disable"/>
+    <!-- Contacts: only the <pair>s below (every geom's contype and conaffinity is 0) -->
   </option>
   <size memory="8M"/>
   <statistic center="0 6 10" extent="22"/>
@@ -130,6 +130,9 @@
     <camera name="overview" pos="-27 24 12.5" xyaxes="-0.5652 -0.8249 0.0000 0.0252 -0.0173 0.9995"/>
     <camera name="payload" pos="-8 24 8" xyaxes="-0.8186 -0.5744 0 0.0817 -0.1164 0.9898"/>
 
+    <!-- from astern, world-fixed, looking forward: the swing across the ship and the roll -->
+    <camera name="astern" pos="-32 8 11" xyaxes="0 -1 0 0 0 1"/>
+
     <body name="vessel">
       <joint name="vessel_heave" type="slide" axis="0 0 1"/>
       <!-- ~6000 t displacement of an 80 m x 18 m supply vessel -->
@@ -167,6 +170,12 @@
            vessel's controller compensates (roll turns the sheave under the rope) -->
       <site name="rope_exit" pos="0 12.6 18.2"/>
       <site name="sheave_side" pos="0 12 19.2"/>
+      <!-- the rope path's end on the sheave, 1 um outside its rim where the vertical run leaves
+           it: both ends of the sheave's wrap are fixed to the vessel, so the wrap keeps its side
+           whatever the payload does, and the swinging run pivots here. (Wrapped straight to the
+           hook, the wrap's side flips when the hook passes under the sheave's centre; MuJoCo then
+           drops the wrap and the rope goes 15 m slack.) -->
+      <site name="sheave_exit" pos="0 12.600001 18.2" size="0.02"/>
 
       <!-- storage winch: the rope leaves the drum vertically at y = 1.6 -->
       <geom name="winch_drum" class="sheave" pos="0 1.1 3.6" zaxis="1 0 0" size="0.5 0.6"
@@ -242,9 +251,26 @@
       <geom geom="deflector" sidesite="deflector_side"/>
       <site site="lead_b"/>
       <geom geom="sheave" sidesite="sheave_side"/>
+      <site site="sheave_exit"/>
       <site site="hook"/>
     </spatial>
   </tendon>
+
+  <!-- The payload against the vessel: a payload that swings into the hull, the deck, the bulwark,
+       the A-frame or the deck machinery strikes it, and the impacts are counted (metrics
+       payload_impacts, payload_contact_force_max), as a lift analysis needs them. -->
+  <contact>
+    <pair geom1="payload" geom2="hull"/>
+    <pair geom1="payload" geom2="topside"/>
+    <pair geom1="payload" geom2="deck"/>
+    <pair geom1="payload" geom2="bulwark_port"/>
+    <pair geom1="payload" geom2="aframe_leg_fwd"/>
+    <pair geom1="payload" geom2="aframe_leg_aft"/>
+    <pair geom1="payload" geom2="aframe_beam"/>
+    <pair geom1="payload" geom2="winch_drum"/>
+    <pair geom1="payload" geom2="barrel"/>
+    <pair geom1="payload" geom2="superstructure"/>
+  </contact>
 
   <actuator>
     <!-- closed loop (the cylinder names a controller): ctrl is the compensation switch,
@@ -280,6 +306,10 @@
     <jointpos name="piston_pos" joint="rod"/>
     <jointvel name="piston_vel" joint="rod"/>
     <plugin name="cable_tension" instance="cable"/>
+    <!-- the payload's contacts with the vessel: how many, and their net force on it -->
+    <contact name="payload_contacts" geom1="payload" subtree2="vessel" data="found"/>
+    <contact name="payload_contact_force" geom1="payload" subtree2="vessel" data="force"
+             reduce="netforce"/>
     <!-- every cylinder and controller quantity, one column each: p_cap, p_rod, valve_cmd, spool,
          cylinder_force, friction_force, ctrl_mode, friction_est, position_ref, velocity_ref,
          heave_input, heave_measured, heave_pred (plugin/hydraulics/cylinder_sensor.h) -->

@@ -24,7 +24,7 @@
   <!-- 1 ms: the rope-pulley mode (4 EA/L0 on the 400 kg rod, ~115 rad/s) and, later, the
        hydraulics need it. -->
   <option timestep="0.001" integrator="implicitfast" gravity="0 0 -9.81">
-    <flag contact="disable"/>
+    <!-- Contacts: only the <pair>s below (every geom's contype and conaffinity is 0) -->
   </option>
   <size memory="8M"/>
   <statistic center="0 6 10" extent="22"/>
@@ -37,6 +37,9 @@
         <config key="period" value="8"/>
         <config key="ramp" value="10"/>
         <config key="joint" value="vessel_heave"/>
+        <!-- motion heave: the vessel only heaves (its slide joint). vessel.motion = six_dof in a
+             scenario makes the joint free and drives all six motions from this RAO table. -->
+        <config key="rao_file" value="rao/supply_vessel.csv"/>
       </instance>
     </plugin>
     <plugin plugin="ahc.winch">
@@ -276,6 +279,22 @@
     </spatial>
   </tendon>
 
+  <!-- The payload against the vessel (lowered past the hull through the splash zone, or swinging
+       on a short rope): it strikes it, and the impacts are counted (metrics payload_impacts,
+       payload_contact_force_max). -->
+  <contact>
+    <pair geom1="payload" geom2="hull"/>
+    <pair geom1="payload" geom2="topside"/>
+    <pair geom1="payload" geom2="deck"/>
+    <pair geom1="payload" geom2="bulwark_port"/>
+    <pair geom1="payload" geom2="aframe_leg_fwd"/>
+    <pair geom1="payload" geom2="aframe_leg_aft"/>
+    <pair geom1="payload" geom2="aframe_beam"/>
+    <pair geom1="payload" geom2="winch_drum"/>
+    <pair geom1="payload" geom2="barrel"/>
+    <pair geom1="payload" geom2="superstructure"/>
+  </contact>
+
   <actuator>
     <!-- closed loop (the cylinder names a controller): ctrl is the compensation switch,
          ctrl <= -0.5 off (valve centred), else on. With kind="off": ctrl is the valve command. -->
@@ -286,10 +305,28 @@
   <sensor>
     <plugin name="crane_tip_z" plugin="ahc.heave" objtype="site" objname="crane_tip"/>
     <plugin name="payload_z" plugin="ahc.heave" objtype="site" objname="payload_cog"/>
+    <!-- horizontal motion (world axes, from the reference pose): the payload's swing is its
+         offset from below the sheave, payload_x/y - crane_tip_x/y -->
+    <plugin name="crane_tip_x" plugin="ahc.heave" objtype="site" objname="crane_tip">
+      <config key="quantity" value="x"/>
+    </plugin>
+    <plugin name="crane_tip_y" plugin="ahc.heave" objtype="site" objname="crane_tip">
+      <config key="quantity" value="y"/>
+    </plugin>
+    <plugin name="payload_x" plugin="ahc.heave" objtype="site" objname="payload_cog">
+      <config key="quantity" value="x"/>
+    </plugin>
+    <plugin name="payload_y" plugin="ahc.heave" objtype="site" objname="payload_cog">
+      <config key="quantity" value="y"/>
+    </plugin>
     <plugin name="heave_ref" instance="vessel"/>
     <jointpos name="piston_pos" joint="rod"/>
     <jointvel name="piston_vel" joint="rod"/>
     <plugin name="rope" instance="rope"/>
+    <!-- the payload's contacts with the vessel: how many, and their net force on it -->
+    <contact name="payload_contacts" geom1="payload" subtree2="vessel" data="found"/>
+    <contact name="payload_contact_force" geom1="payload" subtree2="vessel" data="force"
+             reduce="netforce"/>
     <!-- water_elevation, submerged, buoyancy, hydro_force, slam_force, static_tension -->
     <plugin name="water" instance="water"/>
     <!-- every cylinder and controller quantity, one column each: p_cap, p_rod, valve_cmd, spool,

@@ -70,6 +70,15 @@ inline constexpr NamedQuantity kRopeQuantities[] = {
     {"paid_out", "m", "paid-out unstretched rope length"},
 };
 
+// Figures a plugin derives at load that are no attribute (ahc params lists them under
+// "derived", from ahc_derived_attributes).
+inline constexpr NamedQuantity kDerivedQuantities[] = {
+    {"swing_period", "s",
+     "the payload's swing on its rope under the exit point, at rest (src/core/pendulum.h: the "
+     "compound pendulum of rope and payload body; with rope mass, Rayleigh's estimate)"},
+    {"rocking_period", "s", "the payload body rocking on its hook (compound pendulum's 2nd mode)"},
+};
+
 inline constexpr ParamSpec kCylinderMapping[] = {
     Text("controller", "", "ahc.controller instance that closes the loop (empty: open loop)"),
 };

@@ -15,7 +15,10 @@
 - fullscale_overview_t200.png, fullscale_closeup_t200.png: the full-scale scene (50 t, six DOF,
   Hs 2.5 m) at t = 200 s, compensating through the MRU;
 - faults_safe_state.png: each injected hardware fault (src/core/faults.h) 3 s after it starts,
-  closeup camera, the controller mode and the detected fault in the overlay.
+  closeup camera, the controller mode and the detected fault in the overlay;
+- six_dof_beam_swing_astern.png: the rig on the six-DOF vessel in a beam sea (Hs 1.2 m, Tp 7.5 s,
+  near its 7.3 s pendulum), from the astern camera, at t = 180 s and 190 s: the payload swung
+  outboard and inboard (docs/validity.md).
 renders/viewer_t14.png is the viewer test's reference (tests/python/test_viewer.py writes the
 candidate)."""
 import os
@@ -108,10 +111,23 @@ def main():
         show(ax, png, f"{title}, t = fault + 3 s", 9)
     save(fig, "Injected faults: the controller's mode and the detected fault in the overlay "
          "(src/core/faults.h)", "faults_safe_state.png")
+    beam = ["sea.kind=irregular", "sea.hs=1.2", "sea.tp=7.5", "sea.direction=90", "sea.seed=3",
+            "render.camera=astern", "render.enabled=true"]
+    fig, axs = plt.subplots(1, 2, figsize=(12.8, 3.9))
+    for ax, t in zip(axs, (180, 190)):
+        png = frame("six_dof.yaml", t, 0.1, *beam)
+        csv = os.path.join(os.path.dirname(os.path.dirname(png)), "timeseries.csv")
+        rows = open(csv).read().split("\n")
+        header, last = rows[0].split(","), rows[-2].split(",")
+        swing = float(last[header.index("payload_y")]) - float(last[header.index("crane_tip_y")])
+        side = "outboard" if swing > 0 else "inboard"
+        show(ax, png, f"t = {t} s: the payload {abs(swing):.1f} m {side} of the sheave", 10)
+    save(fig, "The rig on the six-DOF vessel, beam sea Hs 1.2 m / Tp 7.5 s (near its 7.3 s "
+         "pendulum), from astern: the swing across the ship", "six_dof_beam_swing_astern.png")
     print("wrote renders/overview_compensated_t30{,_fast}.png, closeup_ahc_t12.png, "
           "overview_overrange_vs_t14.png, jonswap_overrange_stroke_t990.png, "
           "splash_submerged_t40.png, overrange_vs_left_backstepping_right.png, "
-          "faults_safe_state.png")
+          "faults_safe_state.png, six_dof_beam_swing_astern.png")
 
 
 if __name__ == "__main__":

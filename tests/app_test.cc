@@ -152,7 +152,7 @@ TEST(Runner, RenamedSceneGivesTheSameMetrics) {
     if (key == "wall_time" || key == "realtime_factor") continue;
     // A rope with mass's own metrics (ahc.rope): none for the rig's massless ahc.cable.
     const bool rope_only = key == "payload_tension_min" || key == "payload_tension_max" ||
-                           key == "rope_length_final" || key == "mbl_utilisation";
+                           key == "rope_length_final";
     // No snap in this run: no snap peak either; built in code: no scenario file, no command line.
     const bool no_snap = key == "snap_tension_max" && a["snap_events"] == 0;
     const bool not_cli = key == "command_line" || key == "scenario";
@@ -412,6 +412,22 @@ TEST(Params, DerivedAttributesShowTheValuesThePluginsUse) {
   EXPECT_NEAR(wr["ea"]["value"].get<double>(), 0.58 * d * d * 110e9, 1.0);
   EXPECT_NEAR(wr["mass_per_length"]["value"].get<double>(), 4160 * d * d, 1e-9);
   EXPECT_NEAR(wr["mbl"]["value"].get<double>(), 0.356 * d * d * 1960e6, 1.0);
+  // The massless rope's MBL from its EA, as the same rope class: 0.356 x 1960 MPa / (0.58 x 110
+  // GPa) of EA.
+  EXPECT_EQ(rope["mbl"]["derived"], true);
+  EXPECT_NEAR(rope["mbl"]["value"].get<double>(), ea * 0.356 * 1960e6 / (0.58 * 110e9), 1.0);
+  // The swing: a simple pendulum of the rope below the exit point plus the hook's 1.45 m to the
+  // payload's centre, 2 pi sqrt((l + a) / g), within the payload body's rocking correction.
+  const double swing = j["cable"]["derived"]["swing_period"]["value"].get<double>();
+  EXPECT_EQ(j["cable"]["derived"]["swing_period"]["unit"], "s");
+  EXPECT_NEAR(swing, 2 * M_PI * std::sqrt((18.2 - 6.45 + 1.45) / g), 0.01 * swing);
+  EXPECT_GT(j["cable"]["derived"]["rocking_period"]["value"].get<double>(), 0.5);
+  EXPECT_LT(j["cable"]["derived"]["rocking_period"]["value"].get<double>(), 0.2 * swing);
+  // With mass, in the water (the deep scene's 1000 m): longer than the massless rope's
+  // 2 pi sqrt(L / g), 63.4 s, the payload's added mass and buoyancy against it.
+  const double deep_swing = deep["rope"]["derived"]["swing_period"]["value"].get<double>();
+  EXPECT_GT(deep_swing, 2 * M_PI * std::sqrt(1000 / g));
+  EXPECT_LT(deep_swing, 2 * 2 * M_PI * std::sqrt(1000 / g));
 }
 
 std::string Between(const std::string& text, const std::string& begin, const std::string& end) {

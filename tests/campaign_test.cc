@@ -300,8 +300,8 @@ TEST(Campaign, ResumesAfterAKillByteIdentically) {
               done);
 }
 
-// A case whose simulation diverges (a rope far too stiff for the timestep) is recorded with its
-// message; the other cases run and score.
+// A case whose simulation fails (a heave record that jumps 1e9 m) is recorded with its message
+// and the failure; the other cases run and score.
 TEST(Campaign, FailingCaseIsRecordedNotFatal) {
   // Case 0 diverges while it runs: a heave record that jumps 1e9 m in 1 ms, its plausibility
   // checks switched off. (A rope too stiff for the timestep, the earlier example, is now refused
@@ -317,8 +317,12 @@ TEST(Campaign, FailingCaseIsRecordedNotFatal) {
   const nlohmann::json j = RunCampaign(LoadCampaign(file), out.string(), Quiet(2));
   const Table t = ReadCsv(out / "campaign.csv");
   ASSERT_EQ(t.size(), 2u);
-  EXPECT_NE(t[0].at("error").find("simulation diverged at t = "), std::string::npos)
-      << t[0].at("error");
+  // Stopped by the physical-sanity monitor (the vessel jumps, and the rope's path with it)
+  // before MuJoCo itself would find the state huge.
+  EXPECT_NE(t[0].at("error").find("the run left what the scene can physically do"),
+            std::string::npos) << t[0].at("error");
+  EXPECT_EQ(j["physical_failures"].get<int>(), 1);
+  EXPECT_TRUE(j["error_cases"][0].contains("failure"));
   EXPECT_EQ(t[0].at("pass"), "false");
   EXPECT_EQ(t[0].at("stops"), "");
   EXPECT_EQ(t[0].at("heave_reduction"), "");

@@ -199,13 +199,10 @@ TEST(SixDof, RemoteHeaveFromAnMruTwentyMetresAway) {
 
 // Still water; the payload pushed sideways at rest, compensation off (the rod held). The period
 // of the pendulum from where the rope leaves the sheave to the payload's centre, the rope
-// stretched by its static tension. The full-scale scene guides the rope at the sheave's exit
-// (site sheave_exit), so it swings about it both along and across; the rig's rope leaves the
-// sheave unguided, so only its swing in the sheave's plane (y) pivots there (across it, x, the
-// offset runs along MuJoCo's helical wrap back to the deck lead; README).
+// stretched by its static tension. Both scenes end the sheave's wrap at the exit point (site
+// sheave_exit), so the payload swings about it both along and across the sheave.
 TEST_P(BothScenes, PayloadSwingsWithThePendulumPeriodOfItsRope) {
-  const bool guided = GetParam().name == std::string("fullscale");
-  for (int axis : guided ? std::vector<int>{0, 1} : std::vector<int>{1}) {
+  for (int axis : {0, 1}) {
     ModelPtr model = LoadModel(GetParam().model, {{"ahc.vessel", {{"motion", "heave"},
                                                                   {"kind", "regular"},
                                                                   {"amplitude", "0"}}},
@@ -232,11 +229,10 @@ TEST_P(BothScenes, PayloadSwingsWithThePendulumPeriodOfItsRope) {
     tension /= n;
     ASSERT_GE(up.size(), 8u);
     const double period = (up.back() - up.front()) / (up.size() - 1);
-    // The pivot: the guide site, or the sheave's axis height (where the rope leaves vertically).
+    // The pivot: the exit site.
     const int hook = mj_name2id(m, mjOBJ_SITE, "hook");
     const int exit = mj_name2id(m, mjOBJ_SITE, "sheave_exit");
-    const int tip = mj_name2id(m, mjOBJ_SITE, "crane_tip");
-    const double pivot_z = m->site_pos[3 * (guided ? exit : tip) + 2];
+    const double pivot_z = m->site_pos[3 * exit + 2];
     const double hook_z = m->body_pos[3 * body + 2] + m->site_pos[3 * hook + 2];
     const double ea = plugin::ReadConfig(m, FirstInstance(m, "ahc.cable"), RopeParams::Specs(),
                                          "ahc.cable").Real("ea");

@@ -36,6 +36,8 @@ set(ahc_slow_tests
   SixDof.RemoteHeaveFromAnMruTwentyMetresAway
   VesselMotion.StepperFollowsTheDirectSumAndRepeatsOnAJump
   VesselMotion.CraneTipHeaveSpectrumIsTheRaoTransferOfTheWaveSpectrum
+  Validity.PayloadSwaysAsThePendulumDrivenAtItsSuspension
+  Validity.DeepSceneInABeamSeaIsPhysicalAtTwoDepths
 )
 # (The Python tests, defined after this file runs, are labelled in tests/CMakeLists.txt.)
 foreach(t IN LISTS ahc_slow_tests)

@@ -10,6 +10,7 @@
 #include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
+#include "src/core/pendulum.h"
 
 namespace ahc::plugin {
 namespace {
@@ -98,15 +99,57 @@ RopeStatics Cable::Statics(const mjModel* m, const mjData* d, int instance) {
                FormatNumber(st.weight) + " N; leave the attribute out to derive it (" +
                FormatNumber(StaticUnstretchedLength(ea, st.length, st.weight)) + " m)");
   }
+  if (st.tension > st.rope.mbl) {
+    FailConfig(std::string(kName) + " attribute 'mbl' = " + FormatNumber(st.rope.mbl) +
+               " N: the rope's static tension, " + FormatFigure(st.tension) + " N (the weight " +
+               "it holds), is above its breaking load; use a stronger rope or a lighter payload");
+  }
   return st;
 }
 
-std::vector<std::pair<std::string, double>> Cable::Derived(const mjModel* m, int instance) {
-  if (!RopeParams::From(ReadConfig(m, instance, RopeParams::Specs(), kName)).derived_length()) {
-    return {};
+namespace {
+
+// The hung body's swing under the point where the rope leaves the vessel (the path's point
+// before the hook) at the reference pose: the longer of its two horizontal axes' modes.
+SwingModes HungBodySwing(const mjModel* m, const mjData* ref, const RopeStatics& st) {
+  const int last = ref->ten_wrapadr[st.tendon] + ref->ten_wrapnum[st.tendon] - 1;
+  const mjtNum* hook = ref->wrap_xpos + 3 * last;
+  const mjtNum* exit = ref->wrap_xpos + 3 * (last - 1);
+  const int body = st.hung_body;
+  mjtNum d[3];
+  mju_sub3(d, hook, exit);
+  const double l = mju_norm3(d);
+  mju_sub3(d, hook, ref->xipos + 3 * body);
+  const double a = mju_norm3(d);
+  // The body's inertia about the world's x and y axes through its centre: R diag(I) R^T.
+  const mjtNum* r = ref->ximat + 9 * body;
+  const mjtNum* inertia = m->body_inertia + 3 * body;
+  SwingModes longest;
+  for (int axis = 0; axis < 2; ++axis) {
+    double i_axis = 0;
+    for (int k = 0; k < 3; ++k) i_axis += r[3 * axis + k] * r[3 * axis + k] * inertia[k];
+    const SwingModes s = CompoundPendulumModes(l, a, m->body_subtreemass[body], i_axis,
+                                               mju_norm3(m->opt.gravity));
+    if (s.period > longest.period) longest = s;
   }
+  return longest;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, double>> Cable::Derived(const mjModel* m, int instance) {
+  const ParamSet given = ReadConfig(m, instance, RopeParams::Specs(), kName);
   const ReferencePose ref(m);
-  return {{"unstretched_length", Statics(m, ref.data(), instance).rope.unstretched_length}};
+  const RopeStatics st = Statics(m, ref.data(), instance);
+  std::vector<std::pair<std::string, double>> out;
+  if (RopeParams::From(given).derived_length()) {
+    out.emplace_back("unstretched_length", st.rope.unstretched_length);
+  }
+  if (given.Real("mbl") == 0) out.emplace_back("mbl", st.rope.mbl);
+  const SwingModes swing = HungBodySwing(m, ref.data(), st);
+  out.emplace_back("swing_period", swing.period);
+  out.emplace_back("rocking_period", swing.rocking_period);
+  return out;
 }
 
 std::unique_ptr<Cable> Cable::Create(const mjModel* m, int instance) {

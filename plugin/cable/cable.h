@@ -10,6 +10,11 @@
 //   unstretched_length left out (0): derived at load, L0 = L EA / (EA + W), L the tendon's length
 //     at the reference pose (qpos0) and W the weight of the body its last site hangs, so the
 //     payload hangs in equilibrium; given, it must give a static tension within 50 % of W.
+//   mbl left out (0): derived from EA for the steel wire rope class of src/core/wire_rope.h; a
+//     static tension above it is refused, and the app's monitor fails a run whose tension passes
+//     it (exit 3).
+//   Derived figures (ahc params): unstretched_length, mbl, and the hung body's swing_period and
+//     rocking_period under the path's point before the hook (src/core/pendulum.h).
 //   State: none. plugin_data holds the parsed parameters only.
 #ifndef AHC_PLUGIN_CABLE_CABLE_H_
 #define AHC_PLUGIN_CABLE_CABLE_H_

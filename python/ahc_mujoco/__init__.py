@@ -113,12 +113,31 @@ def _key(name):
     return name.replace("__", ".")
 
 
+class SimulationError(RuntimeError):
+    """`ahc run` exit 3: the run left what the scene can physically do (or MuJoCo reset a
+    non-finite state). `failure` is metrics.json's {quantity, time, value, limit, unit, message}
+    (None where the run wrote none)."""
+
+    def __init__(self, message, failure=None):
+        super().__init__(message)
+        self.failure = failure
+
+
+def _failure(out):
+    try:
+        with open(os.path.join(out, "metrics.json")) as f:
+            return json.load(f).get("failure")
+    except (OSError, ValueError):
+        return None
+
+
 def run(scenario, out=None, render=False, overrides=None, **keys):
     """Runs a scenario headless with `ahc run`; returns (metrics dict, time series DataFrame).
 
     Scenario keys go as keyword arguments with __ for the dot (sea__hs=2 is sea.hs=2) or in
     `overrides` ({"sea.hs": 2}). `out`: the run folder (default: a temporary one, removed).
-    Bad keys raise ValueError with ahc's message (the key, the value, the allowed range)."""
+    Bad keys raise ValueError with ahc's message (the key, the value, the allowed range); a run
+    that leaves what the scene can physically do raises SimulationError (its `failure`)."""
     import pandas
     sets = dict(overrides or {})
     sets.update({_key(k): v for k, v in keys.items()})
@@ -135,7 +154,10 @@ def run(scenario, out=None, render=False, overrides=None, **keys):
     try:
         if p.returncode != 0:
             message = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else p.stdout
-            raise ValueError(f"ahc run {scenario}: {message}")
+            message = f"ahc run {scenario}: {message}"
+            if p.returncode == 3:
+                raise SimulationError(message, _failure(out))
+            raise ValueError(message)
         with open(os.path.join(out, "metrics.json")) as f:
             metrics = json.load(f)
         series = pandas.read_csv(os.path.join(out, "timeseries.csv"))

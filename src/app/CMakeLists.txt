@@ -25,6 +25,7 @@ add_library(ahc_app STATIC
   roles.cc
   renderer.cc
   case.cc
+  monitor.cc
   campaign.cc
   runner.cc
   params_cmd.cc

@@ -410,6 +410,9 @@ nlohmann::json CaseRecord(size_t i, const CaseKeys& keys, const std::function<Sc
       }
     }
     record["results"] = results;
+  } catch (const SimulationError& e) {
+    record["error"] = e.what();
+    record["failure"] = FailureJson(e.failure());
   } catch (const std::exception& e) {
     record["error"] = e.what();
   }
@@ -580,7 +583,7 @@ nlohmann::json Assemble(const Campaign& c, const std::vector<nlohmann::json>& re
   for (const char* h : {"governing", "pass", "error", "wall_time"}) header.emplace_back(h);
   std::string csv = Join(header);
 
-  size_t passed = 0, errors = 0;
+  size_t passed = 0, errors = 0, physical = 0;
   std::vector<size_t> held(c.criteria.size(), 0), governed(c.criteria.size(), 0);
   nlohmann::json error_list = nlohmann::json::array();
   struct Extreme {
@@ -627,6 +630,11 @@ nlohmann::json Assemble(const Campaign& c, const std::vector<nlohmann::json>& re
     if (!r["error"].get<std::string>().empty()) {
       ++errors;
       error_list.push_back({{"case", i}, {"keys", KeysJson(c.cases[i])}, {"error", r["error"]}});
+      // The run left what the scene can physically do (the monitor): what, when, how far.
+      if (r.contains("failure")) {
+        ++physical;
+        error_list.back()["failure"] = r["failure"];
+      }
     }
   }
   WriteAtomically(dir / "campaign.csv", csv);
@@ -637,6 +645,7 @@ nlohmann::json Assemble(const Campaign& c, const std::vector<nlohmann::json>& re
   j["passed"] = passed;
   j["failed"] = records.size() - passed - errors;
   j["errors"] = errors;
+  j["physical_failures"] = physical;  // of the errors: runs the monitor (or MuJoCo) stopped
   j["pass_rate"] = records.empty() ? 0.0 : static_cast<double>(passed) / records.size();
   j["swept"] = c.swept;
   nlohmann::json crit = nlohmann::json::object();

@@ -80,9 +80,15 @@ void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t) {
       const char* a = mj_id2name(m, mjOBJ_ACTUATOR, index);
       name = std::string("actuator \"") + (a ? a : "?") + "\"";
     }
-    throw SimulationError("simulation diverged at t = " + FormatNumber(t) + " s: MuJoCo found a " +
-                          "NaN, Inf or huge " + k.what + " at " + name +
-                          " and reset the state (the model's timestep or an input is out of hand)");
+    Failure f;
+    f.quantity = std::string(k.what) + " at " + name;
+    f.time = t;
+    f.value = std::nan("");
+    f.limit = std::nan("");
+    f.message = "simulation diverged at t = " + FormatNumber(t) + " s: MuJoCo found a NaN, Inf " +
+                "or huge " + k.what + " at " + name + " and reset the state (the model's " +
+                "timestep or an input is out of hand)";
+    throw SimulationError(f);
   }
 }
 
@@ -108,13 +114,14 @@ Case::Case(const Scenario& s) : scenario_(s) {
   valve_ctrl_ = ValveCtrl(s, m);
 }
 
-double Case::Simulate(std::span<Sink* const> sinks) const {
+double Case::Simulate(std::span<Sink* const> sinks, nlohmann::json* monitor_summary) const {
   const mjModel* m = model_.get();
   DataPtr data(mj_makeData(m));
   if (!data) FailConfig("model \"" + scenario_.model + "\": mj_makeData failed");
   mjData* d = data.get();
   const double dt = m->opt.timestep;
   const ValveCommand& valve = scenario_.valve;
+  Monitor monitor(m, scenario_.monitor);
   const auto wall_start = std::chrono::steady_clock::now();
   mj_resetData(m, d);
   for (long step = 0; step <= steps_; ++step) {
@@ -122,14 +129,17 @@ double Case::Simulate(std::span<Sink* const> sinks) const {
     const double t = step * dt;
     d->time = t;  // exact multiples of dt: no drift from repeated addition
     if (valve.kind != ValveCommand::Kind::kNone) d->ctrl[valve_ctrl_] = valve.At(t);
+    monitor.Before(d);
     if (step < steps_) {
       mj_step(m, d);
       CheckSimulationWarnings(m, d, t);
     } else {
       mj_forward(m, d);
     }
+    monitor.After(m, d, t);  // no sink sees a state the scene cannot be in
     for (Sink* sink : sinks) sink->Sample(step, t, d);
   }
+  if (monitor_summary) *monitor_summary = monitor.Summary();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 }
 
@@ -146,9 +156,12 @@ nlohmann::json SimulateResults(const Case& c, double* wall_time) {
   Metrics metrics(c.model(), c.scenario().settle);
   MetricsSink sink(&metrics);
   Sink* sinks[] = {&sink};
-  const double wall = c.Simulate(sinks);
+  nlohmann::json monitor;
+  const double wall = c.Simulate(sinks, &monitor);
   if (wall_time) *wall_time = wall;
-  return CaseResults(metrics.Finish(), c);
+  nlohmann::json results = CaseResults(metrics.Finish(), c);
+  results.update(monitor);
+  return results;
 }
 
 }  // namespace ahc::app

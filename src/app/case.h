@@ -6,23 +6,16 @@
 #define AHC_APP_CASE_H_
 
 #include <span>
-#include <stdexcept>
 #include <string>
 
 #include <mujoco/mujoco.h>
 #include <nlohmann/json.hpp>
 
 #include "src/app/model.h"
+#include "src/app/monitor.h"
 #include "src/app/scenario.h"
 
 namespace ahc::app {
-
-// The simulation itself failed (MuJoCo reset the state after a NaN, Inf or huge value): the
-// message names the time and the quantity. Metrics written up to then would hide it, so none are.
-class SimulationError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // Throws SimulationError if MuJoCo raised a bad-state warning during the step that ended at t.
 void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t);
@@ -62,9 +55,11 @@ class Case {
   // Steps of the time-series interval (log.interval).
   long log_every() const { return log_every_; }
 
-  // Steps a fresh mjData from reset; throws SimulationError where the simulation diverges.
-  // Returns the wall time of the stepping [s].
-  double Simulate(std::span<Sink* const> sinks) const;
+  // Steps a fresh mjData from reset, every state checked by the physical-sanity monitor
+  // (monitor.h, the scenario's monitor.* limits); throws SimulationError where the simulation
+  // leaves them or diverges. Returns the wall time of the stepping [s]; *monitor gets the
+  // monitor's figures (Monitor::Summary).
+  double Simulate(std::span<Sink* const> sinks, nlohmann::json* monitor = nullptr) const;
 
  private:
   Scenario scenario_;

@@ -65,8 +65,14 @@ int Run(const std::string& scenario_path, const std::string& out,
               num("payload_heave_peak", 1e3, "%.1f").c_str());
   std::printf("heave reduction %s %%\n", num("heave_reduction", 100, "%.1f").c_str());
   if (!j["payload_swing_max"].is_null()) {
-    std::printf("payload swing   max %s mm from below the sheave\n",
-                num("payload_swing_max", 1e3, "%.1f").c_str());
+    std::printf("payload swing   max %s mm from below the sheave, rms %s mm\n",
+                num("payload_swing_max", 1e3, "%.1f").c_str(),
+                num("payload_swing_rms", 1e3, "%.1f").c_str());
+  }
+  if (!j["payload_impacts"].is_null()) {
+    std::printf("payload impacts %s on the vessel, %s s in contact, force max %s kN\n",
+                j["payload_impacts"].dump().c_str(), num("payload_contact_time", 1, "%.2f").c_str(),
+                num("payload_contact_force_max", 1e-3, "%.1f").c_str());
   }
   std::printf("cable tension   min %s / mean %s / max %s kN, static %s kN, DAF %s\n",
               num("cable_tension_min", 1e-3, "%.1f").c_str(),
@@ -352,7 +358,8 @@ struct CaseCommand {
 enum ExitCode {
   kOk = 0,
   kBadInput = 2,   // a model, scenario or argument refused: the message names field, value, range
-  kSimulation = 3, // the run failed: a named quantity went non-finite or MuJoCo reset the state
+  kSimulation = 3, // the run left what the scene can physically do (the monitor names the quantity,
+                   // the time, the value and the limit), or MuJoCo reset a non-finite state
   kIo = 4,         // a file or folder could not be read or written
   kUsage = 64,     // the command line itself (unknown option, missing argument)
   kInternal = 70,  // anything else: a bug, please report it with the message

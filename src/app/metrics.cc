@@ -7,6 +7,7 @@
 
 #include "plugin/config.h"
 #include "src/app/roles.h"
+#include "src/core/cable.h"
 #include "src/core/controller.h"
 #include "src/core/hydraulics.h"
 #include "src/core/params.h"
@@ -48,6 +49,8 @@ Metrics::Metrics(const mjModel* m, double settle) : settle_(settle), dt_(m->opt.
   payload_.adr = SensorAdr(m, Role::kPayload);
   swing_adr_ = {SensorAdr(m, Role::kCraneTipX), SensorAdr(m, Role::kCraneTipY),
                 SensorAdr(m, Role::kPayloadX), SensorAdr(m, Role::kPayloadY)};
+  contacts_adr_ = SensorAdr(m, Role::kPayloadContacts);
+  contact_force_adr_ = SensorAdr(m, Role::kPayloadContactForce);
   int piston_id = -1;
   piston_pos_.adr = SensorAdr(m, Role::kPistonPos, &piston_id);
   piston_vel_.adr = SensorAdr(m, Role::kPistonVel);
@@ -94,6 +97,10 @@ void Metrics::ReadRope(const mjModel* m, int sensor) {
   if (m->sensor_type[sensor] != mjSENS_PLUGIN) return;
   const int instance = m->sensor_plugin[sensor];
   const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[instance]);
+  if (p && std::string(p->name) == "ahc.cable") {
+    mbl_ = RopeParams::From(plugin::ReadConfig(m, instance, RopeParams::Specs(), "ahc.cable")).mbl;
+    return;
+  }
   if (!p || std::string(p->name) != "ahc.rope") return;
   mjData* d = mj_makeData(m);
   if (!d) return;
@@ -131,6 +138,9 @@ void Metrics::ReadCapacity(const mjModel* m) {
   // the cap relief opens, at relief_capacity_).
   capacity_ = p.cap_area() * p.supply_pressure - p.rod_area() * p.tank_pressure;
   relief_capacity_ = p.cap_area() * p.relief_pressure - p.rod_area() * p.tank_pressure;
+  relief_pressure_ = p.relief_pressure;
+  p_cap_adr_ = RoleAddress(m, Role::kCapPressure);
+  p_rod_adr_ = FindColumn(m, "p_rod").adr;
 }
 
 void Metrics::Add(double t, const mjtNum* sensordata) {
@@ -156,13 +166,7 @@ void Metrics::Add(double t, const mjtNum* sensordata) {
     payload_.Extremes(z);
     if (residual) payload_.Residual(z);
   }
-  if (std::all_of(swing_adr_.begin(), swing_adr_.end(), [](int a) { return a >= 0; })) {
-    // Horizontal offset from below the sheave (both from their reference pose), from t = 0.
-    const double dx = sensordata[swing_adr_[2]] - sensordata[swing_adr_[0]];
-    const double dy = sensordata[swing_adr_[3]] - sensordata[swing_adr_[1]];
-    swing_max_ = std::max(swing_max_, std::hypot(dx, dy));
-    has_swing_ = true;
-  }
+  AddSwingAndContacts(t, sensordata);
   sample(payload_tension_);
   sample(piston_pos_);
   sample(piston_vel_);
@@ -214,8 +218,14 @@ void Metrics::Add(double t, const mjtNum* sensordata) {
   if (tension_.adr >= 0 && static_tension_ > 0) {
     const double tension = sensordata[tension_.adr];
     if (capacity_ > 0) {
-      // The rope pulls the rod down with 2T (two falls) plus its weight.
-      const bool over = 2 * tension + rod_weight_ > capacity_;
+      // The rope pulls the rod down with 2T (two falls) plus its weight; beyond what the cylinder
+      // holds with its cap at supply, or while a chamber stands at its relief (lowering an
+      // overrunning load drives the cap there well below that force: the reliefs, not the valve,
+      // then move the rod).
+      const bool relief = relief_pressure_ > 0 &&
+                          ((p_cap_adr_ >= 0 && sensordata[p_cap_adr_] >= relief_pressure_) ||
+                           (p_rod_adr_ >= 0 && sensordata[p_rod_adr_] >= relief_pressure_));
+      const bool over = 2 * tension + rod_weight_ > capacity_ || relief;
       if (over && !overload_) {
         ++overload_events_;
         overload_times_.push_back(t);
@@ -223,6 +233,29 @@ void Metrics::Add(double t, const mjtNum* sensordata) {
       if (!over && overload_) last_overload_end_ = t;
       overload_ = over;
     }
+  }
+}
+
+void Metrics::AddSwingAndContacts(double t, const mjtNum* sensordata) {
+  if (std::all_of(swing_adr_.begin(), swing_adr_.end(), [](int a) { return a >= 0; })) {
+    // Horizontal offset from below the sheave (both from their reference pose), from t = 0.
+    const double dx = sensordata[swing_adr_[2]] - sensordata[swing_adr_[0]];
+    const double dy = sensordata[swing_adr_[3]] - sensordata[swing_adr_[1]];
+    swing_max_ = std::max(swing_max_, std::hypot(dx, dy));
+    has_swing_ = true;
+    if (t >= settle_) {
+      swing_x_.Residual(dx);
+      swing_y_.Residual(dy);
+    }
+  }
+  if (contacts_adr_ >= 0) {
+    const bool touching = sensordata[contacts_adr_] > 0;
+    if (touching && !in_contact_) ++impacts_;
+    if (touching) contact_time_ += dt_;
+    in_contact_ = touching;
+  }
+  if (contact_force_adr_ >= 0) {
+    contact_force_max_ = std::max(contact_force_max_, mju_norm3(sensordata + contact_force_adr_));
   }
 }
 
@@ -238,6 +271,11 @@ nlohmann::json Metrics::Finish() const {
                                 vessel_rms > 0 ? 1.0 - payload_rms / vessel_rms : 0.0);
   j["payload_heave_peak"] = OrNull(payload, payload_.Peak());
   j["payload_swing_max"] = OrNull(has_swing_, swing_max_);
+  const double swing_rms = std::hypot(swing_x_.StdDev(), swing_y_.StdDev());
+  j["payload_swing_rms"] = OrNull(has_swing_ && swing_x_.count > 0, swing_rms);
+  j["payload_impacts"] = contacts_adr_ >= 0 ? nlohmann::json(impacts_) : nlohmann::json();
+  j["payload_contact_time"] = OrNull(contacts_adr_ >= 0, contact_time_);
+  j["payload_contact_force_max"] = OrNull(contact_force_adr_ >= 0, contact_force_max_);
 
   auto extremes = [&](const Channel& c, const char* lo, const char* hi) {
     j[lo] = OrNull(c.seen, c.min);
@@ -289,6 +327,9 @@ nlohmann::json Metrics::Finish() const {
   j["overload_times"] = overload_times_;
   j["endstop_hits_after_overload"] = overload ? nlohmann::json(hits_after_overload_)
                                               : nlohmann::json();
+  j["endstop_hits_within_capacity"] =
+      overload && has_stroke_ && piston_pos_.adr >= 0
+          ? nlohmann::json(endstop_hits_ - hits_after_overload_) : nlohmann::json();
   j["fault"] = fault_adr_ >= 0 ? nlohmann::json(FaultName(fault_code_)) : nlohmann::json();
   j["fault_detected_time"] = OrNull(fault_time_ >= 0, fault_time_);
   j["samples"] = crane_.count;

@@ -59,6 +59,13 @@ class Metrics {
   std::array<int, 4> swing_adr_{-1, -1, -1, -1};
   double swing_max_ = 0;  // [m] whole run
   bool has_swing_ = false;
+  Channel swing_x_, swing_y_;  // the offset's components (residual: the swing's RMS about its mean)
+  // The payload's contacts with the vessel: count and net force sensors (-1: absent).
+  int contacts_adr_ = -1, contact_force_adr_ = -1;
+  int impacts_ = 0;
+  bool in_contact_ = false;
+  double contact_force_max_ = 0, contact_time_ = 0;
+  void AddSwingAndContacts(double t, const mjtNum* sensordata);
   double stroke_min_ = 0, stroke_max_ = 0;
   bool has_stroke_ = false;
   double static_tension_ = -1;
@@ -70,6 +77,8 @@ class Metrics {
   double position_bound_ = -1, velocity_bound_ = -1, acceleration_bound_ = -1;
   double position_min_ = 0, position_max_ = 0, velocity_min_ = 0, velocity_max_ = 0;
   double capacity_ = -1, relief_capacity_ = -1;  // A_cap p_s (p_relief) - A_rod p_t [N]
+  double relief_pressure_ = -1;                    // the chambers' reliefs [Pa]
+  int p_cap_adr_ = -1, p_rod_adr_ = -1;            // the chamber pressures (-1: not logged)
   double rod_weight_ = 0;                          // m_rod g [N]
   int endstop_hits_ = 0, overload_events_ = 0, hits_after_overload_ = 0;
   bool on_stop_ = false, overload_ = false;

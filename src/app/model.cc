@@ -2,6 +2,7 @@
 
 #include <spawn.h>
 #include <sys/socket.h>
+#include <dlfcn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <vector>
@@ -493,6 +495,33 @@ int WaitProgram(int pid) {
   int status = 0;
   if (waitpid(pid, &status, 0) != pid) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// What the plugin library derived at load for instance i (plugin/register.cc's
+// ahc_derived_attributes): key -> value.
+std::map<std::string, double> DerivedAttributes(const mjModel* m, int i) {
+  using Fn = int (*)(const mjModel*, int, char*, int);
+  void* lib = dlopen(PluginLibraryPath().c_str(), RTLD_NOW | RTLD_NOLOAD);
+  Fn fn = lib ? reinterpret_cast<Fn>(dlsym(lib, "ahc_derived_attributes")) : nullptr;
+  if (lib) dlclose(lib);  // LoadModel keeps its own reference
+  if (!fn) {
+    FailConfig("plugin library \"" + PluginLibraryPath() + "\" has no ahc_derived_attributes");
+  }
+  std::string text(4096, '\0');
+  int n = fn(m, i, text.data(), static_cast<int>(text.size()));
+  if (n >= static_cast<int>(text.size())) {
+    text.assign(n + 1, '\0');
+    n = fn(m, i, text.data(), static_cast<int>(text.size()));
+  }
+  if (n < 0) FailConfig(text.c_str());
+  std::map<std::string, double> out;
+  std::istringstream lines(text.substr(0, n));
+  for (std::string line; std::getline(lines, line);) {
+    const size_t eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    out[line.substr(0, eq)] = std::strtod(line.c_str() + eq + 1, nullptr);
+  }
+  return out;
 }
 
 void LoadPlugins() {

@@ -3,6 +3,7 @@
 #ifndef AHC_APP_MODEL_H_
 #define AHC_APP_MODEL_H_
 
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -43,6 +44,10 @@ int SpawnWithInput(std::vector<std::string> args, int* input);
 int WaitProgram(int pid);
 // Loads libahc_plugin.so once per process. Throws ConfigError if it cannot be found.
 void LoadPlugins();
+// What the plugin library derived at load for plugin instance i (plugin/register.cc's
+// ahc_derived_attributes: the attributes given as 0, and derived-only figures): key -> value.
+// Throws ConfigError with the plugin's message.
+std::map<std::string, double> DerivedAttributes(const mjModel* m, int i);
 
 // Config overrides for the instances of one plugin: (attribute, value). The pseudo-plugin
 // kPayloadOverride edits the payload instead: ("mass", kg) sets the mass of the body the rope ends

@@ -2,7 +2,6 @@
 
 #include "src/app/campaign.h"
 
-#include <dlfcn.h>
 
 #include <cstdlib>
 #include <map>
@@ -39,33 +38,6 @@ std::string Range(const ParamSpec& spec) {
       return spec.unit.empty() ? "name/path" : "[x, y, z]";  // a vector key (mru.position)
   }
   return "";
-}
-
-// What the plugin library derived at load for instance i (plugin/register.cc's
-// ahc_derived_attributes): key -> value.
-std::map<std::string, double> DerivedAttributes(const mjModel* m, int i) {
-  using Fn = int (*)(const mjModel*, int, char*, int);
-  void* lib = dlopen(PluginLibraryPath().c_str(), RTLD_NOW | RTLD_NOLOAD);
-  Fn fn = lib ? reinterpret_cast<Fn>(dlsym(lib, "ahc_derived_attributes")) : nullptr;
-  if (lib) dlclose(lib);  // LoadModel keeps its own reference
-  if (!fn) {
-    FailConfig("plugin library \"" + PluginLibraryPath() + "\" has no ahc_derived_attributes");
-  }
-  std::string text(4096, '\0');
-  int n = fn(m, i, text.data(), static_cast<int>(text.size()));
-  if (n >= static_cast<int>(text.size())) {
-    text.assign(n + 1, '\0');
-    n = fn(m, i, text.data(), static_cast<int>(text.size()));
-  }
-  if (n < 0) FailConfig(text.c_str());
-  std::map<std::string, double> out;
-  std::istringstream lines(text.substr(0, n));
-  for (std::string line; std::getline(lines, line);) {
-    const size_t eq = line.find('=');
-    if (eq == std::string::npos) continue;
-    out[line.substr(0, eq)] = std::strtod(line.c_str() + eq + 1, nullptr);
-  }
-  return out;
 }
 
 }  // namespace
@@ -119,6 +91,13 @@ nlohmann::json ResolvedParams(const std::string& model_path) {
         }
       }
       out[InstanceName(m, i)] = {{"plugin", std::string(pa.plugin)}, {"attributes", attributes}};
+      nlohmann::json figures = nlohmann::json::object();
+      for (const plugin::NamedQuantity& q : plugin::kDerivedQuantities) {
+        if (const auto d = derived.find(q.name); d != derived.end()) {
+          figures[q.name] = {{"value", d->second}, {"unit", q.unit}, {"meaning", q.meaning}};
+        }
+      }
+      if (!figures.empty()) out[InstanceName(m, i)]["derived"] = figures;
     }
   }
   return out;
@@ -142,6 +121,7 @@ std::string ScenarioTableMarkdown() {
   for (const ParamSpec& s : PayloadHydroParams::Specs()) {
     Row(md, "payload." + std::string(s.name), s);
   }
+  for (const ParamSpec& s : ValidityParams::Specs()) Row(md, "monitor." + std::string(s.name), s);
   return md.str();
 }
 

@@ -70,6 +70,11 @@ std::string ResolvedScenarioYaml(const Scenario& s, const mjModel* m, const mjDa
   w.Key("valve.offset", FormatNumber(s.valve.offset));
   w.Key("valve.amplitude", FormatNumber(s.valve.amplitude));
   w.Key("valve.frequency", FormatNumber(s.valve.frequency));
+  for (const auto& [name, value] : s.monitor_text) {
+    for (const ParamSpec& spec : ValidityParams::Specs()) {
+      if (spec.name == name) w.Key("monitor." + name, Scalar(spec, value));
+    }
+  }
   if (const int v = FirstInstance(m, "ahc.vessel"); v >= 0) {
     w.Plugin(m, v, SeaStateParams::Specs(), "ahc.vessel", "sea.");
     // vessel.motion; the RAO table is the model's (model.xml names the run folder's copy).

@@ -31,6 +31,11 @@ constexpr RoleSpec kRoles[] = {
     {Role::kCraneTipY, "crane_tip_y", false, "crane-tip displacement along world y [m]"},
     {Role::kPayloadX, "payload_x", false, "payload displacement along world x [m]"},
     {Role::kPayloadY, "payload_y", false, "payload displacement along world y [m]"},
+    {Role::kPayloadContacts, "payload_contacts", false,
+     "contacts of the payload with the vessel [1] (a MuJoCo contact sensor, data found)"},
+    {Role::kPayloadContactForce, "payload_contact_force", false,
+     "net contact force on the payload from the vessel [N] (a contact sensor, data force, "
+     "reduce netforce: three columns, _0 .. _2)"},
 };
 
 const RoleSpec& Spec(Role role) {
@@ -148,6 +153,19 @@ ColumnInfo MujocoSensor(const mjModel* m, int s, int k) {
     case mjSENS_TENDONPOS: return {"m", "tendon length"};
     case mjSENS_TENDONVEL: return {"m/s", "tendon velocity"};
     case mjSENS_ACTUATORFRC: return {"N", "actuator force"};
+    case mjSENS_CONTACT: {
+      // Its values, field by field of its data bits (found: 1 value, force: 3), per contact.
+      const int bits = m->sensor_intprm[mjNSENS * s];
+      int first = 0;
+      if (bits & (1 << mjCONDATA_FOUND)) {
+        if (k == first) return {"1", "contacts found"};
+        ++first;
+      }
+      if ((bits & (1 << mjCONDATA_FORCE)) && k - first >= 0 && k - first < 3) {
+        return {"N", "contact force" + std::string(", component ") + std::to_string(k - first)};
+      }
+      return {"", "contact sensor value " + std::to_string(k)};
+    }
     default: return {"", "MuJoCo sensor type " + std::to_string(type)};
   }
 }
@@ -167,8 +185,13 @@ ColumnInfo DescribeColumn(const mjModel* m, const Column& c) {
 }
 
 Column FindColumn(const mjModel* m, std::string_view name) {
-  for (Column& c : Columns(m)) {
+  const std::vector<Column> cols = Columns(m);
+  for (const Column& c : cols) {
     if (c.name == name) return c;
+  }
+  // A vector sensor by its own name: its first column (name_0).
+  for (const Column& c : cols) {
+    if (c.name == std::string(name) + "_0") return c;
   }
   return {};
 }

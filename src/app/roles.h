@@ -22,6 +22,7 @@ enum class Role {
   kValveCmd, kCapPressure, kCtrlMode, kHeaveMeasured, kHeavePred,  // drawn where present
   kPayloadTension, kPaidOut, kFault,
   kCraneTipX, kCraneTipY, kPayloadX, kPayloadY,  // the payload's swing, where present
+  kPayloadContacts, kPayloadContactForce,  // the payload's contacts with the vessel, where present
 };
 
 struct RoleSpec {

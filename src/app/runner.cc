@@ -165,6 +165,7 @@ void WriteRunFolder(const Scenario& s, const mjModel* m, const fs::path& out,
   fs::remove_all(out / "frames");
   fs::remove(out / "run.mp4");
   fs::remove(out / "report.html");
+  fs::remove(out / "metrics.json");  // a run that fails must not leave an earlier one's
   std::ofstream(out / "model.xml") << RelativeXml(CopyRaoTables(resolved_xml, out), out.string());
   {
     DataPtr probe(mj_makeData(m));
@@ -210,6 +211,26 @@ nlohmann::json RunMetrics(const Metrics& metrics, const Case& c, const RunOption
   j["wall_time"] = wall;
   j["realtime_factor"] = wall > 0 ? s.duration / wall : 0.0;
   j["frames"] = frames;
+  j["ahc_version"] = AhcVersion();
+  j["mujoco_version"] = mj_versionString();
+  j["scenario"] = s.path.empty() ? nlohmann::json() : nlohmann::json(s.path);
+  j["command_line"] =
+      options.command_line.empty() ? nlohmann::json() : nlohmann::json(options.command_line);
+  return j;
+}
+
+// metrics.json of a run the monitor (or MuJoCo) stopped: the failure and the run's settings and
+// provenance, and no metric that could be read as a result.
+nlohmann::json FailureMetrics(const Failure& f, const Case& c, const RunOptions& options,
+                              double wall) {
+  const Scenario& s = c.scenario();
+  nlohmann::json j;
+  j["failure"] = FailureJson(f);
+  j["sim_time"] = f.time;
+  j["duration"] = s.duration;
+  j["settle"] = s.settle;
+  j["timestep"] = c.model()->opt.timestep;
+  j["wall_time"] = wall;
   j["ahc_version"] = AhcVersion();
   j["mujoco_version"] = mj_versionString();
   j["scenario"] = s.path.empty() ? nlohmann::json() : nlohmann::json(s.path);
@@ -329,20 +350,32 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   Metrics metrics(c.model(), s.settle);
   MetricsSink metrics_sink(&metrics);
   double wall = 0;
-  {
+  nlohmann::json monitor;
+  const auto start = std::chrono::steady_clock::now();
+  try {
     CsvSink csv(out / "timeseries.csv", cols, c.log_every());
     ProgressSink progress(options.progress, s.duration);
     std::vector<Sink*> sinks = {&csv, &metrics_sink, &progress};
     if (frames) sinks.push_back(frames.get());
-    // The wall time counts the frames still drawing when the physics ends.
-    const auto start = std::chrono::steady_clock::now();
-    c.Simulate(sinks);
+    c.Simulate(sinks, &monitor);
     if (frames) frames->Finish();
+    // The wall time counts the frames still drawing when the physics ends.
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  } catch (const SimulationError& e) {
+    // The time series up to the failure stays (what happened); metrics.json says it failed.
+    try {
+      if (frames) frames->Finish();
+    } catch (const std::exception&) {  // the failure is the news, not a frame left unwritten
+    }
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::ofstream(out / "metrics.json") << FailureMetrics(e.failure(), c, options, wall).dump(2)
+                                        << "\n";
+    throw;
   }
   RunResult result;
   result.frames = frames ? frames->frames() : 0;
   result.metrics = RunMetrics(metrics, c, options, wall, result.frames);
+  result.metrics.update(monitor);
   std::ofstream(out / "metrics.json") << result.metrics.dump(2) << "\n";
   if (video && !frames->video_ok()) {
     std::fprintf(stderr, "warning: ffmpeg failed; frames are in %s\n", (out / "frames").c_str());

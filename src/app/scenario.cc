@@ -164,6 +164,7 @@ std::string KnownKeys() {
   for (const ParamSpec& s : PayloadHydroParams::Specs()) {
     known += ", payload." + std::string(s.name);
   }
+  for (const ParamSpec& s : ValidityParams::Specs()) known += ", monitor." + std::string(s.name);
   return known;
 }
 
@@ -192,6 +193,9 @@ const ParamSpec* FindScenarioKey(std::string_view key) {
   }
   if (key.rfind("vessel.", 0) == 0) {
     if (const ParamSpec* s = find(VesselMotionParams::Specs(), key.substr(7))) return s;
+  }
+  if (key.rfind("monitor.", 0) == 0) {
+    if (const ParamSpec* s = find(ValidityParams::Specs(), key.substr(8))) return s;
   }
   return find(kScenarioSpecs, key);
 }
@@ -410,8 +414,11 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   ParamSet water(WaterParams::Specs(), "sea.");
   ParamSet hydro(PayloadHydroParams::Specs(), "payload.");
   ParamSet vessel(VesselMotionParams::Specs(), "vessel.");
+  ParamSet monitor(ValidityParams::Specs(), "monitor.");
   for (const auto& [key, value] : CollectEntries(yaml_text, overrides)) {
-    if (key.rfind("sea.", 0) == 0 && sea.Has(key.substr(4))) {
+    if (key.rfind("monitor.", 0) == 0 && monitor.Has(key.substr(8))) {
+      monitor.Set(key.substr(8), value);
+    } else if (key.rfind("sea.", 0) == 0 && sea.Has(key.substr(4))) {
       sea.Set(key.substr(4), value);
     } else if (key.rfind("vessel.", 0) == 0 && vessel.Has(key.substr(7))) {
       vessel.Set(key.substr(7), value);
@@ -445,6 +452,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   ReadOverrides(top, &s);
   ReadSea(sea, base_dir, &s);
   ReadVessel(vessel, base_dir, &s);
+  s.monitor = ValidityParams::From(monitor);
+  for (const ParamSpec& spec : ValidityParams::Specs()) {
+    s.monitor_text.emplace_back(std::string(spec.name), monitor.ValueText(spec.name));
+  }
   for (const ParamSet* set : {&water, &hydro}) {
     for (const ParamSpec& spec : set == &water ? WaterParams::Specs()
                                                : PayloadHydroParams::Specs()) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "src/core/params.h"
+#include "src/core/validity.h"
 
 namespace YAML {
 class Node;
@@ -56,6 +57,10 @@ struct Scenario {
   std::vector<std::pair<std::string, std::string>> controller;
   // fault.* keys of the plant's faults, as ahc.cylinder attributes.
   std::vector<std::pair<std::string, std::string>> cylinder;
+  // monitor.*: the physical-sanity limits (src/core/validity.h), and every one's value as text
+  // (given or default) for scenario.resolved.yaml.
+  ValidityParams monitor;
+  std::vector<std::pair<std::string, std::string>> monitor_text;
 };
 
 // Parses a scenario file, then applies "key=value" overrides (same keys, same checks).

@@ -5,6 +5,8 @@ add_library(ahc_core STATIC
   vessel_motion.cc
   spectrum.cc
   cable.cc
+  pendulum.cc
+  validity.cc
   wire_rope.cc
   winch.cc
   water.cc

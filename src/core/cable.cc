@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 
+#include "core/wire_rope.h"
+
 namespace ahc {
 namespace {
 
@@ -16,6 +18,9 @@ constexpr ParamSpec kRopeSpecs[] = {
          "hung body's weight at the model's reference pose"),
     Real("damping", "N s/m", 6.0e3, 0.0, 1.0e8,
          "axial damping (default: about 5% of critical for 4 t on 40 m of rope)"),
+    Real("mbl", "N", 0.0, 0.0, 1.0e9,
+         "minimum breaking load: a run whose tension passes it fails (exit 3); 0: derived from EA "
+         "for a 6x36 IWRC grade 1960 steel wire rope, 0.01094 EA (437 kN at 40 MN)"),
 };
 
 }  // namespace
@@ -23,7 +28,9 @@ constexpr ParamSpec kRopeSpecs[] = {
 std::span<const ParamSpec> RopeParams::Specs() { return kRopeSpecs; }
 
 RopeParams RopeParams::From(const ParamSet& set) {
-  return {set.Real("ea"), set.Real("unstretched_length"), set.Real("damping")};
+  const double ea = set.Real("ea");
+  const double mbl = set.Real("mbl") > 0 ? set.Real("mbl") : SteelRopeBreakingLoad(ea);
+  return {ea, set.Real("unstretched_length"), set.Real("damping"), mbl};
 }
 
 double StaticUnstretchedLength(double ea, double length, double weight) {

@@ -12,6 +12,7 @@ struct RopeParams {
   double ea = 0;                  // axial stiffness EA [N]
   double unstretched_length = 0;  // L0 [m]
   double damping = 0;             // axial damping c [N s/m]
+  double mbl = 0;                 // minimum breaking load [N] (resolved: never 0)
 
   static std::span<const ParamSpec> Specs();
   static RopeParams From(const ParamSet& set);

@@ -44,6 +44,8 @@ constexpr ParamSpec kWireRopeSpecs[] = {
 
 std::span<const ParamSpec> WireRopeParams::Specs() { return kWireRopeSpecs; }
 
+double SteelRopeBreakingLoad(double ea) { return ea * kMblFactor / kEaFactor; }
+
 WireRopeParams WireRopeParams::From(const ParamSet& s) {
   WireRopeParams p;
   p.diameter = s.Real("diameter");

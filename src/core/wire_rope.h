@@ -54,6 +54,10 @@ struct WireRopeParams {
   static WireRopeParams From(const ParamSet& set);
 };
 
+// The minimum breaking load of a steel wire rope of axial stiffness ea [N], of the class
+// WireRopeParams derives from the diameter (6x36 IWRC, grade 1960): both go with d^2 [N].
+double SteelRopeBreakingLoad(double ea);
+
 // The fundamental axial mode of a payload M [kg] hung on a rope of length L [m], EA [N] and mass
 // per length mu [kg/m], top held still: omega solves (omega L / c) tan(omega L / c) = mu L / M,
 // c = sqrt(EA / mu). Returns omega [rad/s].
