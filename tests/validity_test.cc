@@ -288,9 +288,10 @@ TEST(Monitor, AFailedRunExitsThreeAndWritesNoResult) {
   const std::string exit_line = "      <site site=\"sheave_exit\"/>\n";
   ASSERT_NE(xml.find(exit_line), std::string::npos);
   xml.erase(xml.find(exit_line), exit_line.size());
-  // The copy sits beside the shipped scene (its RAO table is relative to it).
-  const fs::path model = fs::path(AHC_SOURCE_DIR) / "models" / "wrap_flip_test.xml";
+  // The copy with its RAO table, relative to it as beside the shipped scene.
+  const fs::path model = dir / "wrap_flip.xml";
   std::ofstream(model) << xml;
+  fs::copy(fs::path(AHC_SOURCE_DIR) / "models" / "rao", dir / "rao");
   std::string yaml = testing::Slurp(kScenarios + "six_dof.yaml");
   yaml.replace(yaml.find("../ahc_scene.xml"), 16, model.string());
   std::ofstream(dir / "flip.yaml") << yaml;
@@ -318,7 +319,6 @@ TEST(Monitor, AFailedRunExitsThreeAndWritesNoResult) {
          "criteria:\n  hits: endstop_hits == 0\n";
   const int crc = testing::Shell(ahc + " campaign " + (dir / "campaign.yaml").string() +
                                  " --out " + (dir / "campaign").string(), &log);
-  fs::remove(model);
   EXPECT_EQ(crc, 0) << log;
   const nlohmann::json first =
       nlohmann::json::parse(testing::Slurp(dir / "campaign" / "cases" / "00000.json"));

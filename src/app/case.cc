@@ -59,39 +59,6 @@ nlohmann::json SeaSeed(const mjModel* m) {
 
 void MetricsSink::Sample(long, double t, const mjData* d) { metrics_->Add(t, d->sensordata); }
 
-void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t) {
-  struct Kind {
-    int warning;
-    const char* what;
-    mjtObj obj;
-  };
-  static constexpr Kind kKinds[] = {{mjWARN_BADQPOS, "position (qpos)", mjOBJ_JOINT},
-                                    {mjWARN_BADQVEL, "velocity (qvel)", mjOBJ_DOF},
-                                    {mjWARN_BADQACC, "acceleration (qacc)", mjOBJ_DOF},
-                                    {mjWARN_BADCTRL, "control (ctrl)", mjOBJ_ACTUATOR}};
-  for (const Kind& k : kKinds) {
-    if (d->warning[k.warning].number == 0) continue;
-    const int index = d->warning[k.warning].lastinfo;
-    std::string name = "index " + std::to_string(index);
-    if (k.obj == mjOBJ_DOF && index >= 0 && index < m->nv) {
-      const char* j = mj_id2name(m, mjOBJ_JOINT, m->dof_jntid[index]);
-      name = std::string("joint \"") + (j ? j : "?") + "\" (dof " + std::to_string(index) + ")";
-    } else if (k.obj == mjOBJ_ACTUATOR && index >= 0 && index < m->nu) {
-      const char* a = mj_id2name(m, mjOBJ_ACTUATOR, index);
-      name = std::string("actuator \"") + (a ? a : "?") + "\"";
-    }
-    Failure f;
-    f.quantity = std::string(k.what) + " at " + name;
-    f.time = t;
-    f.value = std::nan("");
-    f.limit = std::nan("");
-    f.message = "simulation diverged at t = " + FormatNumber(t) + " s: MuJoCo found a NaN, Inf " +
-                "or huge " + k.what + " at " + name + " and reset the state (the model's " +
-                "timestep or an input is out of hand)";
-    throw SimulationError(f);
-  }
-}
-
 std::vector<PluginOverride> ScenarioOverrides(const Scenario& s) {
   std::vector<std::pair<std::string, std::string>> rope_attrs, placement;
   for (const auto& kv : s.rope) (kv.first == "length" ? placement : rope_attrs).push_back(kv);

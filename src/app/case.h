@@ -17,9 +17,6 @@
 
 namespace ahc::app {
 
-// Throws SimulationError if MuJoCo raised a bad-state warning during the step that ended at t.
-void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t);
-
 // The scenario's override sections as overrides for the plugin instances (LoadModel).
 std::vector<PluginOverride> ScenarioOverrides(const Scenario& s);
 

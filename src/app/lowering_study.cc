@@ -14,6 +14,7 @@
 #include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "src/app/model.h"
+#include "src/app/monitor.h"
 #include "src/app/roles.h"
 #include "src/app/study.h"
 #include "src/core/params.h"
@@ -74,8 +75,9 @@ std::vector<Bin> Lower(const LoweringOptions& o, const char* kind, int bins) {
   const int z = FindColumn(m, "payload_z").adr;
   std::vector<Bin> out(bins);
   const double t_end = kEngage + 10 + (o.end_length - o.start_length) / o.speed * 1.2 + 30;
+  Monitor monitor(m, ValidityParams{});
   while (d->time < t_end) {
-    mj_step(m, d);
+    MonitoredStep(m, d, &monitor);
     if (d->time < kEngage) continue;
     const double l = d->sensordata[paid];
     const int b = static_cast<int>((l - o.start_length) / o.bin);
@@ -105,8 +107,9 @@ double KickPeriod(const LoweringOptions& o, double length) {
   d->qvel[m->body_dofadr[body] + 2] = 0.05;
   std::vector<double> up;
   double prev = 0;
+  Monitor monitor(m, ValidityParams{});
   while (d->time < 60 && up.size() < 8) {
-    mj_step(m, d);
+    MonitoredStep(m, d, &monitor);
     const double dz = d->sensordata[z] - z0;
     if (prev < 0 && dz >= 0) up.push_back(d->time - m->opt.timestep * dz / (dz - prev));
     prev = dz;

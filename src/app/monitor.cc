@@ -38,6 +38,47 @@ int TendonSite(const mjModel* m, int tendon, int k) {
 
 }  // namespace
 
+void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t) {
+  struct Kind {
+    int warning;
+    const char* what;
+    mjtObj obj;
+  };
+  static constexpr Kind kKinds[] = {{mjWARN_BADQPOS, "position (qpos)", mjOBJ_JOINT},
+                                    {mjWARN_BADQVEL, "velocity (qvel)", mjOBJ_DOF},
+                                    {mjWARN_BADQACC, "acceleration (qacc)", mjOBJ_DOF},
+                                    {mjWARN_BADCTRL, "control (ctrl)", mjOBJ_ACTUATOR}};
+  for (const Kind& k : kKinds) {
+    if (d->warning[k.warning].number == 0) continue;
+    const int index = d->warning[k.warning].lastinfo;
+    std::string name = "index " + std::to_string(index);
+    if (k.obj == mjOBJ_DOF && index >= 0 && index < m->nv) {
+      const char* j = mj_id2name(m, mjOBJ_JOINT, m->dof_jntid[index]);
+      name = std::string("joint \"") + (j ? j : "?") + "\" (dof " + std::to_string(index) + ")";
+    } else if (k.obj == mjOBJ_ACTUATOR && index >= 0 && index < m->nu) {
+      const char* a = mj_id2name(m, mjOBJ_ACTUATOR, index);
+      name = std::string("actuator \"") + (a ? a : "?") + "\"";
+    }
+    Failure f;
+    f.quantity = std::string(k.what) + " at " + name;
+    f.time = t;
+    f.value = std::nan("");
+    f.limit = std::nan("");
+    f.message = "simulation diverged at t = " + FormatNumber(t) + " s: MuJoCo found a NaN, Inf " +
+                "or huge " + k.what + " at " + name + " and reset the state (the model's " +
+                "timestep or an input is out of hand)";
+    throw SimulationError(f);
+  }
+}
+
+void MonitoredStep(const mjModel* m, mjData* d, Monitor* monitor) {
+  const double t = d->time;
+  monitor->Before(d);
+  mj_step(m, d);
+  CheckSimulationWarnings(m, d, t);
+  monitor->After(m, d, t);
+}
+
 nlohmann::json FailureJson(const Failure& f) {
   auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   return {{"quantity", f.quantity}, {"time", f.time},       {"value", number(f.value)},

@@ -34,6 +34,15 @@ class SimulationError : public std::runtime_error {
 // metrics.json's "failure": {quantity, time, value, limit, unit, message}.
 nlohmann::json FailureJson(const Failure& f);
 
+// Throws SimulationError if MuJoCo raised a bad-state warning during the step that ended at t.
+void CheckSimulationWarnings(const mjModel* m, const mjData* d, double t);
+
+class Monitor;
+// One mj_step of a study's own loop, checked as Case::Simulate checks its steps: MuJoCo's
+// warnings and the monitor (throws SimulationError). The sensors then read the state at the
+// step's start, as after any mj_step.
+void MonitoredStep(const mjModel* m, mjData* d, Monitor* monitor);
+
 class Monitor {
  public:
   // Resolves the ropes, the rod and the hung bodies of model m (throws ConfigError).

@@ -15,6 +15,7 @@
 #include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "src/app/model.h"
+#include "src/app/monitor.h"
 #include "src/app/roles.h"
 #include "src/app/study.h"
 #include "src/core/fatigue.h"
@@ -91,12 +92,10 @@ Outcome RunCase(const SplashOptions& o, const Case& c, double start, double stop
   const long every = std::lround(0.01 / m->opt.timestep);
   long k = 0;
   mj_forward(m, d);
+  Monitor monitor(m, ValidityParams{});
   while (d->time < t_end) {
-    mj_step(m, d);
+    MonitoredStep(m, d, &monitor);  // a state the scene cannot be in ends the study, exit 3
     const double t = d->sensordata[hook];
-    if (!std::isfinite(t)) {
-      FailConfig("ahc study splash-zone: the run diverged at t = " + FormatNumber(d->time));
-    }
     out.tension_max = std::max(out.tension_max, t);
     out.tension_min = std::min(out.tension_min, t);
     snaps.Add(t, d->sensordata[st]);
