@@ -32,6 +32,7 @@ ahc_mujoco_test(hardening_test)
 ahc_mujoco_test(fault_test)
 ahc_mujoco_test(six_dof_test)
 ahc_mujoco_test(validity_test)
+ahc_mujoco_test(output_test)
 # SMOPA and the MRU step allocate nothing once configured: counts every malloc of the process,
 # so not under ASan (which owns malloc there).
 if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")

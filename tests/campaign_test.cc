@@ -311,7 +311,7 @@ TEST(Campaign, FailingCaseIsRecordedNotFatal) {
   const std::string file = WriteCampaign(
       "failing", Base("deep.yaml", 1.0, 0.2) + "sweep:\n  list:\n    - {sea.kind: file, " +
                      "sea.file: " + spike.string() +
-                     ", sea.file_max_velocity: 1e12, sea.file_max_acceleration: 1e15}\n    - {rope.length: 20}\n" +
+                     ", sea.max_velocity: 1e12, sea.max_acceleration: 1e15}\n    - {rope.length: 20}\n" +
                      "criteria:\n  stops: endstop_hits == 0\n");
   const fs::path out = TempDir("failing");
   const nlohmann::json j = RunCampaign(LoadCampaign(file), out.string(), Quiet(2));
@@ -470,6 +470,79 @@ TEST(Runner, MemoryIsConstantInTheRunsDuration) {
   std::printf("max RSS: 1 min %ld kB, 1 h %ld kB (ratio %.3f)\n", minute, hour,
               static_cast<double>(hour) / minute);
   EXPECT_LE(hour, 1.10 * minute);
+}
+
+}  // namespace
+}  // namespace ahc::app
+
+namespace ahc::app {
+namespace {
+
+// Resume is keyed on what every case's results follow from: a changed model (or record, RAO
+// table, build) makes its records stale, and they run again; the unchanged rerun resumes.
+TEST(Campaign, ResumeRerunsCasesWhoseInputsChanged) {
+  const fs::path dir = TempDir("stale");
+  fs::create_directories(dir);
+  fs::copy(kSource + "/models/ahc_scene.xml", dir / "scene.xml");
+  fs::copy(kSource + "/models/rao", dir / "rao");
+  std::ofstream(dir / "base.yaml") << "model: scene.xml\nduration: 3\nsettle: 1\n";
+  const std::string file = WriteCampaign(
+      "stale", "base:\n  scenario: " + (dir / "base.yaml").string() +
+                   "\nsweep:\n  grid:\n    sea.amplitude: [0.1, 0.2]\n"
+                   "criteria:\n  hits: endstop_hits == 0\n");
+  const fs::path out = TempDir("stale_out");
+  const nlohmann::json first = RunCampaign(LoadCampaign(file), out.string(), Quiet(2));
+  const std::string before = Slurp(out / "cases" / "00001.json");
+  // Unchanged: both records kept, byte for byte.
+  RunCampaign(LoadCampaign(file), out.string(), Quiet(2));
+  EXPECT_EQ(Slurp(out / "cases" / "00001.json"), before);
+  // The model's payload changed (5 t): the old records are stale; the rerun's are its own.
+  std::string xml = Slurp(dir / "scene.xml");
+  const std::string mass = "mass=\"4000\"";
+  ASSERT_NE(xml.find(mass), std::string::npos);
+  xml.replace(xml.find(mass), mass.size(), "mass=\"5000\"");
+  std::ofstream(dir / "scene.xml") << xml;
+  const nlohmann::json second = RunCampaign(LoadCampaign(file), out.string(), Quiet(2));
+  const nlohmann::json r0 = nlohmann::json::parse(Slurp(out / "cases" / "00001.json"));
+  const nlohmann::json r1 = nlohmann::json::parse(before);
+  const double t0 = r0["results"]["cable_tension_static"].get<double>();
+  const double t1 = r1["results"]["cable_tension_static"].get<double>();
+  std::printf("static tension before %.0f N, after the model changed %.0f N\n", t1, t0);
+  EXPECT_NEAR(t0 / t1, 1.25, 1e-6);
+  EXPECT_NE(r0["inputs"], r1["inputs"]);
+}
+
+// Tiny files that would take a machine's memory or hours: refused by name before the work.
+TEST(Campaign, ResourceBombsAreRefusedBeforeTheWork) {
+  std::string grid = "sweep:\n  grid:\n";
+  for (const char* k : {"sea.hs", "sea.tp", "sea.seed", "sea.gamma", "duration", "settle",
+                        "mru.delay", "mru.noise"}) {
+    grid += std::string("    ") + k + ": [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n";
+  }
+  const std::string e1 = ErrorOf([&] { ParseCampaign(Base("default.yaml", 5, 1) + grid, "/"); });
+  EXPECT_NE(e1.find("sweep: 1e+08 cases"), std::string::npos) << e1;
+  const std::string e2 = ErrorOf([&] {
+    ParseCampaign(Base("default.yaml", 5, 1) + "sweep:\n  random:\n    count: 1000000\n"
+                  "    ranges: {sea.hs: [0, 1]}\n", "/");
+  });
+  EXPECT_NE(e2.find("sweep.random.count = \"1000000\""), std::string::npos) << e2;
+  // An alias bomb: 10^9 leaves in a few hundred bytes.
+  std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x, x]\n";
+  std::string prev = "a";
+  for (const char* n : {"b", "c", "d", "e", "f", "g", "h", "i"}) {
+    bomb += std::string(n) + ": &" + n + " [";
+    for (int k = 0; k < 10; ++k) bomb += (k ? ", *" : "*") + prev;
+    bomb += "]\n";
+    prev = n;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const std::string e3 = ErrorOf([&] { ParseCampaign(bomb + "base: *i\n", "/"); });
+  const std::string e4 = ErrorOf([&] { ParseScenario(bomb + "sea: {kind: *i}\n", "/", {}); });
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_NE(e3.find("campaign YAML: more than 100000 entries"), std::string::npos) << e3;
+  EXPECT_NE(e4.find("scenario YAML: more than 100000 entries"), std::string::npos) << e4;
+  EXPECT_LT(seconds, 5.0);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 
 #include "tests/test_util.h"
 
+#include "src/app/case.h"
 #include "src/app/model.h"
 #include "src/app/roles.h"
 #include "src/app/runner.h"
@@ -129,16 +131,16 @@ TEST(Hardening, ImplausibleHeaveRecordsAreRefusedByRateAndAcceleration) {
   std::printf("1e300 sample: %s\n", e_huge.c_str());
   EXPECT_NE(e_huge.find("heave rate 1e+301 m/s between t = 19.9 and 20 s"), std::string::npos)
       << e_huge;
-  EXPECT_NE(e_huge.find("exceeds sea.file_max_velocity = 10 m/s"), std::string::npos) << e_huge;
+  EXPECT_NE(e_huge.find("exceeds sea.max_velocity = 10 m/s"), std::string::npos) << e_huge;
   const std::string e_step = scenario_error(step);
   EXPECT_NE(e_step.find("heave rate 1e+04 m/s between t = 29.999 and 30 s (z 0 -> 10 m)"),
             std::string::npos) << e_step;
   const std::string e_kink = scenario_error(kink);
   std::printf("5 m/s kink: %s\n", e_kink.c_str());
   EXPECT_NE(e_kink.find("heave acceleration 100 m/s^2 around t = 20 s exceeds "
-                        "sea.file_max_acceleration = 20 m/s^2"), std::string::npos) << e_kink;
+                        "sea.max_acceleration = 20 m/s^2"), std::string::npos) << e_kink;
   EXPECT_EQ(scenario_error(heavy), "");
-  EXPECT_EQ(scenario_error(kink, ", file_max_acceleration: 200"), "");
+  EXPECT_EQ(scenario_error(kink, ", max_acceleration: 200"), "");
   // The model's own record, through the vessel plugin.
   const std::string model = EditedScene(
       dir, "file_scene.xml", "<config key=\"kind\" value=\"regular\"/>",
@@ -302,6 +304,133 @@ TEST(Hardening, ModelFileAttributeResolvesAgainstTheModelsFolder) {
   const nlohmann::json j = nlohmann::json::parse(Slurp(dir / "out" / "metrics.json"));
   EXPECT_GT(j["vessel_heave_rms"].get<double>(), 0.03);
   EXPECT_LT(j["vessel_heave_rms"].get<double>(), 0.2 / std::sqrt(2.0));
+}
+
+
+// What no sea, vessel or rope can be (issue #37): refused by name, each with the bound a user
+// raises where they mean it.
+TEST(Hardening, PhysicallyImpossibleInputsAreRefusedByName) {
+  const fs::path dir = Temp("impossible");
+  auto run_error = [&](const std::string& model, const std::string& yaml) {
+    return ErrorOf([&] { Case(ParseScenario("model: " + model + "\n" + yaml, dir.string(), {})); });
+  };
+  // A regular 10 m / 1 s heave: 395 m/s^2; with ramp 0, the vessel jumps.
+  EXPECT_NE(run_error(kScene, "sea: {kind: regular, amplitude: 10, period: 1}\n")
+                .find("past sea.max_acceleration = 20 m/s^2"), std::string::npos);
+  EXPECT_NE(run_error(kScene, "sea: {kind: regular, amplitude: 0.2, period: 8, ramp: 0}\n")
+                .find("sea.ramp = 0 s: the sea starts at z = 0 m, z' = 0.1571 m/s, where the "
+                      "vessel rests at z = 0: it would jump there in one 0.001 s step"),
+            std::string::npos);
+  EXPECT_EQ(run_error(kScene, "sea: {kind: regular, amplitude: 10, period: 1, max_acceleration: "
+                              "1e6, max_velocity: 1e6}\n"), "");
+  // JONSWAP Hs 20 m at Tp 2 s: steeper than breaking.
+  const std::string steep = run_error(kScene, "sea: {kind: irregular, hs: 20, tp: 2}\n");
+  EXPECT_NE(steep.find("sea.hs = 20 m with sea.tp = 2 s: steepness Hs / lambda_p = 3.204"),
+            std::string::npos) << steep;
+  // A record starting 3 m off, ramp 0.
+  const std::string off = Record(dir / "off.csv", 2000, 0.05, [](double t) {
+    return 3 + 0.2 * std::sin(2 * M_PI * t / 8);
+  });
+  EXPECT_NE(run_error(kScene, "duration: 50\nsea: {kind: file, file: " + off + ", ramp: 0}\n")
+                .find("the sea starts at z = 3 m"), std::string::npos);
+  // RAO tables with 100 deg/m of roll, 100 m/m of heave.
+  std::string table = Slurp(kSource + "/models/rao/supply_vessel.csv");
+  const size_t row = table.find('\n', table.find("period,direction")) + 1;
+  std::string line = table.substr(row, table.find('\n', row) - row);
+  std::vector<std::string> cells;
+  for (std::stringstream in(line); std::getline(in, line, ',');) cells.push_back(line);
+  for (const auto& [cell, what] : {std::pair<int, std::string>{8, "roll RAO"}, {6, "heave RAO"}}) {
+    std::vector<std::string> bad = cells;
+    bad[cell] = "100";
+    std::string joined;
+    for (const std::string& c : bad) joined += (joined.empty() ? "" : ",") + c;
+    std::string t = table;
+    t.replace(row, t.find('\n', row) - row, joined);
+    std::ofstream(dir / "rao.csv") << t;
+    const std::string e = run_error(kScene, "vessel: {motion: six_dof, rao_file: " +
+                                                (dir / "rao.csv").string() + "}\n");
+    EXPECT_NE(e.find("the " + what + " at period"), std::string::npos) << e;
+    EXPECT_NE(e.find("is 100 "), std::string::npos) << e;
+  }
+  // Gravity along +z, and none.
+  for (const char* g : {"0 0 9.81", "0 0 0"}) {
+    const std::string model = EditedScene(dir, "g.xml", "gravity=\"0 0 -9.81\"",
+                                          std::string("gravity=\"") + g + "\"");
+    EXPECT_NE(run_error(model, "").find("a vessel at sea needs the Earth's gravity along -z"),
+              std::string::npos) << g;
+  }
+  // A wire rope of EA 1 N.
+  EXPECT_NE(run_error(kSource + "/models/deep_scene.xml", "rope: {ea: 1}\n")
+                .find("ea = 1 N: a 25 mm wire rope has about 3.988e+07 N"), std::string::npos);
+}
+
+// Keys that contradict the model or each other (issue #37): refused, naming both.
+TEST(Hardening, ContradictoryKeysAreRefused) {
+  const fs::path dir = Temp("contradictions");
+  auto run_error = [&](const std::string& model, const std::string& yaml) {
+    return ErrorOf([&] { Case(ParseScenario("model: " + model + "\n" + yaml, dir.string(), {})); });
+  };
+  // An open-loop valve command on the closed-loop scene (the model's controller, not a key).
+  EXPECT_NE(run_error(kScene, "valve: {kind: sine, amplitude: 0.5}\n")
+                .find("valve.kind: an open-loop valve command needs controller.kind = off"),
+            std::string::npos);
+  // sea.file with sea.kind regular (the file would be ignored).
+  const std::string rec = Record(dir / "r.csv", 2000, 0.05, [](double t) { return 0.0; });
+  EXPECT_NE(run_error(kScene, "duration: 50\nsea: {kind: regular, file: " + rec + "}\n")
+                .find("a file sea's key, but the sea is regular"), std::string::npos);
+  EXPECT_NE(run_error(kScene, "sea: {hs: 2}\n").find("an irregular sea's key"), std::string::npos);
+  // The MRU with no controller to read it.
+  EXPECT_NE(run_error(kScene, "controller: {kind: off}\nmru: {delay: 0.5}\n")
+                .find("mru.*: the scenario sets the MRU"), std::string::npos);
+  // Two ahc.vessel instances on one joint.
+  const std::string two = EditedScene(
+      dir, "two.xml", "<plugin plugin=\"ahc.cable\">",
+      "<plugin plugin=\"ahc.vessel\"><instance name=\"again\"><config key=\"joint\" "
+      "value=\"vessel_heave\"/></instance></plugin><plugin plugin=\"ahc.cable\">");
+  EXPECT_NE(run_error(two, "").find("another ahc.vessel instance"), std::string::npos);
+  // The payload's heave read from a world-fixed site.
+  const std::string fixed = EditedScene(
+      dir, "fixed.xml", "objtype=\"site\" objname=\"payload_cog\"/>",
+      "objtype=\"site\" objname=\"still\"/>");
+  std::string xml = Slurp(fixed);
+  xml.replace(xml.find("<worldbody>"), 11, "<worldbody><site name=\"still\" pos=\"0 12 5\"/>");
+  std::ofstream(fixed) << xml;
+  EXPECT_NE(run_error(fixed, "").find("reads a point fixed to the world"), std::string::npos);
+}
+
+// Exit codes on the paths that escaped them: a MuJoCo fatal error (its arena too small) exits 3
+// with MuJoCo's message, not 1; a prediction of a record of zeros is refused (2), never -nan.
+TEST(Hardening, ExitCodesOfMujocoFatalErrorsAndEmptyPredictions) {
+  const fs::path dir = Temp("exit_codes");
+  EditedScene(dir, "small.xml", "<size memory=\"8M\"/>", "<size memory=\"2K\"/>");
+  fs::copy(kSource + "/models/rao", dir / "rao");
+  std::string log;
+  EXPECT_EQ(Shell(kAhc + " run " + Scenario(dir, "s.yaml", "model: small.xml\nduration: 1\n") +
+                  " --out " + (dir / "out").string() + " --no-render --no-report", &log), 3)
+      << log;
+  EXPECT_NE(log.find("error: MuJoCo: mj_stackAlloc: out of memory"), std::string::npos) << log;
+  const std::string flat = Record(dir / "flat.csv", 6000, 0.05, [](double) { return 0.0; });
+  EXPECT_EQ(Shell(kAhc + " predict --input " + flat + " --horizon 0.5 --out " +
+                  (dir / "p.csv").string(), &log), 2) << log;
+  EXPECT_NE(log.find("the heave after the lock-on is zero throughout"), std::string::npos) << log;
+  EXPECT_EQ(log.find("nan"), std::string::npos) << log;
+}
+
+// Plugins declared in an <include>d file: the scenario's keys reach them, the run folder's
+// model.xml holds the whole model.
+TEST(Hardening, PluginsInAnIncludedFileTakeTheScenariosKeys) {
+  const fs::path dir = Temp("include");
+  std::string xml = Slurp(kScene);
+  const size_t a = xml.find("  <extension>"), b = xml.find("  </extension>") + 14;
+  std::ofstream(dir / "ext.xml") << "<mujoco>\n" << xml.substr(a, b - a) << "\n</mujoco>\n";
+  xml.replace(a, b - a, "  <include file=\"ext.xml\"/>");
+  std::ofstream(dir / "main.xml") << xml;
+  fs::copy(kSource + "/models/rao", dir / "rao");
+  const app::Scenario s = ParseScenario("model: main.xml\nduration: 20\nsettle: 12\nsea: "
+                                        "{amplitude: 0.3}\n", dir.string(), {});
+  const nlohmann::json j = RunScenario(s, (dir / "out").string(), RunOptions::DataOnly()).metrics;
+  EXPECT_NEAR(j["vessel_heave_rms"].get<double>(), 0.3 / std::sqrt(2.0), 0.01);  // the key's
+  EXPECT_NE(Slurp(dir / "out" / "model.xml").find("ahc.vessel"), std::string::npos);
 }
 
 }  // namespace

@@ -299,7 +299,8 @@ TEST(Scene, TimestepAboveTheRopesStabilityLimitIsRefused) {
   EXPECT_NO_THROW(with_dt("0.002", "0.002"));
   const std::string deep = std::string(AHC_SOURCE_DIR) + "/models/deep_scene.xml";
   const std::string r = ahc::testing::ErrorOf(
-      [&] { LoadModel(deep, {{"ahc.rope", {{"segments", "1000"}, {"ea", "1e10"}}}}); });
+      [&] { LoadModel(deep, {{"ahc.rope", {{"segments", "1000"}, {"ea", "1e10"},
+                                           {"max_ratio", "1e9"}}}}); });
   std::printf("deep, 1000 segments of a 1e10 N rope: %s\n", r.c_str());
   EXPECT_NE(r.find("ahc.rope's bottom segment (EA / 1.001 m) on the hook body"),
             std::string::npos) << r;

@@ -340,7 +340,8 @@ TEST(Rope, BadInputIsRefusedByName) {
   std::printf("segments 0: %s\n", e0.c_str());
   EXPECT_NE(e0.find("segments"), std::string::npos) << e0;
   Column weak;
-  weak.extra = "<config key=\"mbl\" value=\"30000\"/>";
+  // (no 25 mm wire rope breaks at 30 kN: its plausibility bound raised to reach the statics)
+  weak.extra = "<config key=\"mbl\" value=\"30000\"/><config key=\"max_ratio\" value=\"100\"/>";
   const std::string e1 = ColumnError(weak);
   std::printf("MBL 30 kN: %s\n", e1.c_str());
   EXPECT_NE(e1.find("MBL"), std::string::npos) << e1;

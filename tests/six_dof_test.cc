@@ -125,7 +125,8 @@ TEST(SixDof, RollOnlyBeamSeaLiftsTheCraneTipByItsLeverArm) {
   const double roll_rao = 2.0, a = 0.3, period = 9;  // deg/m, m, s
   const Attrs sea = {{"motion", "six_dof"}, {"kind", "regular"}, {"amplitude", "0.3"},
                      {"period", "9"}, {"direction", "90"}, {"ramp", "0"},
-                     {"rao_file", OneMotionTable(3, roll_rao, 0)}};
+                     // ramp 0 on purpose (a clean signal): the start's jump allowed
+                     {"max_acceleration", "1e6"}, {"rao_file", OneMotionTable(3, roll_rao, 0)}};
   ModelPtr model = LoadModel(kScene, {{"ahc.vessel", sea}});
   const mjModel* m = model.get();
   DataPtr data(mj_makeData(m));

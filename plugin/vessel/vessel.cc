@@ -22,9 +22,30 @@ std::unique_ptr<Vessel> Vessel::Create(const mjModel* m, int instance) {
   const SeaStateParams sea_params = SeaStateParams::From(sea_set);
   const VesselMotionParams motion = VesselMotionParams::From(motion_set);
   SeaState sea(sea_params);
+  sea.CheckMotion(m->opt.timestep);
+  // z is up and the sea is the Earth's: the heave, the RAOs and the water assume it.
+  const mjtNum* gravity = m->opt.gravity;
+  const double g = mju_norm3(gravity);
+  if (gravity[0] != 0 || gravity[1] != 0 || !(gravity[2] < 0) || g < 9.7 || g > 9.9) {
+    FailConfig(std::string(kName) + ": <option gravity> = \"" + FormatNumber(gravity[0]) + " " +
+               FormatNumber(gravity[1]) + " " + FormatNumber(gravity[2]) + "\": a vessel at sea "
+               "needs the Earth's gravity along -z (z up, 0 at mean sea level); allowed: 0 0 -g "
+               "with g in [9.7, 9.9] m/s^2");
+  }
   const std::string joint_attr = std::string(kName) + " attribute 'joint'";
   const std::string joint_name = map_set.Text("joint");
   const int joint = RequireId(m, mjOBJ_JOINT, joint_name, joint_attr);
+  // One sea drives a vessel: a second instance on the same joint would add its drive force to
+  // the first's and its advance would overwrite it.
+  for (int i = 0; i < m->nplugin; ++i) {
+    const mjpPlugin* p = mjp_getPluginAtSlot(m->plugin[i]);
+    if (i == instance || !p || std::string(p->name) != kName) continue;
+    if (ReadConfig(m, i, kVesselMapping, kName).Text("joint") == joint_name) {
+      FailConfig(joint_attr + " = \"" + joint_name + "\": another ahc.vessel instance (\"" +
+                 (mj_id2name(m, mjOBJ_PLUGIN, i) ?: "?") + "\") drives the same joint; a joint "
+                 "has one vessel motion");
+    }
+  }
   const int body = m->jnt_bodyid[joint];
   const bool in_world = body > 0 && m->body_parentid[body] == 0;
   const bool six_dof = motion.motion == VesselMotionParams::Motion::kSixDof;
@@ -54,6 +75,8 @@ std::unique_ptr<Vessel> Vessel::Create(const mjModel* m, int instance) {
   if (six_dof) {
     const RaoTable table =
         RaoTable::Read(motion.rao_file, std::string(kName) + " attribute rao_file");
+    table.CheckPlausible(std::string(kName) + " attribute rao_file = \"" + motion.rao_file + "\"",
+                         motion.rao_max_translation, motion.rao_max_rotation);
     six.emplace(sea, table, sea_params.direction);
   }
   return std::unique_ptr<Vessel>(new Vessel(std::move(sea), std::move(six), joint, m));

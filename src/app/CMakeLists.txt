@@ -26,6 +26,7 @@ add_library(ahc_app STATIC
   renderer.cc
   case.cc
   monitor.cc
+  output.cc
   campaign.cc
   runner.cc
   params_cmd.cc

@@ -22,9 +22,11 @@
 
 #include "src/app/case.h"
 #include "src/app/metrics.h"
+#include "src/app/output.h"
 #include "src/app/model.h"
 #include "src/app/runner.h"
 #include "src/app/study.h"
+#include "src/app/version.h"
 
 
 namespace ahc::app {
@@ -32,12 +34,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The most cases a campaign plans: each is validated (its model compiled) before any runs.
+constexpr double kMaxCases = 1e5;
+
 constexpr ParamSpec kCampaignSpecs[] = {
     Text("base", "", "the base scenario: a scenario file (relative to the campaign file), or a "
                      "mapping of scenario keys (its key `scenario` names a file they override)"),
     Text("sweep.grid", "", "{key: [values]}: every combination (the first key varies slowest)"),
     Text("sweep.list", "", "[{key: value, ...}]: explicit cases"),
-    Integer("sweep.random.count", 10, 1, 1.0e6, "random cases"),
+    Integer("sweep.random.count", 10, 1, 1.0e5, "random cases"),
     Integer("sweep.random.seed", 1, 0, 4294967295.0,
             "seed of the random cases: case r draws from SplitMix64 on (seed, r) alone"),
     Text("sweep.random.ranges", "",
@@ -64,16 +69,7 @@ std::string Slurp(const fs::path& p) {
 }
 
 // Writes through a temporary file and a rename: a kill never leaves a half-written file.
-void WriteAtomically(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) FailConfig("cannot write " + tmp.string());
-    out << text;
-    if (!out) FailConfig("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, p);
-}
+void WriteAtomically(const fs::path& p, const std::string& text) { WriteOutputFile(p, text); }
 
 std::string CaseName(size_t i) {
   char name[32];
@@ -491,10 +487,34 @@ void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& fn) {
 
 // Every case's scenario parsed and its model compiled, before any case runs; the criteria's and
 // the plot's metrics checked against what a case reports.
-void Validate(const Campaign& c, int jobs) {
+// A digest (FNV-1a, 64 bits, hex) of everything a case's results follow from: the build, the
+// model as it runs (the scenario's keys applied) and the content of every file it reads.
+std::string InputsDigest(const Case& k) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  auto add = [&](std::string_view bytes) {
+    for (unsigned char ch : bytes) h = (h ^ ch) * 0x100000001b3ULL;
+    h = (h ^ 0xff) * 0x100000001b3ULL;  // a separator: ("ab", "c") is not ("a", "bc")
+  };
+  add(AhcVersion());
+  add(mj_versionString());
+  add(k.resolved_xml());
+  for (const std::string& f : ModelFiles(k.resolved_xml())) {
+    add(f);
+    add(Slurp(f));
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+// Checks every case (its model compiled, the criteria's metrics known); returns each case's
+// InputsDigest, what its record is kept for.
+std::vector<std::string> Validate(const Campaign& c, int jobs) {
+  std::vector<std::string> digests(c.cases.size());
   ParallelFor(c.cases.size(), jobs, [&](size_t i) {
     try {
       const Case check(CaseScenario(c, i));
+      digests[i] = InputsDigest(check);
       if (i != 0) return;
       const Metrics probe(check.model(), check.scenario().settle);
       const nlohmann::json keys = CaseResults(probe.Finish(), check);
@@ -516,6 +536,7 @@ void Validate(const Campaign& c, int jobs) {
                  Describe(c.cases[i]) + "): " + e.what());
     }
   });
+  return digests;
 }
 
 nlohmann::json Plan(const Campaign& c) {
@@ -527,10 +548,14 @@ nlohmann::json Plan(const Campaign& c) {
           {"cases", cases}};
 }
 
-// The records DIR already holds for this plan's cases (null where none, or where a record
-// belongs to other keys).
-std::vector<nlohmann::json> ReadRecords(const Campaign& c, const fs::path& dir) {
+// The records DIR already holds for this plan's cases (null where none, where a record belongs to
+// other keys, or where it ran on other inputs: another model, record, RAO table or build; those
+// are counted in *stale).
+std::vector<nlohmann::json> ReadRecords(const Campaign& c, const fs::path& dir,
+                                        const std::vector<std::string>& digests,
+                                        size_t* stale = nullptr) {
   std::vector<nlohmann::json> records(c.cases.size());
+  if (stale) *stale = 0;
   for (size_t i = 0; i < c.cases.size(); ++i) {
     const fs::path p = dir / "cases" / (CaseName(i) + ".json");
     std::error_code ec;
@@ -539,7 +564,11 @@ std::vector<nlohmann::json> ReadRecords(const Campaign& c, const fs::path& dir) 
       nlohmann::json r = nlohmann::json::parse(Slurp(p));
       if (r.value("case", -1) == static_cast<int>(i) && r["keys"] == KeysJson(c.cases[i]) &&
           r.contains("results") && r["error"].is_string() && r["wall_time"].is_number()) {
-        records[i] = std::move(r);
+        if (r.value("inputs", "") == digests[i]) {
+          records[i] = std::move(r);
+        } else if (stale) {
+          ++*stale;
+        }
       }
     } catch (const nlohmann::json::exception&) {
       // An unreadable record is run again.
@@ -558,7 +587,13 @@ void ClaimFolder(const Campaign& c, const fs::path& dir) {
     FailConfig("--out " + dir.string() + ": it holds another campaign's cases (its plan.json " +
                "differs from this campaign's); give another --out, or remove the folder");
   }
-  fs::create_directories(dir / "cases");
+  // A folder of someone else's: its files would be written over (campaign.csv, the plots).
+  if (fs::is_directory(dir, ec) && !fs::is_empty(dir, ec)) {
+    throw OutputError("--out \"" + dir.string() + "\": the folder holds files and no campaign "
+                      "plan (plan.json); give a new or empty folder, or an earlier run of this "
+                      "campaign's");
+  }
+  MakeOutputFolder(dir / "cases");
   WriteAtomically(p, plan);
 }
 
@@ -711,12 +746,17 @@ nlohmann::json CasePack(const Campaign& c, size_t i) {
 
 // The Ray engine: the pending cases' packs to the project's driver (python/ahc_mujoco), which
 // runs each as a Ray task with this build's ahc and writes its record into DIR/cases.
-void RunOnRay(const Campaign& c, const std::vector<size_t>& pending, const fs::path& dir,
+void RunOnRay(const Campaign& c, const std::vector<size_t>& pending,
+              const std::vector<std::string>& digests, const fs::path& dir,
               const CampaignOptions& options) {
   const fs::path packs = dir / "ray_pending.jsonl";
   {
     std::string text;
-    for (size_t i : pending) text += CasePack(c, i).dump() + "\n";
+    for (size_t i : pending) {
+      nlohmann::json pack = CasePack(c, i);
+      pack["inputs"] = digests[i];
+      text += pack.dump() + "\n";
+    }
     WriteAtomically(packs, text);
   }
   std::error_code ec;
@@ -817,6 +857,7 @@ Campaign ParseCampaign(const std::string& yaml_text, const std::string& dir) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
+    LimitYamlSize(root, "campaign YAML");
     RejectDuplicateKeys(root, "");
   } catch (const YAML::Exception& e) {
     FailConfig(std::string("campaign YAML: ") + e.what());
@@ -839,6 +880,23 @@ Campaign ParseCampaign(const std::string& yaml_text, const std::string& dir) {
     }
     c.cases = std::move(next);
   };
+  // The case count, from the parts' sizes before any is expanded: a few lines of YAML can ask
+  // for 10^10 cases.
+  double planned = 1;
+  if (sweep["grid"] && sweep["grid"].IsMap()) {
+    for (const auto& kv : sweep["grid"]) planned *= std::max<size_t>(1, kv.second.size());
+  }
+  if (sweep["list"] && sweep["list"].IsSequence()) {
+    planned *= std::max<size_t>(1, sweep["list"].size());
+  }
+  if (sweep["random"] && sweep["random"]["count"]) {
+    planned *= CampaignInteger(sweep["random"]["count"], "sweep.random.count");
+  }
+  if (planned > kMaxCases) {
+    FailConfig("sweep: " + FormatFigure(planned) + " cases (the grid's values multiplied, times "
+               "the list's and the random count); allowed: at most " +
+               FormatFigure(kMaxCases) + " (each is validated, then run)");
+  }
   if (sweep["grid"]) combine(GridCases(sweep["grid"], &c.swept));
   if (sweep["list"]) combine(ListCases(sweep["list"], &c.swept));
   if (sweep["random"]) combine(RandomCases(sweep["random"], &c.swept));
@@ -846,7 +904,6 @@ Campaign ParseCampaign(const std::string& yaml_text, const std::string& dir) {
   for (const std::string& k : c.swept) {
     if (!seen.insert(k).second) FailConfig("sweep: " + k + " is swept by two parts");
   }
-  if (c.cases.size() > 1000000) FailConfig("sweep: more than 1000000 cases");
   if (root["criteria"]) {
     if (!root["criteria"].IsMap()) FailConfig("criteria: expected {name: \"metric op limit\"}");
     for (const auto& kv : root["criteria"]) {
@@ -905,23 +962,28 @@ nlohmann::json RunCampaign(const Campaign& c, const std::string& out_dir,
   if (options.engine == "ray" && std::find(c.keep.begin(), c.keep.end(), true) != c.keep.end()) {
     FailConfig("keep.cases: run folders are written by the local engine only (--engine local)");
   }
-  Validate(c, options.jobs);
+  const std::vector<std::string> digests = Validate(c, options.jobs);
   if (options.engine == "ray") {
     for (size_t i = 0; i < c.cases.size(); ++i) RequireSingleFile(CaseScenario(c, i).model);
   }
   RequireOutputApartFromInputs(dir.string(), "--out", {{"campaign", c.path},
                                                        {"base scenario", c.base_file}});
   ClaimFolder(c, dir);
-  std::vector<nlohmann::json> records = ReadRecords(c, dir);
+  size_t stale = 0;
+  std::vector<nlohmann::json> records = ReadRecords(c, dir, digests, &stale);
   std::vector<size_t> pending;
   for (size_t i = 0; i < records.size(); ++i) if (records[i].is_null()) pending.push_back(i);
   if (options.progress && pending.size() < records.size()) {
     std::fprintf(stderr, "campaign: resuming, %zu of %zu cases already done\n",
                  records.size() - pending.size(), records.size());
   }
+  if (options.progress && stale > 0) {
+    std::fprintf(stderr, "campaign: %zu cases' records ran on other inputs (the model, a record, "
+                 "an RAO table or the build changed since): they run again\n", stale);
+  }
   if (options.engine == "ray" && !pending.empty()) {
-    RunOnRay(c, pending, dir, options);
-    records = ReadRecords(c, dir);
+    RunOnRay(c, pending, digests, dir, options);
+    records = ReadRecords(c, dir, digests);
     for (size_t i : pending) {
       if (records[i].is_null()) FailConfig("--engine ray: no record came back for case " +
                                            std::to_string(i) + "; rerun to resume");
@@ -933,6 +995,7 @@ nlohmann::json RunCampaign(const Campaign& c, const std::string& out_dir,
       const fs::path run_dir = dir / "runs" / CaseName(i);
       nlohmann::json r = CaseRecord(i, c.cases[i], [&] { return CaseScenario(c, i); },
                                     c.keep[i], c.keep_frames, run_dir);
+      r["inputs"] = digests[i];
       WriteAtomically(dir / "cases" / (CaseName(i) + ".json"), r.dump(2) + "\n");
       const Score s = Evaluate(c, r);
       progress.Add(s.pass, !r["error"].get<std::string>().empty());
@@ -961,6 +1024,7 @@ nlohmann::json RunCasePack(const nlohmann::json& pack) {
     const std::vector<std::string> sets = pack.at("sets").get<std::vector<std::string>>();
     record = CaseRecord(pack.at("case").get<size_t>(), keys,
                         [&] { return ParseScenario(base, tmp.string(), sets); }, false, false, {});
+    record["inputs"] = pack.value("inputs", "");
   } catch (const nlohmann::json::exception& e) {
     std::error_code ec;
     fs::remove_all(tmp, ec);

@@ -4,9 +4,11 @@
 #include <chrono>
 #include <cmath>
 
+#include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "src/app/metrics.h"
 #include "src/app/roles.h"
+#include "src/core/controller.h"
 #include "src/core/params.h"
 #include "src/core/sea_state.h"
 
@@ -24,6 +26,20 @@ long StepsPer(double interval, double dt, const std::string& key) {
   return steps;
 }
 
+// Whether the model's first ahc.cylinder is closed by an ahc.controller that controls (its
+// `controller` names one whose kind is not off): the model's own, after the scenario's
+// overrides.
+bool ClosedLoop(const mjModel* m) {
+  const int cyl = FirstInstance(m, "ahc.cylinder");
+  if (cyl < 0) return false;
+  const std::string law =
+      plugin::ReadConfig(m, cyl, plugin::kCylinderMapping, "ahc.cylinder").Text("controller");
+  const int c = law.empty() ? -1 : mj_name2id(m, mjOBJ_PLUGIN, law.c_str());
+  if (c < 0) return false;
+  return plugin::ReadConfig(m, c, ControllerParams::Specs(), "ahc.controller").Text("kind") !=
+         "off";
+}
+
 // The open-loop valve command drives the first ahc.cylinder actuator: its ctrl address (-1: none).
 // Refuses a valve command the model cannot take.
 int ValveCtrl(const Scenario& s, const mjModel* m) {
@@ -33,18 +49,42 @@ int ValveCtrl(const Scenario& s, const mjModel* m) {
     const mjpPlugin* p = inst >= 0 ? mjp_getPluginAtSlot(m->plugin[inst]) : nullptr;
     if (p && std::string(p->name) == "ahc.cylinder") valve_ctrl = m->actuator_ctrladr[i];
   }
-  const bool closed_loop = [&] {
-    for (const auto& [k, v] : s.controller) if (k == "kind") return v != "off";
-    return false;
-  }();
-  if (s.valve.kind != ValveCommand::Kind::kNone && closed_loop) {
-    FailConfig("valve.kind: an open-loop valve command needs controller.kind = off");
+  if (s.valve.kind != ValveCommand::Kind::kNone && ClosedLoop(m)) {
+    FailConfig("valve.kind: an open-loop valve command needs controller.kind = off (model \"" +
+               s.model + "\" closes the valve with its ahc.controller; the command would be "
+               "taken as the compensation switch)");
   }
   if (s.valve.kind != ValveCommand::Kind::kNone && valve_ctrl < 0) {
     FailConfig("valve.kind: the scenario drives a valve but model \"" + s.model +
                "\" has no ahc.cylinder actuator");
   }
   return valve_ctrl;
+}
+
+// Keys the scenario gives that the model, as loaded, cannot use: a sea's keys of another kind
+// than the one it runs (sea.file with sea.kind regular), the MRU's without a controller to read it.
+void RejectContradictions(const Scenario& s, const mjModel* m) {
+  const int v = FirstInstance(m, "ahc.vessel");
+  if (v >= 0) {
+    const std::string kind =
+        plugin::ReadConfig(m, v, SeaStateParams::Specs(), "ahc.vessel").Text("kind");
+    for (const auto& [key, value] : s.sea) {
+      const std::string owner = SeaKeyKind(key);
+      if (!owner.empty() && owner != kind) {
+        const char* article = owner == "irregular" ? "an " : "a ";
+        FailConfig("sea." + key + " = \"" + value + "\": " + article + owner + " sea's key, but " +
+                   "the sea is " + kind + " (sea.kind); give sea.kind = " + owner + ", or leave " +
+                   "the key out");
+      }
+    }
+  }
+  bool mru = false;
+  for (const auto& [key, value] : s.controller) mru = mru || key.rfind("mru_", 0) == 0;
+  if (mru && !ClosedLoop(m)) {
+    FailConfig("mru.*: the scenario sets the MRU the controller measures through, but model \"" +
+               s.model + "\" has no controller closing the loop (controller.kind off): nothing "
+               "reads it; leave the mru keys out, or give a controller");
+  }
 }
 
 // The seed of the model's (first) ahc.vessel sea state, if it has one.
@@ -79,6 +119,7 @@ Case::Case(const Scenario& s) : scenario_(s) {
   log_every_ = StepsPer(s.log_interval, m->opt.timestep, "log.interval");
   steps_ = std::lround(s.duration / m->opt.timestep);
   valve_ctrl_ = ValveCtrl(s, m);
+  RejectContradictions(s, m);
 }
 
 double Case::Simulate(std::span<Sink* const> sinks, nlohmann::json* monitor_summary) const {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "plugin/config.h"
 #include "src/app/model.h"
 #include "src/app/monitor.h"
+#include "src/app/output.h"
 #include "src/app/roles.h"
 #include "src/app/study.h"
 #include "src/core/params.h"
@@ -152,10 +154,9 @@ nlohmann::json LoweringStudy(const std::string& out_dir, const LoweringOptions& 
   const double weight = water.WeightIn(mass, 9.81, m->body_pos[3 * payload + 2]);
   const std::vector<Bin> on = Lower(o, "vs", bins), off = Lower(o, "off", bins);
 
-  fs::create_directories(out_dir);
+  MakeOutputFolder(out_dir);
   const fs::path csv_path = fs::path(out_dir) / "lowering.csv";
-  std::ofstream csv(csv_path);
-  if (!csv) FailConfig("cannot write " + csv_path.string());
+  std::ostringstream csv;
   csv << "rope_length,natural_period_sim,natural_period_analytic,tension_max_on,tension_min_on,"
          "tension_max_off,tension_min_off,payload_heave_rms_on,payload_heave_rms_off,"
          "natural_period_fixed_top\n";
@@ -180,7 +181,7 @@ nlohmann::json LoweringStudy(const std::string& out_dir, const LoweringOptions& 
                   on[b].ResidualRms(), off[b].ResidualRms(), fixed_top);
     csv << line;
   }
-  csv.close();
+  WriteOutputFile(csv_path, csv.str());
   nlohmann::json s;
   s["rope_lengths"] = {o.start_length, o.end_length};
   s["speed"] = o.speed;
@@ -199,7 +200,7 @@ nlohmann::json LoweringStudy(const std::string& out_dir, const LoweringOptions& 
   s["slack_fraction"] = 0.1;  // the slack line: 0.1 x the static top tension at each length
   s["static_top_tension_end"] = weight + rope_weight * o.end_length;
   s["payload_added_mass"] = moving - mass;
-  std::ofstream(fs::path(out_dir) / "lowering.json") << s.dump(2) << "\n";
+  WriteOutputFile(fs::path(out_dir) / "lowering.json", s.dump(2) + "\n");
   if (plots) {
     s["plots"] = RunPlotScript("plot_lowering.py",
                                {csv_path.string(), out_dir, FormatNumber(rp.mbl),

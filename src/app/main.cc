@@ -21,6 +21,7 @@
 #include "src/app/lowering_study.h"
 #include "src/app/splash_study.h"
 #include "src/app/model.h"
+#include "src/app/output.h"
 #include "src/app/params_cmd.h"
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
@@ -365,7 +366,16 @@ enum ExitCode {
   kInternal = 70,  // anything else: a bug, please report it with the message
 };
 
+// MuJoCo's fatal errors (its own exit(1) otherwise): the message, and the documented code of a
+// simulation that could not go on.
+void MujocoFatal(const char* message) {
+  std::fprintf(stderr, "error: MuJoCo: %s\n", message);
+  std::fflush(stderr);
+  std::_Exit(kSimulation);
+}
+
 int main(int argc, char** argv) {
+  mju_user_error = MujocoFatal;
   CLI::App app{"ahc: active heave compensation in MuJoCo"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("ahc ") + ahc::app::AhcVersion() +
@@ -419,6 +429,9 @@ int main(int argc, char** argv) {
   } catch (const ahc::app::SimulationError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kSimulation;
+  } catch (const ahc::app::OutputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kIo;
   } catch (const std::filesystem::filesystem_error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kIo;

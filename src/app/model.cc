@@ -31,6 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using tinyxml2::XMLElement;
+using tinyxml2::XMLNode;
 
 void SetConfig(XMLElement* instance, const std::string& key, const std::string& value) {
   for (XMLElement* c = instance->FirstChildElement("config"); c;
@@ -89,6 +90,52 @@ void AbsolutizePaths(XMLElement* root, const fs::path& dir) {
       Absolutize(e, "value", dir);
     }
     for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+  }
+}
+
+// Every <include file=...> replaced by the children of its file's <mujoco> (MuJoCo's own
+// semantics: paths relative to the main model's folder), nested ones too: what follows edits and
+// checks the whole model, wherever its plugins are declared.
+void InlineIncludes(tinyxml2::XMLDocument& doc, XMLElement* root, const fs::path& dir,
+                    const std::string& path) {
+  std::vector<XMLElement*> todo{root};
+  int inlined = 0;
+  while (!todo.empty()) {
+    XMLElement* e = todo.back();
+    todo.pop_back();
+    for (XMLElement* c = e->FirstChildElement(); c;) {
+      XMLElement* next = c->NextSiblingElement();
+      if (std::string(c->Name()) != "include") {
+        todo.push_back(c);
+        c = next;
+        continue;
+      }
+      const char* file = c->Attribute("file");
+      if (!file || !*file) FailConfig("model \"" + path + "\": an <include> without a file");
+      if (++inlined > 1000) {
+        FailConfig("model \"" + path + "\": more than 1000 <include>s (one that includes itself?)");
+      }
+      const fs::path f = fs::path(file).is_relative() ? dir / file : fs::path(file);
+      RequireInputFile(f.string(), "model \"" + path + "\" <include file=\"" + file + "\">",
+                       kMaxScenarioBytes);
+      tinyxml2::XMLDocument inc;
+      if (inc.LoadFile(f.c_str()) != tinyxml2::XML_SUCCESS || !inc.RootElement() ||
+          std::string(inc.RootElement()->Name()) != "mujoco") {
+        FailConfig("model \"" + path + "\" <include file=\"" + file + "\">: " +
+                   (inc.Error() ? inc.ErrorStr() : "its root element is not <mujoco>"));
+      }
+      XMLNode* at = c;
+      for (const XMLElement* k = inc.RootElement()->FirstChildElement(); k;
+           k = k->NextSiblingElement()) {
+        XMLNode* copy = k->DeepClone(&doc);
+        e->InsertAfterChild(at, copy);
+        at = copy;
+      }
+      // The copies are walked next (an include of theirs is inlined too).
+      XMLElement* first = c->NextSiblingElement();
+      e->DeleteChild(c);
+      c = first;
+    }
   }
 }
 
@@ -326,6 +373,7 @@ void PlaceForRopeLength(tinyxml2::XMLDocument& doc, const std::string& value,
       for (XMLElement* inst = e->FirstChildElement("instance"); inst;
            inst = inst->NextSiblingElement("instance")) {
         SetConfig(inst, winch ? "speed" : "mbl", winch ? "0" : "1e9");
+        if (rope) SetConfig(inst, "max_ratio", "1e9");  // that MBL is no rope's
       }
     }
     for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) todo.push_back(c);
@@ -553,6 +601,30 @@ void RequireOutputApartFromInputs(
   }
 }
 
+std::vector<std::string> ModelFiles(const std::string& resolved_xml) {
+  std::vector<std::string> files;
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(resolved_xml.c_str()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) return files;
+  fs::path assets;
+  if (const XMLElement* c = doc.RootElement()->FirstChildElement("compiler")) {
+    if (const char* a = c->Attribute("assetdir")) assets = a;
+  }
+  for (std::vector<XMLElement*> todo{doc.RootElement()}; !todo.empty();) {
+    XMLElement* e = todo.back();
+    todo.pop_back();
+    for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) todo.push_back(c);
+    const char* key = e->Attribute("key");
+    const char* value = e->Attribute("value");
+    if (std::string(e->Name()) == "config" && key && IsFileKey(key) && value && *value) {
+      files.emplace_back(value);
+    } else if (const char* f = e->Attribute("file"); f && std::string(e->Name()) != "include") {
+      files.push_back(fs::path(f).is_relative() ? (assets / f).string() : std::string(f));
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 std::string RelativeXml(const std::string& xml, const std::string& dir) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) return xml;
@@ -592,6 +664,7 @@ ModelPtr LoadModel(const std::string& path, const std::vector<PluginOverride>& o
   if (!root || std::string(root->Name()) != "mujoco") {
     FailConfig("model \"" + path + "\": root element is not <mujoco>");
   }
+  InlineIncludes(doc, root, fs::absolute(path).parent_path(), path);
   RejectEmptyConfig(root, path);
   for (const PluginOverride& o : overrides) {
     if (o.attributes.empty()) continue;

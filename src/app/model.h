@@ -77,6 +77,9 @@ void RequireOutputApartFromInputs(
     const std::vector<std::pair<std::string, std::string>>& inputs);
 
 std::string RelativeXml(const std::string& xml, const std::string& dir);
+// The files a resolved MJCF (LoadModel's) reads as it loads: its plugins' file attributes (heave
+// records, RAO tables) and its assets' files, sorted.
+std::vector<std::string> ModelFiles(const std::string& resolved_xml);
 
 // The model's ahc.water, read from its config (as the plugins read it).
 struct SceneWater {

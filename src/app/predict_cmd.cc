@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "src/app/output.h"
 #include "src/app/study.h"
 #include "src/core/params.h"
 #include "src/core/predictor.h"
@@ -17,10 +18,11 @@ nlohmann::json Predict(const std::string& input, double horizon, const std::stri
   if (!(horizon > 0 && horizon <= 10)) {
     FailConfig("--horizon = " + FormatNumber(horizon) + ": out of range; allowed: (0, 10] s");
   }
-  std::error_code ec;
-  if (std::filesystem::equivalent(input, out, ec)) {
-    FailConfig("--out \"" + out + "\": is the input; the prediction would overwrite it");
-  }
+  // PRED.csv and, beside it, PRED.json: neither may be the input.
+  std::filesystem::path json_path(out);
+  json_path.replace_extension(".json");
+  RequireNotAnInput(out, "--out", {{"input", input}});
+  RequireNotAnInput(json_path, "--out (its .json beside it)", {{"input", input}});
   HeaveRecord rec;
   ReadSignal(input, column, &rec.t, &rec.z);
   const size_t n = rec.t.size();
@@ -44,9 +46,8 @@ nlohmann::json Predict(const std::string& input, double horizon, const std::stri
   p.sample_rate = 1.0 / dt;
   SmopaPredictor smopa(p);
   ArPredictor ar(40, p.sample_rate, p.sample_rate, 120.0, 10.0, horizon);
-  std::FILE* f = std::fopen(out.c_str(), "w");
-  if (!f) FailConfig("--out \"" + out + "\": cannot be written");
-  std::fprintf(f, "t,z_pred\n");
+  OutputFile f(out);
+  f.Write("t,z_pred\n");
   const double lock_on = std::min(120.0, 0.2 * (rec.t.back() - rec.t.front()));
   const long shift = std::lround(horizon / dt);
   double es = 0, ed = 0, ea = 0, rms = 0;
@@ -55,9 +56,8 @@ nlohmann::json Predict(const std::string& input, double horizon, const std::stri
   for (size_t i = 0; i < n; ++i) {
     pred_s[i] = smopa.Sample(rec.z[i]).w;
     pred_a[i] = ar.Sample(rec.z[i]);
-    std::fprintf(f, "%.6f,%.9g\n", rec.t[i], pred_s[i]);
+    f.Printf("%.6f,%.9g\n", rec.t[i], pred_s[i]);
   }
-  std::fclose(f);
   for (size_t i = 0; i + shift < n; ++i) {
     if (rec.t[i] - rec.t.front() < lock_on) continue;
     const double future = rec.z[i + shift];
@@ -69,6 +69,12 @@ nlohmann::json Predict(const std::string& input, double horizon, const std::stri
   }
   if (count == 0) FailConfig("input \"" + input + "\": too short for horizon " +
                              FormatNumber(horizon) + " s after the lock-on");
+  // A record that is zero after the lock-on has no error to scale (0 / 0): refused, never
+  // printed as -nan.
+  if (!(rms > 0) || !std::isfinite(es + ed + ea)) {
+    FailConfig("input \"" + input + "\": the heave after the lock-on is " +
+               (rms > 0 ? "not finite" : "zero throughout") + "; nothing to predict");
+  }
   const nlohmann::json result = {{"input", input},
                                  {"column", column.empty() ? "z or crane_tip_z" : column},
                                  {"horizon", horizon},
@@ -79,9 +85,8 @@ nlohmann::json Predict(const std::string& input, double horizon, const std::stri
                                  {"ar", std::sqrt(ea / rms)},
                                  {"modes_hz", smopa.frequencies()}};
   // The error figures beside the prediction: PRED.csv -> PRED.json.
-  std::filesystem::path json_path(out);
-  json_path.replace_extension(".json");
-  std::ofstream(json_path) << result.dump(2) << "\n";
+  f.Commit();
+  WriteOutputFile(json_path, result.dump(2) + "\n");
   return result;
 }
 

@@ -4,7 +4,9 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <sstream>
 
+#include "src/app/output.h"
 #include "src/app/study.h"
 #include "src/core/params.h"
 #include "src/core/predictor.h"
@@ -36,8 +38,8 @@ nlohmann::json PredictionStudy(const std::string& out_dir, bool plots) {
        600},
       {"jonswap", [sea](double t) { return sea->Heave(t).z; }, 1200},
   };
-  fs::create_directories(out_dir);
-  std::ofstream csv(fs::path(out_dir) / "prediction_horizon.csv");
+  MakeOutputFolder(out_dir);
+  std::ostringstream csv;
   csv << "case,horizon,smopa,delayed,ar\n";
   nlohmann::json summary;
   for (const Case& c : cases) {
@@ -48,19 +50,19 @@ nlohmann::json PredictionStudy(const std::string& out_dir, bool plots) {
       if (i == 5) summary[c.name] = {{"smopa", s.smopa}, {"delayed", s.delayed}, {"ar", s.ar}};
     }
   }
-  csv.close();
+  WriteOutputFile(fs::path(out_dir) / "prediction_horizon.csv", csv.str());
   std::vector<TraceRow> trace;
   ScorePredictors(cases[2].heave, 300, 0.5, 20.0, 0.005, 7, 120.0, &trace);
-  std::ofstream tr(fs::path(out_dir) / "prediction_trace.csv");
+  std::ostringstream tr;
   tr << "t,true,measured,predicted,true_future\n";
   for (const TraceRow& r : trace) {
     if (r.t < 200 || r.t > 260) continue;
     tr << r.t << "," << r.truth << "," << r.measured << "," << r.predicted << ","
        << cases[2].heave(r.t + 0.5) << "\n";
   }
-  tr.close();
+  WriteOutputFile(fs::path(out_dir) / "prediction_trace.csv", tr.str());
   if (plots) summary["plots"] = RunPlotScript("plot_prediction.py", {out_dir});
-  std::ofstream(fs::path(out_dir) / "prediction.json") << summary.dump(2) << "\n";
+  WriteOutputFile(fs::path(out_dir) / "prediction.json", summary.dump(2) + "\n");
   return summary;
 }
 

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "src/app/output.h"
 #include "src/core/params.h"
 
 namespace ahc::app {
@@ -194,14 +195,13 @@ std::vector<int> OffscreenRenderer::RenderSegmentation(const mjData* d) {
 // ---- PNG
 
 void WritePng(const std::string& path, const Image& image) {
-  FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) FailConfig("cannot write \"" + path + "\"");
+  OutputFile out(path);  // complete or not there: a full disk leaves no half frame
+  std::FILE* f = out.stream();
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png_create_info_struct(png);
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    std::fclose(f);
-    FailConfig("libpng failed writing \"" + path + "\"");
+    FailOutput(path, "libpng failed");
   }
   png_init_io(png, f);
   png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
@@ -217,7 +217,7 @@ void WritePng(const std::string& path, const Image& image) {
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fclose(f) != 0) FailConfig("cannot write \"" + path + "\"");
+  out.Commit();
 }
 
 // ---- FrameWriter
@@ -239,7 +239,8 @@ FrameWriter::FrameWriter(const mjModel* m, const RenderSettings& s, int threads,
         {"ffmpeg", "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s",
          std::to_string(s.width) + "x" + std::to_string(s.height), "-framerate",
          FormatNumber(fps), "-i", "pipe:0", "-c:v", "libx264", "-preset", "veryfast", "-threads",
-         "1", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", video},
+         "1", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-f", "mp4",
+         video},
         &video_fd_);
     video_failed_ = video_pid_ < 0;
   }

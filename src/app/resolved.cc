@@ -1,5 +1,6 @@
 #include "src/app/resolved.h"
 
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -33,9 +34,11 @@ class Writer {
   // Every attribute of `specs` of a plugin instance, as `prefix` + name (without `strip`).
   void Plugin(const mjModel* m, int instance, std::span<const ParamSpec> specs,
               const std::string& plugin, const std::string& prefix,
-              const std::string& strip = "") {
+              const std::string& strip = "",
+              const std::function<bool(const ParamSpec&)>& keep = nullptr) {
     const ParamSet set = plugin::ReadConfig(m, instance, specs, plugin);
     for (const ParamSpec& spec : specs) {
+      if (keep && !keep(spec)) continue;
       const std::string value = set.ValueText(spec.name);
       if (spec.kind == ParamKind::kText && value.empty()) continue;  // none given
       std::string name(spec.name);
@@ -76,7 +79,15 @@ std::string ResolvedScenarioYaml(const Scenario& s, const mjModel* m, const mjDa
     }
   }
   if (const int v = FirstInstance(m, "ahc.vessel"); v >= 0) {
-    w.Plugin(m, v, SeaStateParams::Specs(), "ahc.vessel", "sea.");
+    // The keys of the sea's own kind and the common ones: another kind's would be moot (and
+    // are refused as a contradiction).
+    const std::string kind =
+        plugin::ReadConfig(m, v, SeaStateParams::Specs(), "ahc.vessel").Text("kind");
+    w.Plugin(m, v, SeaStateParams::Specs(), "ahc.vessel", "sea.", "",
+             [&](const ParamSpec& spec) {
+               const std::string owner = SeaKeyKind(std::string(spec.name));
+               return owner.empty() || owner == kind;
+             });
     // vessel.motion; the RAO table is the model's (model.xml names the run folder's copy).
     const ParamSet motion =
         plugin::ReadConfig(m, v, VesselMotionParams::Specs(), "ahc.vessel");

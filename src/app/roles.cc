@@ -240,6 +240,18 @@ void RequireScoredRoles(const mjModel* m, const char* model_name) {
                "prescribes the vessel's heave (a vessel on a free joint would fall) and there is " +
                "no sea to compensate; add an ahc.vessel instance on the vessel's joint");
   }
+  // The payload's heave from a point that cannot move scores a perfect compensation.
+  if (const int s = RoleSensor(m, Role::kPayload); s >= 0) {
+    const int type = m->sensor_objtype[s], id = m->sensor_objid[s];
+    const int body = type == mjOBJ_SITE ? m->site_bodyid[id]
+                     : type == mjOBJ_BODY || type == mjOBJ_XBODY ? id : -1;
+    if (body >= 0 && m->body_weldid[body] == 0) {
+      FailConfig(std::string("model \"") + model_name + "\": the payload_z sensor \"" +
+                 (mj_id2name(m, mjOBJ_SENSOR, s) ?: "?") + "\" reads a point fixed to the world "
+                 "(body \"" + (mj_id2name(m, mjOBJ_BODY, body) ?: "world") + "\"): it would "
+                 "score a still payload; put it on the payload body");
+    }
+  }
   if (missing.empty()) return;
   FailConfig(std::string("model \"") + model_name + "\": no sensor for the role(s) " + missing +
              " that the metrics need; name a sensor so, or declare <custom><text name=\"" +

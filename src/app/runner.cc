@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <thread>
 #include <utility>
 
@@ -17,6 +18,7 @@
 #include "plugin/config.h"
 #include "src/app/case.h"
 #include "src/app/metrics.h"
+#include "src/app/output.h"
 #include "src/app/renderer.h"
 #include "src/app/resolved.h"
 #include "src/app/roles.h"
@@ -142,12 +144,11 @@ std::string CopyRaoTables(const std::string& xml, const fs::path& out) {
     const std::string name =
         copied == 0 ? "vessel_rao.csv" : "vessel_rao_" + std::to_string(copied) + ".csv";
     ++copied;
-    std::error_code ec;
-    fs::copy_file(value, out / name, fs::copy_options::overwrite_existing, ec);
-    if (ec) {
-      FailConfig("rao_file \"" + std::string(value) +
-                 "\": cannot be copied into the run folder: " + ec.message());
-    }
+    std::ifstream in(value, std::ios::binary);
+    std::stringstream table;
+    table << in.rdbuf();
+    if (!in) FailConfig("rao_file \"" + std::string(value) + "\": cannot be read");
+    WriteOutputFile(out / name, table.str());
     e->SetAttribute("value", name.c_str());
   }
   if (copied == 0) return xml;
@@ -157,33 +158,35 @@ std::string CopyRaoTables(const std::string& xml, const fs::path& out) {
 }
 
 // The run folder's description of the run, written before it steps: the model as it ran, the
-// resolved scenario, the columns' units. What an earlier run left (frames, video) goes first.
+// resolved scenario, the columns' units. What an earlier run left (frames, video) goes first,
+// from a folder with the run marker only (output.h).
 void WriteRunFolder(const Scenario& s, const mjModel* m, const fs::path& out,
                     const std::string& resolved_xml, const std::vector<Column>& cols,
                     bool render) {
-  fs::create_directories(out);
-  fs::remove_all(out / "frames");
-  fs::remove(out / "run.mp4");
-  fs::remove(out / "report.html");
-  fs::remove(out / "metrics.json");  // a run that fails must not leave an earlier one's
-  std::ofstream(out / "model.xml") << RelativeXml(CopyRaoTables(resolved_xml, out), out.string());
+  PrepareRunFolder(out, {"frames", "run.mp4", "report.html", "metrics.json", "timeseries.csv",
+                         "columns.json", "scenario.resolved.yaml", "model.xml"});
+  WriteOutputFile(out / "model.xml", RelativeXml(CopyRaoTables(resolved_xml, out), out.string()));
   {
     DataPtr probe(mj_makeData(m));
     mj_forward(m, probe.get());
-    std::ofstream(out / "scenario.resolved.yaml")
-        << "# Every scenario key of this run, defaults and the model's values included, on the\n"
-        << "# model as it ran (model.xml beside it); rerun with: ahc run scenario.resolved.yaml\n"
-        << "# --out DIR\n"
-        << ResolvedScenarioYaml(s, m, probe.get(), "model.xml");
+    WriteOutputFile(
+        out / "scenario.resolved.yaml",
+        "# Every scenario key of this run, defaults and the model's values included, on the\n"
+        "# model as it ran (model.xml beside it); rerun with: ahc run scenario.resolved.yaml\n"
+        "# --out DIR\n" + ResolvedScenarioYaml(s, m, probe.get(), "model.xml"));
   }
-  if (render) fs::create_directories(out / "frames");
+  std::error_code ec;
+  if (render && !fs::create_directories(out / "frames", ec) && ec) {
+    errno = ec.value();
+    FailOutput(out / "frames", "the folder cannot be created");
+  }
   nlohmann::json units = nlohmann::json::array();
   units.push_back({{"name", "time"}, {"unit", "s"}, {"meaning", "simulated time"}});
   for (const Column& c : cols) {
     const ColumnInfo info = DescribeColumn(m, c);
     units.push_back({{"name", c.name}, {"unit", info.unit}, {"meaning", info.meaning}});
   }
-  std::ofstream(out / "columns.json") << units.dump(2) << "\n";
+  WriteOutputFile(out / "columns.json", units.dump(2) + "\n");
 }
 
 // The overlay of the signals the model has: (labels, values), one line each.
@@ -239,27 +242,26 @@ nlohmann::json FailureMetrics(const Failure& f, const Case& c, const RunOptions&
   return j;
 }
 
-// timeseries.csv: every column, every log.interval.
+// timeseries.csv: every column, every log.interval; complete (Commit) or not there.
 class CsvSink : public Sink {
  public:
-  CsvSink(const fs::path& file, const std::vector<Column>& cols, long every) : every_(every) {
+  CsvSink(const fs::path& file, const std::vector<Column>& cols, long every)
+      : file_(file), every_(every) {
     for (const Column& c : cols) adrs_.push_back(c.adr);
-    csv_ = std::fopen(file.c_str(), "w");
-    if (!csv_) FailConfig("cannot write " + file.string());
-    std::fprintf(csv_, "time");
-    for (const Column& c : cols) std::fprintf(csv_, ",%s", c.name.c_str());
-    std::fprintf(csv_, "\n");
+    file_.Write("time");
+    for (const Column& c : cols) file_.Printf(",%s", c.name.c_str());
+    file_.Write("\n");
   }
-  ~CsvSink() override { std::fclose(csv_); }
   void Sample(long step, double t, const mjData* d) override {
     if (step % every_ != 0) return;
-    std::fprintf(csv_, "%.9g", t);
-    for (int a : adrs_) std::fprintf(csv_, ",%.9g", d->sensordata[a]);
-    std::fprintf(csv_, "\n");
+    file_.Printf("%.9g", t);
+    for (int a : adrs_) file_.Printf(",%.9g", d->sensordata[a]);
+    file_.Write("\n");
   }
+  void Commit() { file_.Commit(); }
 
  private:
-  std::FILE* csv_ = nullptr;
+  OutputFile file_;
   std::vector<int> adrs_;
   long every_;
 };
@@ -334,6 +336,7 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
     if (key == "file") inputs.emplace_back("sea.file", value);
   }
   RequireOutputApartFromInputs(out_dir, "--out", inputs);
+  RequireNotAnInput(out, "--out", inputs);
   const Case c(s);
   const bool render = options.render && s.render;
   // A missing camera or too small an offscreen buffer is refused before the folder is written.
@@ -343,8 +346,8 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   const bool video = render && options.video && OnPath("ffmpeg");
   std::unique_ptr<FrameSink> frames;
   if (render) {
-    frames = std::make_unique<FrameSink>(c, out / "frames", video ? (out / "run.mp4").string()
-                                                                  : std::string());
+    frames = std::make_unique<FrameSink>(
+        c, out / "frames", video ? (out / "run.mp4.partial").string() : std::string());
   }
 
   Metrics metrics(c.model(), s.settle);
@@ -352,8 +355,8 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   double wall = 0;
   nlohmann::json monitor;
   const auto start = std::chrono::steady_clock::now();
+  CsvSink csv(out / "timeseries.csv", cols, c.log_every());
   try {
-    CsvSink csv(out / "timeseries.csv", cols, c.log_every());
     ProgressSink progress(options.progress, s.duration);
     std::vector<Sink*> sinks = {&csv, &metrics_sink, &progress};
     if (frames) sinks.push_back(frames.get());
@@ -368,19 +371,31 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
     } catch (const std::exception&) {  // the failure is the news, not a frame left unwritten
     }
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::ofstream(out / "metrics.json") << FailureMetrics(e.failure(), c, options, wall).dump(2)
-                                        << "\n";
+    csv.Commit();
+    WriteOutputFile(out / "metrics.json",
+                    FailureMetrics(e.failure(), c, options, wall).dump(2) + "\n");
+    if (video) fs::remove(out / "run.mp4.partial");
     throw;
   }
+  csv.Commit();
   RunResult result;
   result.frames = frames ? frames->frames() : 0;
   result.metrics = RunMetrics(metrics, c, options, wall, result.frames);
   result.metrics.update(monitor);
-  std::ofstream(out / "metrics.json") << result.metrics.dump(2) << "\n";
+  WriteOutputFile(out / "metrics.json", result.metrics.dump(2) + "\n");
   if (video && !frames->video_ok()) {
     std::fprintf(stderr, "warning: ffmpeg failed; frames are in %s\n", (out / "frames").c_str());
   }
-  if (video && result.frames <= 1) fs::remove(out / "run.mp4");  // one frame is no video
+  // The video written under a temporary name: in place only whole, and of more than one frame.
+  std::error_code ec;
+  if (video && frames->video_ok() && result.frames > 1) {
+    fs::rename(out / "run.mp4.partial", out / "run.mp4", ec);
+    if (ec) {
+      errno = ec.value();
+      FailOutput(out / "run.mp4", "rename from its temporary");
+    }
+  }
+  if (video) fs::remove(out / "run.mp4.partial", ec);
   if (options.report &&
       RunProgram({PythonPath(), DataDir() + "/scripts/report.py", out.string()}) != 0) {
     std::fprintf(stderr, "warning: report.html not written (scripts/report.py failed; it needs "

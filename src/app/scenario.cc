@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -77,6 +78,9 @@ constexpr ParamSpec kScenarioSpecs[] = {
          "ahc.rope minimum breaking load (when given; 0: from the diameter)"),
     Real("rope.damping_ratio", "1", 0.05, 0.0, 0.5,
          "ahc.rope damping ratio of the fundamental axial mode (when given)"),
+    Real("rope.max_ratio", "1", 4.0, 1.0, 1e9,
+         "ahc.rope: how far a given ea, mass_per_length or mbl may be from the diameter's wire "
+         "rope value, either way (when given)"),
     Real("winch.speed", "m/s", 0.0, -5.0, 5.0, "ahc.winch line speed, + pays out (when given)"),
     Real("winch.start", "s", 0.0, 0.0, 1.0e6, "when the winch starts"),
     Real("winch.stop_length", "m", 0.0, 0.0, 20000.0, "paid-out length where the winch stops"),
@@ -96,6 +100,29 @@ constexpr ParamSpec kScenarioSpecs[] = {
 };
 
 }  // namespace
+
+void LimitYamlSize(const YAML::Node& root, const std::string& what) {
+  // Aliases share nodes: a few hundred bytes can name 10^9 of them. Counted before anything
+  // walks the tree, stopping at the limit.
+  std::vector<YAML::Node> todo{root};
+  long seen = 0;
+  while (!todo.empty()) {
+    const YAML::Node n = todo.back();
+    todo.pop_back();
+    if (++seen > kMaxYamlNodes) {
+      FailConfig(what + ": more than " + std::to_string(kMaxYamlNodes) + " entries once its " +
+                 "aliases (*name) are expanded; a scenario or a campaign has a few hundred");
+    }
+    if (n.IsSequence()) {
+      for (const auto& item : n) todo.push_back(item);
+    } else if (n.IsMap()) {
+      for (const auto& kv : n) {
+        todo.push_back(kv.first);
+        todo.push_back(kv.second);
+      }
+    }
+  }
+}
 
 void RejectDuplicateKeys(const YAML::Node& node, const std::string& prefix) {
   if (node.IsSequence()) {
@@ -220,6 +247,7 @@ Entries CollectEntries(const std::string& yaml_text, const std::vector<std::stri
   Entries entries;
   try {
     const YAML::Node root = YAML::Load(yaml_text);
+    LimitYamlSize(root, "scenario YAML");
     RejectDuplicateKeys(root, "");
     Flatten(root, "", &entries);
   } catch (const YAML::Exception& e) {
@@ -287,7 +315,9 @@ void SetVector(const ParamSet& top, const std::string& key, std::array<const cha
 }
 
 // The plugin attributes the scenario overrides: controller, MRU, payload; the open-loop valve.
-void ReadOverrides(const ParamSet& top, Scenario* s) {
+// off_by_override: a --set controller.kind=off on a scenario that measures through an MRU (the
+// same run uncompensated): its mru.* keys are moot, not a contradiction, and are left out.
+void ReadOverrides(const ParamSet& top, bool off_by_override, Scenario* s) {
   if (top.IsSet("controller.kind")) s->controller.emplace_back("kind", top.Text("controller.kind"));
   if (top.IsSet("controller.prediction")) {
     s->controller.emplace_back("prediction", top.Text("controller.prediction"));
@@ -296,11 +326,11 @@ void ReadOverrides(const ParamSet& top, Scenario* s) {
   bool mru = false;
   for (const char* key : {"delay", "noise", "kind", "highpass_period", "angle_noise"}) {
     const std::string name = std::string("mru.") + key;
-    if (!top.IsSet(name)) continue;
+    if (!top.IsSet(name) || off_by_override) continue;
     mru = true;
     s->controller.emplace_back(std::string("mru_") + key, top.ValueText(name));
   }
-  if (top.IsSet("mru.position")) {
+  if (top.IsSet("mru.position") && !off_by_override) {
     mru = true;
     SetVector(top, "mru.position", {"mru_x", "mru_y", "mru_z"}, &s->controller);
   }
@@ -314,7 +344,8 @@ void ReadOverrides(const ParamSet& top, Scenario* s) {
   }
   if (top.IsSet("payload.mass")) s->payload.emplace_back("mass", top.ValueText("payload.mass"));
   if (top.IsSet("rope.length")) s->rope.emplace_back("length", top.ValueText("rope.length"));
-  for (const char* key : {"segments", "diameter", "ea", "mass_per_length", "mbl", "damping_ratio"}) {
+  for (const char* key :
+       {"segments", "diameter", "ea", "mass_per_length", "mbl", "damping_ratio", "max_ratio"}) {
     const std::string name = std::string("rope.") + key;
     if (top.IsSet(name)) s->rope.emplace_back(key, top.ValueText(name));
   }
@@ -356,12 +387,21 @@ void ReadOverrides(const ParamSet& top, Scenario* s) {
 }
 
 // The sea section, validated as a whole (cross-checks) even though the model applies it; a
-// file's path resolved and its record checked to cover the run.
-void ReadSea(const ParamSet& sea, const std::string& base_dir, Scenario* s) {
+// file's path resolved and its record checked to cover the run. A --set sea.kind=... switches the
+// sea: the file's keys of another kind are moot and left out (the same keys in one source
+// contradict each other: Case refuses them).
+void ReadSea(const ParamSet& sea, const std::string& base_dir, const std::set<std::string>& set_keys,
+             Scenario* s) {
   SeaStateParams sea_params = SeaStateParams::From(sea);
   std::error_code ec;
+  const bool kind_set = set_keys.count("sea.kind") > 0;
   for (const ParamSpec& spec : SeaStateParams::Specs()) {
     if (!sea.IsSet(spec.name)) continue;
+    const std::string owner = SeaKeyKind(std::string(spec.name));
+    if (kind_set && !owner.empty() && owner != sea.Text("kind") &&
+        !set_keys.count("sea." + std::string(spec.name))) {
+      continue;
+    }
     std::string value = sea.ValueText(spec.name);
     if (spec.name == "file") {
       fs::path f = value;
@@ -375,8 +415,8 @@ void ReadSea(const ParamSet& sea, const std::string& base_dir, Scenario* s) {
   }
   if (sea_params.kind == SeaStateParams::Kind::kFile && sea.IsSet("file")) {
     const HeaveRecord rec = HeaveRecord::Read(sea_params.file, "sea.file");  // malformed rows
-    rec.CheckPlausible(sea.Text("file"), "sea.file", sea_params.file_max_velocity,
-                       sea_params.file_max_acceleration);
+    rec.CheckPlausible(sea.Text("file"), "sea.file", sea_params.max_velocity,
+                       sea_params.max_acceleration);
     if (rec.t.back() < s->duration) {
       FailConfig("sea.file = \"" + sea.Text("file") + "\": record ends at t = " +
                  FormatNumber(rec.t.back()) + " s, before duration = " +
@@ -415,6 +455,12 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   ParamSet hydro(PayloadHydroParams::Specs(), "payload.");
   ParamSet vessel(VesselMotionParams::Specs(), "vessel.");
   ParamSet monitor(ValidityParams::Specs(), "monitor.");
+  bool off_by_override = false;
+  std::set<std::string> set_keys;  // the keys the overrides give
+  for (const std::string& o : overrides) {
+    off_by_override |= o == "controller.kind=off";
+    set_keys.insert(o.substr(0, o.find('=')));
+  }
   for (const auto& [key, value] : CollectEntries(yaml_text, overrides)) {
     if (key.rfind("monitor.", 0) == 0 && monitor.Has(key.substr(8))) {
       monitor.Set(key.substr(8), value);
@@ -449,8 +495,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   Scenario s;
   s.model = ModelPath(top, base_dir);
   ReadRun(top, &s);
-  ReadOverrides(top, &s);
-  ReadSea(sea, base_dir, &s);
+  ReadOverrides(top, off_by_override, &s);
+  ReadSea(sea, base_dir, set_keys, &s);
   ReadVessel(vessel, base_dir, &s);
   s.monitor = ValidityParams::From(monitor);
   for (const ParamSpec& spec : ValidityParams::Specs()) {

@@ -67,6 +67,11 @@ struct Scenario {
 // Throws ConfigError naming the key, the value and the allowed range.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides);
 
+// Refuses (ConfigError, `what` naming the file) a YAML tree of more than kMaxYamlNodes nodes with
+// its aliases expanded: an alias bomb of a few hundred bytes is refused at once.
+inline constexpr long kMaxYamlNodes = 100000;
+void LimitYamlSize(const YAML::Node& root, const std::string& what);
+
 // Same, from YAML text; paths resolve against base_dir.
 // YAML keys are unique, but yaml-cpp keeps both copies of a repeated one and a lookup silently
 // takes one: refuses a repeated key anywhere in the tree, naming it and both positions.

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "plugin/config.h"
 #include "src/app/model.h"
 #include "src/app/monitor.h"
+#include "src/app/output.h"
 #include "src/app/roles.h"
 #include "src/app/study.h"
 #include "src/core/fatigue.h"
@@ -175,10 +177,9 @@ nlohmann::json SplashZoneStudy(const std::string& out_dir, const SplashOptions& 
     if (!e.empty()) FailConfig(e);
   }
 
-  fs::create_directories(out_dir);
+  MakeOutputFolder(out_dir);
   const fs::path csv_path = fs::path(out_dir) / "splash_zone.csv";
-  std::ofstream csv(csv_path);
-  if (!csv) FailConfig("cannot write " + csv_path.string());
+  std::ostringstream csv;
   csv << "hs,compensation,seeds,tension_max,tension_min,slack_events,snap_events,"
          "snap_tension_max,dnv_tension_max,dnv_tension_min,dnv_slack\n";
   nlohmann::json rows = nlohmann::json::array();
@@ -202,14 +203,13 @@ nlohmann::json SplashZoneStudy(const std::string& out_dir, const SplashOptions& 
         if (!r.series.empty()) {
           char name[64];
           std::snprintf(name, sizeof(name), "splash_hs%g_%s.csv", hs, on ? "on" : "off");
-          std::ofstream ts(fs::path(out_dir) / name);
-          ts << "time,payload_tension,cable_tension,submerged,slam_force,water_elevation\n";
+          OutputFile ts(fs::path(out_dir) / name);
+          ts.Write("time,payload_tension,cable_tension,submerged,slam_force,water_elevation\n");
           for (const auto& row : r.series) {
-            char line[256];
-            std::snprintf(line, sizeof(line), "%.3f,%.9g,%.9g,%.6g,%.9g,%.6g\n", row[0], row[1],
-                          row[2], row[3], row[4], row[5]);
-            ts << line;
+            ts.Printf("%.3f,%.9g,%.9g,%.6g,%.9g,%.6g\n", row[0], row[1], row[2], row[3], row[4],
+                      row[5]);
           }
+          ts.Commit();
         }
       }
       SplashInputs in;
@@ -239,7 +239,7 @@ nlohmann::json SplashZoneStudy(const std::string& out_dir, const SplashOptions& 
                       {"dnv_crane_tip_acceleration", in.crane_tip_acceleration}});
     }
   }
-  csv.close();
+  WriteOutputFile(csv_path, csv.str());
   nlohmann::json s;
   s["rows"] = rows;
   s["tp"] = o.tp;
@@ -251,7 +251,7 @@ nlohmann::json SplashZoneStudy(const std::string& out_dir, const SplashOptions& 
   s["static_water"] = water.WeightIn(mass, g, -10);
   s["payload_mass"] = mass;
   s["added_mass"] = water.payload.FullAddedMass(water.water.density);
-  std::ofstream(fs::path(out_dir) / "splash_zone.json") << s.dump(2) << "\n";
+  WriteOutputFile(fs::path(out_dir) / "splash_zone.json", s.dump(2) + "\n");
   if (plots) {
     std::string hs_list;
     for (double hs : o.hs) hs_list += (hs_list.empty() ? "" : ",") + FormatNumber(hs);

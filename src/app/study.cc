@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include "src/core/double_integrator.h"
+#include "src/app/output.h"
 #include "src/core/params.h"
 
 
@@ -45,11 +46,10 @@ nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots) {
   Problem longer = p;
   longer.t_end = 1.0;
   const Trajectory b1 = SimulateVs(longer, g, 1e-5);
-  fs::create_directories(out_dir);
+  MakeOutputFolder(out_dir);
   const fs::path csv_path = fs::path(out_dir) / "double_integrator.csv";
-  std::FILE* csv = std::fopen(csv_path.c_str(), "w");
-  if (!csv) FailConfig("cannot write " + csv_path.string());
-  std::fprintf(csv, "t,x_d,x1_A,x2_A,u_A,x1_B,x2_B,u_B,x1_ideal,x2_ideal\n");
+  OutputFile csv(csv_path);
+  csv.Write("t,x_d,x1_A,x2_A,u_A,x1_B,x2_B,u_B,x1_ideal,x2_ideal\n");
   double err_a = 0, err_b = 0;
   int n = 0;
   for (int i = 0; i <= 2000; ++i) {
@@ -58,19 +58,19 @@ nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots) {
     if (t <= p.t_end + 1e-12) {
       const double xi = Sample(ideal, ideal.x1, t);
       const double xa = Sample(a, a.x1, t);
-      std::fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,", t, TargetAt(t).x, xa, Sample(a, a.x2, t),
-                   Sample(a, a.u, t));
+      csv.Printf("%.6f,%.9g,%.9g,%.9g,%.9g,", t, TargetAt(t).x, xa, Sample(a, a.x2, t),
+                 Sample(a, a.u, t));
       err_a += (xa - xi) * (xa - xi);
       err_b += (xb - xi) * (xb - xi);
       ++n;
-      std::fprintf(csv, "%.9g,%.9g,%.9g,%.9g,%.9g\n", xb, Sample(b1, b1.x2, t),
-                   Sample(b1, b1.u, t), xi, Sample(ideal, ideal.x2, t));
+      csv.Printf("%.9g,%.9g,%.9g,%.9g,%.9g\n", xb, Sample(b1, b1.x2, t), Sample(b1, b1.u, t),
+                 xi, Sample(ideal, ideal.x2, t));
     } else {  // A and the ideal are the paper's, over its window
-      std::fprintf(csv, "%.6f,%.9g,nan,nan,nan,%.9g,%.9g,%.9g,nan,nan\n", t, TargetAt(t).x, xb,
-                   Sample(b1, b1.x2, t), Sample(b1, b1.u, t));
+      csv.Printf("%.6f,%.9g,nan,nan,nan,%.9g,%.9g,%.9g,nan,nan\n", t, TargetAt(t).x, xb,
+                 Sample(b1, b1.x2, t), Sample(b1, b1.u, t));
     }
   }
-  std::fclose(csv);
+  csv.Commit();
   nlohmann::json s;
   s["rms_error_to_ideal_A"] = std::sqrt(err_a / n);  // over the paper's window
   s["rms_error_to_ideal_B"] = std::sqrt(err_b / n);
@@ -92,7 +92,7 @@ nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots) {
   s["tracking_error_B_after_0.85s"] = late;
   s["tracking_within_2mm_B_from"] = resumed;  // and stays within 2 mm to 1 s
   s["t_end"] = longer.t_end;
-  std::ofstream(fs::path(out_dir) / "double_integrator.json") << s.dump(2) << "\n";
+  WriteOutputFile(fs::path(out_dir) / "double_integrator.json", s.dump(2) + "\n");
   if (plots) s["plots"] = RunPlotScript("plot_double_integrator.py", {csv_path.string(), out_dir});
   return s;
 }
@@ -161,6 +161,18 @@ nlohmann::json IdealStudy(const std::string& input, const std::string& out_dir,
     FailConfig("--settle = " + FormatNumber(o.settle) + " s: must be in [0, " +
                FormatNumber(span) + ") s for this record");
   }
+  // The QP's size is the record's span over dt: bounded before anything is allocated.
+  if (span / o.dt > kIdealMaxSamples) {
+    FailConfig("--input \"" + input + "\": spans " + FormatNumber(span) + " s, " +
+               FormatFigure(span / o.dt) + " samples at --dt " + FormatNumber(o.dt) +
+               " s; allowed: at most " + FormatFigure(kIdealMaxSamples) +
+               " (a longer --dt, or a shorter record)");
+  }
+  namespace fs = std::filesystem;
+  const fs::path csv_path = fs::path(out_dir) / "ideal.csv";
+  const fs::path json_path = fs::path(out_dir) / "ideal.json";
+  RequireNotAnInput(csv_path, "--out", {{"input", input}});
+  RequireNotAnInput(json_path, "--out", {{"input", input}});
   // Resample (linear) every dt from the record's start.
   std::vector<double> w, ts;
   size_t j = 0;
@@ -179,17 +191,14 @@ nlohmann::json IdealStudy(const std::string& input, const std::string& out_dir,
   const IdealResult r = IdealTracking(w, o.dt, b);
   size_t first = 0;
   while (first < ts.size() && ts[first] - ts.front() < o.settle) ++first;
-  namespace fs = std::filesystem;
-  fs::create_directories(out_dir);
-  const fs::path csv_path = fs::path(out_dir) / "ideal.csv";
-  std::FILE* csv = std::fopen(csv_path.c_str(), "w");
-  if (!csv) FailConfig("cannot write " + csv_path.string());
-  std::fprintf(csv, "t,w,x,v,a\n");
+  MakeOutputFolder(out_dir);
+  OutputFile csv(csv_path);
+  csv.Write("t,w,x,v,a\n");
   for (size_t i = 0; i < ts.size(); ++i) {
-    std::fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g\n", ts[i], w[i], r.x[i], r.v[i],
-                 i < r.a.size() ? r.a[i] : 0.0);
+    csv.Printf("%.6f,%.9g,%.9g,%.9g,%.9g\n", ts[i], w[i], r.x[i], r.v[i],
+               i < r.a.size() ? r.a[i] : 0.0);
   }
-  std::fclose(csv);
+  csv.Commit();
   nlohmann::json s;
   s["heave_reduction"] = HeaveReduction(w, r.x, first);
   s["settle"] = o.settle;
@@ -200,7 +209,7 @@ nlohmann::json IdealStudy(const std::string& input, const std::string& out_dir,
   s["acceleration_bound"] = o.acceleration_bound;
   s["objective"] = r.objective;
   s["input"] = input;
-  std::ofstream(fs::path(out_dir) / "ideal.json") << s.dump(2) << "\n";
+  WriteOutputFile(json_path, s.dump(2) + "\n");
   return s;
 }
 

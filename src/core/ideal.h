@@ -25,6 +25,10 @@ struct IdealResult {
   double objective = 0;         // sum (w + 2x)^2 [m^2]
 };
 
+// The largest problem solved: samples of w (10 h at 0.05 s; each sample is three variables and
+// a few constraints of the QP).
+inline constexpr double kIdealMaxSamples = 720000;
+
 // w sampled every dt from t = 0. Throws std::runtime_error if Ipopt fails.
 IdealResult IdealTracking(const std::vector<double>& w, double dt, const IdealBounds& bounds);
 

@@ -41,12 +41,17 @@ constexpr ParamSpec kSeaSpecs[] = {
          "vessel motion six_dof: direction the waves travel toward, in the vessel frame, "
          "counter-clockwise from the bow (0 following, 90 beam waves from starboard, 180 head)"),
     Text("file", "", "file: path of a t,z CSV of crane-tip heave [s, m]"),
-    // A vessel's heave stays far inside these; a record beyond them is a unit or logging error.
-    // The upper ends switch the checks off, for a deliberately violent record.
-    Real("file_max_velocity", "m/s", 10.0, 0.01, 1e12,
-         "file: largest heave rate between samples accepted as plausible"),
-    Real("file_max_acceleration", "m/s^2", 20.0, 0.01, 1e15,
-         "file: largest heave acceleration (second difference) accepted as plausible"),
+    // A vessel's heave stays far inside these; a sea beyond them is a unit or logging error, or
+    // not a sea. The upper ends switch the checks off, for a deliberately violent motion.
+    Real("max_velocity", "m/s", 10.0, 0.01, 1e12,
+         "largest heave rate accepted as plausible: a file's between samples, a regular or "
+         "irregular sea's over its start and first periods"),
+    Real("max_acceleration", "m/s^2", 20.0, 0.01, 1e15,
+         "largest heave acceleration accepted as plausible (a file's second difference; the "
+         "start-up included: ramp 0 on a sea that starts moving is a jump)"),
+    Real("max_steepness", "1", 1.0 / 7.0, 0.01, 100.0,
+         "irregular: largest Hs / lambda_p (lambda_p = g Tp^2 / (2 pi), deep water) accepted: "
+         "1/7, the breaking limit; DNV-RP-C205 3.5.5 designs for 1/15 to 1/10"),
 };
 
 }  // namespace
@@ -69,6 +74,29 @@ void SeaRamp(double t, double duration, double* r, double* rd, double* rdd) {
   *rdd = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (duration * duration);
 }
 
+
+std::string SeaKeyKind(const std::string& key) {
+  if (key == "amplitude" || key == "period") return "regular";
+  if (key == "file") return "file";
+  for (const char* k : {"hs", "tp", "gamma", "sigma_a", "sigma_b", "seed", "components",
+                        "band_low", "band_high", "rao_peak_period", "rao_peak", "swell_hs",
+                        "swell_tp", "swell_gamma", "max_steepness"}) {
+    if (key == k) return "irregular";
+  }
+  return "";
+}
+
+void CheckSteepness(const std::string& prefix, const char* hs_key, double hs, const char* tp_key,
+                    double tp, double max_steepness) {
+  const double wavelength = kStandardGravity * tp * tp / (2.0 * kPi);
+  if (hs / wavelength <= max_steepness) return;
+  FailConfig(prefix + hs_key + " = " + FormatNumber(hs) + " m with " + prefix + tp_key + " = " +
+             FormatNumber(tp) + " s: steepness Hs / lambda_p = " + FormatFigure(hs / wavelength) +
+             " (lambda_p = g Tp^2 / 2 pi = " + FormatFigure(wavelength) + " m) is past " +
+             prefix + "max_steepness = " + FormatFigure(max_steepness) + ": such a sea breaks "
+             "(at most Hs " + FormatFigure(max_steepness * wavelength) + " m at this Tp); raise "
+             "the bound if you mean it");
+}
 
 SeaStateParams SeaStateParams::From(const ParamSet& set) {
   SeaStateParams p;
@@ -93,14 +121,19 @@ SeaStateParams SeaStateParams::From(const ParamSet& set) {
   p.ramp = set.Real("ramp");
   p.direction = set.Real("direction") * kPi / 180.0;
   p.file = set.Text("file");
-  p.file_max_velocity = set.Real("file_max_velocity");
-  p.file_max_acceleration = set.Real("file_max_acceleration");
+  p.max_velocity = set.Real("max_velocity");
+  p.max_acceleration = set.Real("max_acceleration");
+  p.max_steepness = set.Real("max_steepness");
   if (p.kind == Kind::kFile && p.file.empty()) {
     FailConfig(set.prefix() + "file = \"\": kind is file, so a path to a t,z CSV is required");
   }
   if (p.band_high <= p.band_low) {
     FailConfig(set.prefix() + "band_high = " + FormatNumber(p.band_high) +
                ": must exceed band_low = " + FormatNumber(p.band_low));
+  }
+  if (p.kind == Kind::kIrregular) {
+    CheckSteepness(set.prefix(), "hs", p.hs, "tp", p.tp, p.max_steepness);
+    CheckSteepness(set.prefix(), "swell_hs", p.swell_hs, "swell_tp", p.swell_tp, p.max_steepness);
   }
   return p;
 }
@@ -157,7 +190,7 @@ void HeaveRecord::CheckPlausible(const std::string& path, const std::string& wha
       FailConfig(file + "heave rate " + FormatFigure(v) + " m/s between t = " +
                  FormatFigure(t[i - 1], 8) + " and " + FormatFigure(t[i], 8) + " s (z " +
                  FormatFigure(z[i - 1], 8) + " -> " + FormatFigure(z[i], 8) + " m) exceeds " +
-                 what.substr(0, what.find('.') + 1) + "file_max_velocity = " +
+                 what.substr(0, what.find('.') + 1) + "max_velocity = " +
                  FormatNumber(max_velocity) + " m/s: not a vessel's heave (a unit or logging "
                  "error?); raise the bound if the record is right");
     }
@@ -166,7 +199,7 @@ void HeaveRecord::CheckPlausible(const std::string& path, const std::string& wha
       if (!(std::abs(a) <= max_acceleration)) {
         FailConfig(file + "heave acceleration " + FormatFigure(a) + " m/s^2 around t = " +
                    FormatFigure(t[i - 1], 8) + " s exceeds " + what.substr(0, what.find('.') + 1) +
-                   "file_max_acceleration = " + FormatNumber(max_acceleration) +
+                   "max_acceleration = " + FormatNumber(max_acceleration) +
                    " m/s^2: not a vessel's heave (a step, spike or noise?); smooth the record "
                    "or raise the bound");
       }
@@ -206,8 +239,8 @@ SeaState::SeaState(const SeaStateParams& params) : params_(params) {
     }
     case SeaStateParams::Kind::kFile: {
       record_ = HeaveRecord::Read(params_.file, "sea.file");
-      record_.CheckPlausible(params_.file, "sea.file", params_.file_max_velocity,
-                             params_.file_max_acceleration);
+      record_.CheckPlausible(params_.file, "sea.file", params_.max_velocity,
+                             params_.max_acceleration);
       // Natural cubic spline moments (Thomas algorithm on the tridiagonal system).
       const auto& t = record_.t;
       const auto& z = record_.z;
@@ -277,6 +310,43 @@ HeaveSample SeaState::Raw(double t) const {
       break;
   }
   return s;
+}
+
+void SeaState::CheckMotion(double dt) const {
+  const HeaveSample start = Heave(0.0);
+  const std::string ramp = "sea.ramp = " + FormatNumber(params_.ramp) + " s";
+  // From rest at z = 0 to the sea's start in one step dt: the acceleration of that jump.
+  const double jump = std::max(2.0 * std::abs(start.z) / (dt * dt), std::abs(start.zd) / dt);
+  if (jump > params_.max_acceleration) {
+    FailConfig(ramp + ": the sea starts at z = " + FormatFigure(start.z) + " m, z' = " +
+               FormatFigure(start.zd) + " m/s, where the vessel rests at z = 0: it would jump "
+               "there in one " + FormatNumber(dt) + " s step (" + FormatFigure(jump) +
+               " m/s^2, past sea.max_acceleration = " + FormatNumber(params_.max_acceleration) +
+               " m/s^2); give a ramp (the default 10 s) or a record that starts at rest");
+  }
+  // Over the ramp and three peak periods (a file: its first 120 s), 20 samples a period of its
+  // fastest component.
+  const bool irregular = params_.kind == SeaStateParams::Kind::kIrregular;
+  const bool file = params_.kind == SeaStateParams::Kind::kFile;
+  const double slow = irregular ? params_.tp : params_.period;
+  const double fast = irregular ? params_.tp / params_.band_high : params_.period;
+  const double span = file ? std::min(end_time(), params_.ramp + 120.0)
+                           : params_.ramp + 3.0 * slow;
+  const int n = file ? 4000 : std::clamp(static_cast<int>(20.0 * span / fast), 100, 20000);
+  for (int i = 0; i <= n; ++i) {
+    const double t = span * i / n;
+    const HeaveSample h = Heave(t);
+    const bool too_fast = !(std::abs(h.zd) <= params_.max_velocity);
+    if (!too_fast && std::abs(h.zdd) <= params_.max_acceleration) continue;
+    FailConfig(std::string("sea: the heave reaches ") +
+               (too_fast ? "a rate of " + FormatFigure(h.zd) + " m/s, past sea.max_velocity = " +
+                           FormatNumber(params_.max_velocity) + " m/s"
+                     : "an acceleration of " + FormatFigure(h.zdd) +
+                           " m/s^2, past sea.max_acceleration = " +
+                           FormatNumber(params_.max_acceleration) + " m/s^2") +
+               ", at t = " + FormatFigure(t) + " s (" + ramp + "): no vessel heaves so; a "
+               "longer ramp, a smaller or slower sea, or raise the bound if you mean it");
+  }
 }
 
 HeaveSample SeaState::Heave(double t) const {

@@ -42,12 +42,25 @@ struct SeaStateParams {
   double ramp = 0;             // [s]
   double direction = kHeadSea;  // [rad] six-DOF motion: waves travel toward (vessel frame)
   std::string file;
-  double file_max_velocity = 10;       // [m/s] plausibility of a file record
-  double file_max_acceleration = 20;   // [m/s^2]
+  double max_velocity = 10;      // [m/s] plausibility of the heave (any kind)
+  double max_acceleration = 20;  // [m/s^2]
+  double max_steepness = 1.0 / 7.0;  // [1] irregular: Hs / lambda_p
 
   static std::span<const ParamSpec> Specs();
   static SeaStateParams From(const ParamSet& set);  // also checks cross-parameter rules
 };
+
+// The kind of sea a sea.* key belongs to ("regular", "irregular" or "file"), "" for a key of every
+// kind (kind, ramp, direction, the plausibility bounds).
+std::string SeaKeyKind(const std::string& key);
+
+// Standard gravity [m/s^2]: the wavelength of a period, for the plausibility checks.
+inline constexpr double kStandardGravity = 9.80665;
+
+// Refuses (ConfigError, keys named with `prefix`) a sea of significant height hs [m] at peak
+// period tp [s] steeper than max_steepness (Hs / lambda_p, deep-water lambda_p = g Tp^2 / 2 pi).
+void CheckSteepness(const std::string& prefix, const char* hs_key, double hs, const char* tp_key,
+                    double tp, double max_steepness);
 
 struct HeaveSample {
   double z = 0;    // [m]
@@ -81,6 +94,11 @@ struct HeaveRecord {
 class SeaState {
  public:
   explicit SeaState(const SeaStateParams& params);  // throws ConfigError
+  // Refuses (ConfigError) a heave no vessel has, as the vessel gets it from rest at z = 0: its
+  // start (z and z' at t = 0 taken up from rest in one step dt [s]: a sea that starts moving
+  // with ramp 0 is a jump) and its rate and acceleration over the ramp and the first periods,
+  // against max_velocity and max_acceleration. The scene's vessel (ahc.vessel) calls it.
+  void CheckMotion(double dt) const;
 
   HeaveSample Heave(double t) const;  // crane-tip heave, ramp included
   double WaveElevation(double t) const;  // irregular only: elevation at the vessel, no ramp

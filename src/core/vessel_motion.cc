@@ -21,6 +21,12 @@ constexpr ParamSpec kMotionSpecs[] = {
     Text("rao_file", "",
          "six_dof: displacement-RAO table, CSV (plugin/README.md, \"RAO tables\"), relative to the "
          "model's folder"),
+    // A ship's displacement RAOs stay well inside these (heave near 1 m/m for long waves, roll
+    // some deg/m at its resonance); a table beyond them is a unit error or not a ship.
+    Real("rao_max_translation", "m/m", 5.0, 0.1, 100.0,
+         "six_dof: largest surge, sway or heave RAO amplitude accepted as plausible"),
+    Real("rao_max_rotation", "deg/m", 30.0, 0.1, 100.0,
+         "six_dof: largest roll, pitch or yaw RAO amplitude accepted as plausible"),
 };
 
 constexpr ParamSpec kRemoteSpecs[] = {
@@ -66,6 +72,8 @@ VesselMotionParams VesselMotionParams::From(const ParamSet& set) {
   VesselMotionParams p;
   p.motion = set.Text("motion") == "six_dof" ? Motion::kSixDof : Motion::kHeave;
   p.rao_file = set.Text("rao_file");
+  p.rao_max_translation = set.Real("rao_max_translation");
+  p.rao_max_rotation = set.Real("rao_max_rotation");
   if (p.motion == Motion::kSixDof && p.rao_file.empty()) {
     FailConfig(set.prefix() + "rao_file = \"\": motion is six_dof, so an RAO table is required "
                "(the supply vessel's: models/rao/supply_vessel.csv)");
@@ -180,6 +188,25 @@ RaoTable RaoTable::Parse(std::istream& in, const std::string& path, const std::s
   return t;
 }
 
+void RaoTable::CheckPlausible(const std::string& what, double max_translation,
+                              double max_rotation_deg) const {
+  const size_t nd = directions_.size();
+  for (size_t k = 0; k < values_.size(); ++k) {
+    for (int j = 0; j < kDofs; ++j) {
+      const double amp = std::abs(values_[k][j]) / (j < 3 ? 1.0 : kDeg);
+      const double limit = j < 3 ? max_translation : max_rotation_deg;
+      if (amp <= limit) continue;
+      const char* unit = j < 3 ? "m/m" : "deg/m";
+      FailConfig(what + ": the " + kDofNames[j] + " RAO at period " +
+                 FormatNumber(periods_[k / nd]) + " s, direction " +
+                 FormatFigure(directions_[k % nd] / kDeg) + " deg is " + FormatFigure(amp) + " " +
+                 unit + ", past vessel.rao_max_" + (j < 3 ? "translation" : "rotation") + " = " +
+                 FormatNumber(limit) + " " + unit + ": no ship moves so (a unit error?); raise "
+                 "the bound if the table is right");
+    }
+  }
+}
+
 Rao6 RaoTable::At(double period, double direction) const {
   // Period: clamped to the table, linear between rows.
   const size_t np = periods_.size(), nd = directions_.size();
@@ -222,6 +249,11 @@ VesselMotion::VesselMotion(const SeaState& sea, const RaoTable& raos, double dir
   if (sea.params().kind == SeaStateParams::Kind::kFile) {
     FailConfig("sea.kind = file with vessel motion six_dof: a t,z record gives heave only; use "
                "kind regular or irregular (the six motions follow from the RAO table)");
+  }
+  // A regular sea's amplitude is the wave's here: its height over its deep-water length.
+  if (sea.params().kind == SeaStateParams::Kind::kRegular) {
+    CheckSteepness("sea.", "amplitude (x 2, the wave height)", 2.0 * sea.params().amplitude,
+                   "period", sea.params().period, sea.params().max_steepness);
   }
   for (const WaveComponent& w : sea.SurfaceComponents()) {
     Component c{w.omega, w.phase, raos.At(2 * kPi / w.omega, direction)};

@@ -44,6 +44,10 @@ class RaoTable {
   // periods outside the table take its end values. direction in rad.
   Rao6 At(double period, double direction) const;
 
+  // Refuses (ConfigError, `what` naming the table) an amplitude past the bounds [m/m], [deg/m].
+  void CheckPlausible(const std::string& what, double max_translation,
+                      double max_rotation_deg) const;
+
   const std::vector<double>& periods() const { return periods_; }
   const std::vector<double>& directions() const { return directions_; }  // [rad]
 
@@ -56,6 +60,8 @@ struct VesselMotionParams {
   enum class Motion { kHeave, kSixDof };
   Motion motion = Motion::kHeave;
   std::string rao_file;  // six_dof: the RAO table
+  double rao_max_translation = 5;  // [m/m] plausibility of the table
+  double rao_max_rotation = 30;    // [deg/m]
   static std::span<const ParamSpec> Specs();
   static VesselMotionParams From(const ParamSet& set);
 };

@@ -38,6 +38,10 @@ constexpr ParamSpec kWireRopeSpecs[] = {
          "in water: Morison drag coefficient across the rope, on its diameter (stranded wire)"),
     Real("tangential_drag", "1", 0.01, 0.0, 1.0,
          "in water: skin-friction drag coefficient along the rope, on its circumference pi d"),
+    Real("max_ratio", "1", 4.0, 1.0, 1e9,
+         "a given ea, mass_per_length or mbl may differ from the diameter's 6x36 IWRC value by at "
+         "most this factor either way (a rope beyond is no rope of that diameter: a unit error?); "
+         "raise it for a rope of another make"),
 };
 
 }  // namespace
@@ -57,6 +61,21 @@ WireRopeParams WireRopeParams::From(const ParamSet& s) {
   p.segments = static_cast<int>(s.Integer("segments"));
   p.normal_drag = s.Real("normal_drag");
   p.tangential_drag = s.Real("tangential_drag");
+  const double ratio = s.Real("max_ratio");
+  auto plausible = [&](const char* key, double catalogue, const char* unit) {
+    const double v = s.Real(key);
+    if (v == 0 || (v <= ratio * catalogue && v * ratio >= catalogue)) return;
+    FailConfig(s.prefix() + key + " = " + FormatNumber(v) + " " + unit + ": a " +
+               FormatNumber(p.diameter * 1e3) + " mm wire rope has about " +
+               FormatFigure(catalogue) + " " + unit + " (6x36 IWRC), and this is " +
+               FormatFigure(v > catalogue ? v / catalogue : catalogue / v) + " times " +
+               (v > catalogue ? "that" : "less") + "; allowed: within " + s.prefix() +
+               "max_ratio = " + FormatNumber(ratio) + " of it, either way (raise it for a rope "
+               "of another make)");
+  };
+  plausible("ea", kEaFactor * d2, "N");
+  plausible("mass_per_length", kMassFactor * d2, "kg/m");
+  plausible("mbl", kMblFactor * d2, "N");
   return p;
 }
 
