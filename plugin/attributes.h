@@ -138,7 +138,7 @@ inline constexpr QuantitySpec kCylinderQuantities[] = {
      "SMOPA's prediction one delay ahead (heave_source = joint: heave_input)"},
     {CylinderQuantity::kFault, "fault", "1",
      "detected fault: 0 none, 1 supply lost, 2 valve stuck, 3 MRU frozen, 4 MRU lost, "
-     "5 tension sensor lost (src/core/faults.h)"},
+     "5 tension sensor lost, 6 control lost (src/core/faults.h)"},
 };
 inline constexpr int kCylinderQuantityCount = std::size(kCylinderQuantities);
 // The quantities the controller gives (NaN on a cylinder without one: open loop).

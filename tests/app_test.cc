@@ -485,6 +485,44 @@ TEST(Runner, OpenLoopValveRunsTheRodIntoItsStops) {
 namespace ahc::app {
 namespace {
 
+// metrics.ideal: the offline optimum on the run's own heave. In range (0.2 m / 8 s: x = -w/2
+// is within every bound from rest) it removes the whole heave; over range (0.4 m: twice the
+// velocity bound) it is what `ahc study ideal` finds on the run's logged heave, another path to
+// the same QP; the run never beats it. Without a controller there are no bounds: null.
+TEST(Runner, IdealInEveryRunIsTheOfflineOptimumOfItsOwnHeave) {
+  const nlohmann::json in = RunRegular("ideal_in", "metrics:\n  ideal: on\n");
+  const double ideal_in = in["ideal_reduction"], run_in = in["heave_reduction"];
+  EXPECT_GT(ideal_in, 0.999);
+  EXPECT_DOUBLE_EQ(in["ideal_ratio"].get<double>(), run_in / ideal_in);
+  EXPECT_LE(run_in, ideal_in + 1e-3);
+  const Scenario over = Parse("model: ../ahc_scene.xml\nduration: 60\nsettle: 20\nsea:\n"
+                              "  kind: regular\n  amplitude: 0.4\n  period: 8\nmetrics:\n"
+                              "  ideal: on\n");
+  const fs::path dir = TempDir("ideal_over");
+  const nlohmann::json j = RunScenario(over, dir.string(), RunOptions::DataOnly()).metrics;
+  IdealOptions o;
+  o.settle = 20;
+  const nlohmann::json study = IdealStudy((dir / "timeseries.csv").string(),
+                                          TempDir("ideal_over_study").string(), o);
+  const double ideal = j["ideal_reduction"], run = j["heave_reduction"];
+  std::printf("ideal in every run: in range %.5f (run %.4f, ratio %.4f); over range %.4f, "
+              "ahc study ideal on its log %.4f (run %.4f, ratio %.4f)\n", ideal_in, run_in,
+              in["ideal_ratio"].get<double>(), ideal, study["heave_reduction"].get<double>(), run,
+              j["ideal_ratio"].get<double>());
+  EXPECT_NEAR(ideal, study["heave_reduction"].get<double>(), 2e-3);
+  EXPECT_LT(ideal, 0.9);
+  EXPECT_LE(run, ideal);
+  const nlohmann::json off = RunRegular("ideal_off", "metrics:\n  ideal: on\ncontroller:\n"
+                                        "  kind: off\n");
+  EXPECT_TRUE(off["ideal_reduction"].is_null());
+  EXPECT_TRUE(off["ideal_ratio"].is_null());
+  EXPECT_FALSE(RunRegular("ideal_none", "").contains("ideal_reduction"));
+  const std::string e = ErrorOf([] {
+    Parse("model: ../ahc_scene.xml\nduration: 100000\nmetrics:\n  ideal: on\n  ideal_dt: 0.01\n");
+  });
+  EXPECT_NE(e.find("metrics.ideal: duration = 100000 s"), std::string::npos) << e;
+}
+
 TEST(Study, DoubleIntegratorWritesTheCsvAndPlots) {
   const fs::path out = TempDir("study");
   const nlohmann::json s = DoubleIntegratorStudy(out.string(), true);

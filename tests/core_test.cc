@@ -345,6 +345,139 @@ TEST(Spectrum, JonswapIntegratesToHsSquaredOver16) {
   }
 }
 
+// DNV-RP-C205 (2021) 3.5.7, written out here on its own: the Torsethaugen peaks of (hs, tp).
+struct DnvPeaks {
+  double h1, t1, g1, h2, t2;
+};
+DnvPeaks DnvTorsethaugen(double hs, double tp) {
+  const double g = 9.80665, tf = 6.6 * std::pow(hs, 1.0 / 3.0);
+  if (tp <= tf) {
+    const double el = std::min(1.0, (tf - tp) / (tf - 2.0 * std::sqrt(hs)));
+    const double r = 0.7 + 0.3 * std::exp(-4.0 * el * el);
+    const double g1 = 35.0 * std::pow(2 * kPi / g * r * hs / (tp * tp), 0.857);
+    return {r * hs, tp, std::max(1.0, g1), std::sqrt(1 - r * r) * hs, tf + 2.0};
+  }
+  const double eu = std::min(1.0, (tp - tf) / (25.0 - tf));
+  const double r = 0.6 + 0.4 * std::exp(-eu * eu / 0.09);
+  const double g1 = 35.0 * std::pow(2 * kPi / g * hs / (tf * tf), 0.857) * (1 + 6 * eu);
+  const double h2 = std::sqrt(1 - r * r) * hs;
+  return {r * hs, tp, std::max(1.0, g1), h2, 6.6 * std::pow(h2, 1.0 / 3.0)};
+}
+
+// m0 on a plain uniform grid, and the periods of the density's local maxima.
+struct Moments {
+  double m0 = 0;
+  std::vector<double> peak_periods;
+};
+template <typename Density>
+Moments Integrate(Density s) {
+  Moments out;
+  const double dw = 1e-4;
+  double prev2 = 0, prev = 0;
+  for (double w = dw; w < 25.0; w += dw) {
+    const double v = s(w);
+    out.m0 += v * dw;
+    if (prev > prev2 && prev >= v && prev > 1e-9) out.peak_periods.push_back(2 * kPi / (w - dw));
+    prev2 = prev, prev = v;
+  }
+  return out;
+}
+
+TEST(Spectrum, TorsethaugenPeaksMomentsAndShapeAsDnvRpC205) {
+  // Wind-dominated and swell-dominated seas, a gentle one (gamma 1) and a steep one.
+  for (auto [hs, tp] : {std::pair{4.0, 8.0}, {2.0, 15.0}, {1.0, 5.5}, {6.0, 18.0}, {0.5, 12.0}}) {
+    const DnvPeaks want = DnvTorsethaugen(hs, tp);
+    const auto peaks = TorsethaugenPeaks(hs, tp);
+    EXPECT_NEAR(peaks[0].hs, want.h1, 1e-12 * hs);
+    EXPECT_NEAR(peaks[0].tp, want.t1, 1e-12);
+    EXPECT_NEAR(peaks[0].gamma, want.g1, 1e-9);
+    EXPECT_NEAR(peaks[1].hs, want.h2, 1e-12 * hs);
+    EXPECT_NEAR(peaks[1].tp, want.t2, 1e-12);
+    EXPECT_EQ(peaks[1].gamma, 1.0);
+    // The formula's shape in the other arrangement, A omega^-4 exp(-B omega^-4) (A = 3.26 / 16
+    // H^2 w_p^3, B = w_p^4) times the peak factor.
+    for (const WaveSystemParams& p : peaks) {
+      const double wp = 2 * kPi / p.tp;
+      const double ag = (1 + 1.1 * std::pow(std::log(p.gamma), 1.19)) / p.gamma;
+      for (double w : {0.5 * wp, 0.9 * wp, wp, 1.2 * wp, 3 * wp}) {
+        const double sigma = w <= wp ? 0.07 : 0.09;
+        const double want_s = ag * 3.26 / 16 * p.hs * p.hs * std::pow(wp, 3) / std::pow(w, 4) *
+                              std::exp(-std::pow(wp / w, 4)) *
+                              std::pow(p.gamma, std::exp(-std::pow(w - wp, 2) /
+                                                         (2 * sigma * sigma * wp * wp)));
+        EXPECT_NEAR(FormulaDensity(p, w), want_s, 1e-12 * want_s) << hs << " " << tp;
+      }
+      // DNV's A_gamma is within a few per cent of the normalization.
+      EXPECT_NEAR(WaveSystem(p).scale(), 1.0, 0.035) << p.gamma;
+    }
+    // Each peak's density has its maximum at its period; the sea's m0 = Hs^2 / 16 and its
+    // highest maximum at tp; the other peak shows as a second maximum where it is apart
+    // enough (a swell close under a steep wind sea is only a shoulder).
+    const WaveSystem a(peaks[0]), b(peaks[1]);
+    for (const WaveSystem* sys : {&a, &b}) {
+      const Moments one = Integrate([&](double w) { return sys->Density(w); });
+      ASSERT_EQ(one.peak_periods.size(), 1u);
+      EXPECT_NEAR(one.peak_periods[0], sys->params().tp, 0.005 * sys->params().tp);
+    }
+    const Moments m = Integrate([&](double w) { return a.Density(w) + b.Density(w); });
+    EXPECT_NEAR(m.m0, hs * hs / 16, 0.01 * hs * hs / 16) << hs << " " << tp;
+    double top = 0, top_period = 0;
+    for (double w = 0.01; w < 30; w += 1e-4) {
+      const double v = a.Density(w) + b.Density(w);
+      if (v > top) top = v, top_period = 2 * kPi / w;
+    }
+    EXPECT_NEAR(top_period, tp, 0.01 * tp) << hs << " " << tp;
+    ASSERT_GE(m.peak_periods.size(), 1u);
+    if (m.peak_periods.size() == 2) {
+      // The other's maximum, moved toward the primary by the primary's omega^-4 flank.
+      const double other = want.t2, found = m.peak_periods[other > tp ? 0 : 1];
+      EXPECT_NEAR(found, other, 0.07 * other) << hs << " " << tp;
+      EXPECT_LT(std::abs(found - tp), std::abs(other - tp)) << hs << " " << tp;
+    }
+    std::printf("Torsethaugen Hs %.1f Tp %.1f: m0 %.5f (Hs^2/16 %.5f), peak %.3f s; peaks %.3f s "
+                "(H %.3f m) and %.3f s (H %.3f m), gamma %.3f; %zu maxima\n", hs, tp, m.m0,
+                hs * hs / 16, top_period, want.t1, want.h1, want.t2, want.h2, want.g1,
+                m.peak_periods.size());
+  }
+}
+
+TEST(Spectrum, OchiHubbleMomentsAndPeaks) {
+  for (auto [l1, l2] : {std::pair{1.0, 3.0}, {2.7, 1.2}, {6.0, 8.0}}) {
+    WaveSystemParams swell, wind;
+    swell.form = wind.form = WaveSystemParams::Form::kOchiHubble;
+    swell.hs = 2.0, swell.tp = 14.0, swell.lambda = l1;
+    wind.hs = 1.5, wind.tp = 6.0, wind.lambda = l2;
+    // The formula is normalized exactly (Gamma function): the scale is the quadrature's.
+    EXPECT_NEAR(WaveSystem(swell).scale(), 1.0, 1e-6);
+    EXPECT_NEAR(WaveSystem(wind).scale(), 1.0, 1e-6);
+    const Moments m = Integrate([&](double w) {
+      return FormulaDensity(swell, w) + FormulaDensity(wind, w);
+    });
+    EXPECT_NEAR(m.m0, (4.0 + 2.25) / 16, 0.01 * 6.25 / 16);
+    for (const WaveSystemParams& p : {swell, wind}) {
+      const Moments one = Integrate([&](double w) { return FormulaDensity(p, w); });
+      ASSERT_EQ(one.peak_periods.size(), 1u);
+      EXPECT_NEAR(one.peak_periods[0], p.tp, 0.005 * p.tp);
+    }
+    // Apart as these are, the sea shows both, each within 2 % (the other's flank moves it).
+    ASSERT_EQ(m.peak_periods.size(), 2u) << l1 << " " << l2;
+    EXPECT_NEAR(m.peak_periods[0], 14.0, 0.28) << l1 << " " << l2;
+    EXPECT_NEAR(m.peak_periods[1], 6.0, 0.12) << l1 << " " << l2;
+  }
+}
+
+TEST(Spectrum, JonswapScaledToHsExactly) {
+  for (double gamma : {1.0, 3.3, 7.0, 10.0}) {
+    WaveSystemParams p;
+    p.hs = 2.0, p.tp = 8.0, p.gamma = gamma;
+    const WaveSystem sys(p);
+    const Moments m = Integrate([&](double w) { return sys.Density(w); });
+    EXPECT_NEAR(m.m0, 0.25, 1e-4) << gamma;
+    ASSERT_EQ(m.peak_periods.size(), 1u);
+    EXPECT_NEAR(m.peak_periods[0], 8.0, 0.01);
+  }
+}
+
 TEST(Spectrum, HeaveRaoShape) {
   const HeaveRao rao(7.0, 1.2);
   EXPECT_NEAR(std::abs(rao(0.01)), 1.0, 1e-3);  // long waves: the vessel rides them
@@ -372,6 +505,58 @@ TEST(SeaState, JonswapThreeHoursHasRightHsAndTp) {
   std::printf("JONSWAP 3 h: Hs = %.4f m (target 2), Tp = %.3f s (target 8)\n", hs, tp);
   EXPECT_NEAR(hs, 2.0, 0.05 * 2.0);
   EXPECT_NEAR(tp, 8.0, 0.05 * 8.0);
+}
+
+// Every kind of two-peak sea: a generated 3 h record's Hs within 3 % (of the total, the
+// systems' Hs added in quadrature) and its spectrum's two peaks where the systems put them.
+TEST(SeaState, TwoPeakSeasThreeHoursHaveTheirHs) {
+  struct Case {
+    std::vector<std::pair<std::string, std::string>> keys;
+    double hs;
+  };
+  const std::vector<Case> cases = {
+      {{{"spectrum", "torsethaugen"}, {"hs", "4"}, {"tp", "8"}, {"seed", "11"}}, 4.0},
+      {{{"spectrum", "torsethaugen"}, {"hs", "2.5"}, {"tp", "16"}, {"seed", "12"}}, 2.5},
+      {{{"spectrum", "ochi_hubble"}, {"hs", "1.5"}, {"tp", "6"}, {"lambda", "1.5"},
+        {"swell_hs", "2"}, {"swell_tp", "14"}, {"swell_lambda", "4"}, {"seed", "13"}}, 2.5},
+      {{{"hs", "1"}, {"tp", "6"}, {"gamma", "1.5"}, {"swell_hs", "0.8"}, {"swell_tp", "13"},
+        {"swell_gamma", "6"}, {"seed", "14"}}, std::hypot(1.0, 0.8)},
+  };
+  for (const Case& c : cases) {
+    auto keys = c.keys;
+    keys.emplace_back("kind", "irregular");
+    const SeaState sea(Sea(keys));
+    const double dt = 0.25;
+    std::vector<double> eta;
+    for (double t = 0; t < 3 * 3600.0; t += dt) eta.push_back(sea.WaveElevation(t));
+    double mean = 0, var = 0;
+    for (double v : eta) mean += v;
+    mean /= eta.size();
+    for (double v : eta) var += (v - mean) * (v - mean);
+    const double hs = 4.0 * std::sqrt(var / eta.size());
+    std::printf("%s 3 h: Hs = %.4f m (target %.4f)\n", keys[0].second.c_str(), hs, c.hs);
+    EXPECT_NEAR(hs, c.hs, 0.03 * c.hs) << keys[0].second;
+  }
+}
+
+TEST(SeaState, SpectrumKeysOfAnotherSpectrumAreRefused) {
+  const std::string e = ErrorOf([] {
+    Sea({{"kind", "irregular"}, {"spectrum", "torsethaugen"}, {"gamma", "2"}});
+  });
+  EXPECT_NE(e.find("sea.gamma = 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("torsethaugen"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf([] { Sea({{"kind", "irregular"}, {"lambda", "3"}}); }).find("sea.lambda"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] {
+              Sea({{"kind", "irregular"}, {"spectrum", "ochi_hubble"}, {"sigma_a", "0.1"}});
+            }).find("sea.sigma_a"),
+            std::string::npos);
+  // The breaking limit holds for every system.
+  EXPECT_NE(ErrorOf([] {
+              Sea({{"kind", "irregular"}, {"spectrum", "ochi_hubble"}, {"swell_hs", "9"},
+                   {"swell_tp", "5"}});
+            }).find("sea.swell_hs = 9"),
+            std::string::npos);
 }
 
 TEST(SeaState, SameSeedSameMotionBitForBit) {

@@ -271,3 +271,55 @@ TEST(Fault, ResetClearsALatchedFaultAndRerunsBitIdentically) {
 
 }  // namespace
 }  // namespace ahc::app
+
+namespace ahc::app {
+namespace {
+
+// A plant the nominal model misses (issue #37): a 0.08 m rod in the plant against the
+// controller's nominal 0.063 m (the annulus 59 % smaller). The force balance's error grows with
+// the annulus pressure, which is no lost tension sensor: no false fault. The law cannot hold
+// this plant in the regular sea (the rod passes its bound): control lost, and the blocking
+// valves lock the rod before the end stop: no hit. Within the law's reach (a 0.07 m rod) it
+// compensates with no fault at all.
+TEST(Fault, AMismatchIsNoLostSensorAndControlLostLocksBeforeTheStop) {
+  const fs::path dir = fs::temp_directory_path() / "ahc_fault_mismatch";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy(fs::path(AHC_SOURCE_DIR) / "models" / "rao", dir / "rao");
+  for (const char* rod : {"0.08", "0.07"}) {
+    std::string xml = Slurp(std::string(AHC_SOURCE_DIR) + "/models/ahc_scene.xml");
+    auto replace = [&](const std::string& from, const std::string& to) {
+      ASSERT_NE(xml.find(from), std::string::npos) << from;
+      xml.replace(xml.find(from), from.size(), to);
+    };
+    replace("<config key=\"rod_diameter\" value=\"0.063\"/>",
+            std::string("<config key=\"rod_diameter\" value=\"") + rod + "\"/>");
+    replace("<config key=\"kind\" value=\"vs\"/>",
+            "<config key=\"kind\" value=\"vs\"/><config key=\"nominal_rod_diameter\" "
+            "value=\"0.063\"/>");
+    std::ofstream(dir / "rod.xml") << xml;
+    std::ofstream(dir / "rod.yaml") << "model: rod.xml\nduration: 60\nsettle: 20\n";
+    const nlohmann::json j = RunScenario(LoadScenario((dir / "rod.yaml").string(), {}),
+                                         (dir / "out").string(), RunOptions::DataOnly())
+                                 .metrics;
+    const double x = std::max(-j["piston_position_min"].get<double>(),
+                              j["piston_position_max"].get<double>());
+    std::printf("plant rod %s m, nominal 0.063 m: fault %s at %s s, |x| max %.4f m (bound 0.12, "
+                "stop 0.15), hits %d, reduction %.4f\n", rod,
+                j["fault"].get<std::string>().c_str(), j["fault_detected_time"].dump().c_str(),
+                x, j["endstop_hits"].get<int>(), j["heave_reduction"].get<double>());
+    EXPECT_EQ(j["endstop_hits"].get<int>(), 0) << rod;
+    EXPECT_NE(j["fault"], "tension sensor lost") << rod;
+    if (std::string(rod) == "0.08") {
+      EXPECT_EQ(j["fault"], "control lost");
+      EXPECT_LT(x, 0.15);
+    } else {
+      EXPECT_EQ(j["fault"], "none");
+      EXPECT_LE(x, kBound);
+      EXPECT_GT(j["heave_reduction"].get<double>(), 0.9);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ahc::app

@@ -229,7 +229,7 @@ TEST(Hardening, ScenarioKeysAreUniqueAndSectionsAreMappings) {
             std::string::npos);
   const std::string s5 = error("sea: 5\n");
   EXPECT_NE(s5.find("sea = \"5\": sea is a section, not a value; give a mapping of its keys "
-                    "(sea.kind, sea.amplitude"), std::string::npos) << s5;
+                    "(sea.kind, sea.spectrum, sea.amplitude"), std::string::npos) << s5;
   EXPECT_NE(error("sea: {kind: {a: 1}}\n").find("sea.kind: expected a single value, not a "
                                                 "mapping"), std::string::npos);
   // A denormal is a number, too small to be a normal double: said so, with the range.

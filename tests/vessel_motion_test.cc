@@ -131,6 +131,31 @@ TEST(VesselMotion, BodyRatesAreTheDerivativeOfTheRotation) {
   EXPECT_GT(largest, 1e-3);  // the sea moves the vessel
 }
 
+// A swell system at its own direction moves the vessel as the same waves from that direction:
+// a swell-only sea (hs 0) at offset -90 deg from a head sea is, bit for bit, the wind-sea system
+// of the same seed, Hs, Tp and gamma from 90 deg; and a mixed sea is the sum of its systems.
+TEST(VesselMotion, SwellSystemMovesTheVesselFromItsOwnDirection) {
+  const RaoTable table = RaoTable::Read(kDefaultTable, "rao_file");
+  const auto motion = [&](const SeaStateParams& p, double direction) {
+    return VesselMotion(SeaState(p), table, direction * kDeg);
+  };
+  const VesselMotion swell = motion(Irregular({{"hs", "0"}, {"swell_hs", "1.5"},
+                                               {"swell_tp", "12"}, {"swell_direction_offset", "-90"},
+                                               {"components", "80"}, {"seed", "5"}}), 180);
+  const VesselMotion beam = motion(Irregular({{"hs", "1.5"}, {"tp", "12"}, {"components", "80"},
+                                              {"seed", "5"}}), 90);
+  const VesselMotion head = motion(Irregular({{"hs", "1.5"}, {"tp", "12"}, {"components", "80"},
+                                              {"seed", "5"}}), 180);
+  double roll_swell = 0, roll_head = 0;
+  for (double t : {3.0, 17.5, 44.4, 95.1, 230.0}) {
+    const VesselPose a = swell.At(t), b = beam.At(t), c = head.At(t);
+    for (int j = 0; j < kDofs; ++j) EXPECT_EQ(a.q[j], b.q[j]) << t << " " << j;
+    roll_swell = std::max(roll_swell, std::abs(a.q[3]));
+    roll_head = std::max(roll_head, std::abs(c.q[3]));
+  }
+  EXPECT_GT(roll_swell, 5 * roll_head);  // the beam swell rolls her; the head sea hardly
+}
+
 TEST(VesselMotion, DriveWrenchIsTheRateOfMomentumOfTheRigidBody) {
   // An independent check of the Newton-Euler form: F = dP/dt - m g and, about the centre of
   // mass, M_o - c_w x F = dH_c/dt, P and H_c differentiated numerically along the motion.

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "plugin/attributes.h"
+#include "plugin/cable/cable.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
 
@@ -22,7 +23,7 @@ std::unique_ptr<Vessel> Vessel::Create(const mjModel* m, int instance) {
   const SeaStateParams sea_params = SeaStateParams::From(sea_set);
   const VesselMotionParams motion = VesselMotionParams::From(motion_set);
   SeaState sea(sea_params);
-  sea.CheckMotion(m->opt.timestep);
+  if (!InReferenceScratch()) sea.CheckMotion(m->opt.timestep);  // once per model, not per scratch
   // z is up and the sea is the Earth's: the heave, the RAOs and the water assume it.
   const mjtNum* gravity = m->opt.gravity;
   const double g = mju_norm3(gravity);

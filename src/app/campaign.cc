@@ -319,6 +319,15 @@ bool Number(const nlohmann::json& results, const std::string& key, double* v) {
   return true;
 }
 
+// The q-quantile of the values, linear between order statistics (Hyndman and Fan's type 7, as
+// numpy's and R's default).
+double Quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double h = (v.size() - 1) * q;
+  const size_t i = static_cast<size_t>(std::floor(h));
+  return i + 1 < v.size() ? v[i] + (h - i) * (v[i + 1] - v[i]) : v.back();
+}
+
 // The scores of one record against the criteria.
 struct Score {
   std::vector<int> holds;  // per criterion: 1, 0, or -1 where it cannot be evaluated
@@ -625,6 +634,7 @@ nlohmann::json Assemble(const Campaign& c, const std::vector<nlohmann::json>& re
     double min = 0, max = 0;
     size_t min_case = 0, max_case = 0;
     bool seen = false;
+    std::vector<double> values;  // for the quantiles
   };
   std::map<std::string, Extreme> extremes;
   std::vector<double> least(c.criteria.size(), std::numeric_limits<double>::infinity());
@@ -644,6 +654,7 @@ nlohmann::json Assemble(const Campaign& c, const std::vector<nlohmann::json>& re
         if (!e.seen || v < e.min) e.min = v, e.min_case = i;
         if (!e.seen || v > e.max) e.max = v, e.max_case = i;
         e.seen = true;
+        e.values.push_back(v);
       }
     }
     for (size_t k = 0; k < c.criteria.size(); ++k) {
@@ -696,7 +707,9 @@ nlohmann::json Assemble(const Campaign& c, const std::vector<nlohmann::json>& re
   j["criteria"] = crit;
   nlohmann::json ex = nlohmann::json::object();
   for (const auto& [m, e] : extremes) {
-    ex[m] = {{"min", e.min}, {"min_case", e.min_case}, {"max", e.max}, {"max_case", e.max_case}};
+    ex[m] = {{"min", e.min}, {"min_case", e.min_case}, {"max", e.max}, {"max_case", e.max_case},
+             {"p05", Quantile(e.values, 0.05)}, {"median", Quantile(e.values, 0.5)},
+             {"p95", Quantile(e.values, 0.95)}, {"count", e.values.size()}};
   }
   j["extremes"] = ex;
   j["error_cases"] = error_list;

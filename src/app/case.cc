@@ -162,6 +162,7 @@ nlohmann::json CaseResults(const nlohmann::json& metrics, const Case& c) {
 
 nlohmann::json SimulateResults(const Case& c, double* wall_time) {
   Metrics metrics(c.model(), c.scenario().settle);
+  if (c.scenario().ideal_dt > 0) metrics.RecordIdeal(c.scenario().ideal_dt, c.scenario().duration);
   MetricsSink sink(&metrics);
   Sink* sinks[] = {&sink};
   nlohmann::json monitor;

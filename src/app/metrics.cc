@@ -10,6 +10,7 @@
 #include "src/core/cable.h"
 #include "src/core/controller.h"
 #include "src/core/hydraulics.h"
+#include "src/core/ideal.h"
 #include "src/core/params.h"
 #include "src/core/wire_rope.h"
 
@@ -152,6 +153,11 @@ void Metrics::Add(double t, const mjtNum* sensordata) {
     if (residual) c.Residual(v);
   };
   sample(crane_);
+  // metrics.ideal: the heave at each multiple of ideal_dt_ (the first step at or after it).
+  if (ideal_dt_ > 0 && crane_.adr >= 0 &&
+      static_cast<double>(ideal_w_.size()) * ideal_dt_ <= t + 1e-9) {
+    ideal_w_.push_back(sensordata[crane_.adr]);
+  }
   if (fault_adr_ >= 0 && fault_time_ < 0 && sensordata[fault_adr_] > 0) {
     fault_code_ = static_cast<int>(sensordata[fault_adr_]);
     fault_time_ = t;
@@ -259,6 +265,37 @@ void Metrics::AddSwingAndContacts(double t, const mjtNum* sensordata) {
   }
 }
 
+void Metrics::RecordIdeal(double dt, double duration) {
+  ideal_dt_ = dt;
+  ideal_w_.reserve(static_cast<size_t>(duration / dt) + 2);
+}
+
+// The offline optimum of this run's own heave with the controller's bounds, and the share of it
+// the run reached (heave_reduction / ideal_reduction); null without a heave or a controller.
+void Metrics::FinishIdeal(nlohmann::json* j) const {
+  (*j)["ideal_reduction"] = nullptr;
+  (*j)["ideal_ratio"] = nullptr;
+  if (ideal_w_.size() < 4 || position_bound_ <= 0 || velocity_bound_ <= 0 ||
+      acceleration_bound_ <= 0) {
+    return;
+  }
+  IdealBounds b;
+  b.position_min = position_min_, b.position_max = position_max_;
+  b.velocity_min = velocity_min_, b.velocity_max = velocity_max_;
+  b.acceleration_max = acceleration_bound_;
+  const size_t first = static_cast<size_t>(std::ceil(settle_ / ideal_dt_ - 1e-9));
+  if (first + 2 >= ideal_w_.size()) return;
+  try {
+    const IdealResult r = IdealTracking(ideal_w_, ideal_dt_, b);
+    const double ideal = HeaveReduction(ideal_w_, r.x, first);
+    (*j)["ideal_reduction"] = ideal;
+    const nlohmann::json& run = (*j)["heave_reduction"];
+    if (run.is_number() && ideal > 0) (*j)["ideal_ratio"] = run.get<double>() / ideal;
+  } catch (const std::runtime_error& e) {
+    (*j)["ideal_error"] = e.what();  // the solver's failure, named; the run's figures stand
+  }
+}
+
 nlohmann::json Metrics::Finish() const {
   nlohmann::json j;
   const bool vessel = crane_.adr >= 0 && crane_.count > 0;
@@ -333,6 +370,7 @@ nlohmann::json Metrics::Finish() const {
   j["fault"] = fault_adr_ >= 0 ? nlohmann::json(FaultName(fault_code_)) : nlohmann::json();
   j["fault_detected_time"] = OrNull(fault_time_ >= 0, fault_time_);
   j["samples"] = crane_.count;
+  if (ideal_dt_ > 0) FinishIdeal(&j);
   return j;
 }
 

@@ -28,6 +28,10 @@ class Metrics {
 
   // sensordata of the state at time t (called once per model step, t = k dt).
   void Add(double t, const mjtNum* sensordata);
+  // metrics.ideal: also record the crane-tip heave every dt [s] (room for duration [s] reserved
+  // here), so that Finish solves the offline optimum on it (src/core/ideal.h, the controller's
+  // bounds) and reports ideal_reduction and ideal_ratio.
+  void RecordIdeal(double dt, double duration);
   // All metric keys; time keys are filled by the caller.
   nlohmann::json Finish() const;
 
@@ -95,6 +99,10 @@ class Metrics {
   long samples_ = 0;
   double acceleration_max_ = 0;
   std::vector<double> hit_times_, overload_times_;
+  // metrics.ideal: the crane-tip heave every ideal_dt_ from t = 0 (ideal_dt_ 0: off).
+  double ideal_dt_ = 0;
+  std::vector<double> ideal_w_;
+  void FinishIdeal(nlohmann::json* j) const;
   // The detected fault (src/core/faults.h): the first one and when.
   int fault_adr_ = -1, fault_code_ = 0;
   double fault_time_ = -1;

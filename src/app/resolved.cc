@@ -1,5 +1,6 @@
 #include "src/app/resolved.h"
 
+#include <algorithm>
 #include <functional>
 #include <sstream>
 #include <string>
@@ -81,12 +82,16 @@ std::string ResolvedScenarioYaml(const Scenario& s, const mjModel* m, const mjDa
   if (const int v = FirstInstance(m, "ahc.vessel"); v >= 0) {
     // The keys of the sea's own kind and the common ones: another kind's would be moot (and
     // are refused as a contradiction).
-    const std::string kind =
-        plugin::ReadConfig(m, v, SeaStateParams::Specs(), "ahc.vessel").Text("kind");
+    const ParamSet sea = plugin::ReadConfig(m, v, SeaStateParams::Specs(), "ahc.vessel");
+    const std::string kind = sea.Text("kind");
+    const std::vector<const char*> unread = SpectrumUnreadKeys(sea.Text("spectrum"));
     w.Plugin(m, v, SeaStateParams::Specs(), "ahc.vessel", "sea.", "",
              [&](const ParamSpec& spec) {
                const std::string owner = SeaKeyKind(std::string(spec.name));
-               return owner.empty() || owner == kind;
+               const bool read = kind != "irregular" ||
+                                 std::none_of(unread.begin(), unread.end(),
+                                              [&](const char* k) { return spec.name == k; });
+               return (owner.empty() || owner == kind) && read;
              });
     // vessel.motion; the RAO table is the model's (model.xml names the run folder's copy).
     const ParamSet motion =

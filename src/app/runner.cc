@@ -351,6 +351,7 @@ RunResult RunScenario(const Scenario& s, const std::string& out_dir, const RunOp
   }
 
   Metrics metrics(c.model(), s.settle);
+  if (s.ideal_dt > 0) metrics.RecordIdeal(s.ideal_dt, s.duration);
   MetricsSink metrics_sink(&metrics);
   double wall = 0;
   nlohmann::json monitor;

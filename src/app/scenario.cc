@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "src/core/hydrodynamics.h"
+#include "src/core/ideal.h"
 #include "src/core/sea_state.h"
 #include "src/core/vessel_motion.h"
 #include "src/core/water.h"
@@ -41,6 +42,11 @@ constexpr ParamSpec kScenarioSpecs[] = {
     Integer("render.threads", 0, 0, 16,
             "threads that draw and encode frames beside the simulation (0: one per hardware "
             "thread, at most 4); the frames do not depend on it"),
+    Choice("metrics.ideal", "off", "off|on",
+           "also solve the offline optimum on the run's own crane-tip heave (the controller's "
+           "bounds; about the run's own time again) and report ideal_reduction and ideal_ratio"),
+    Real("metrics.ideal_dt", "s", 0.05, 0.01, 1.0,
+         "metrics.ideal: the optimum's sample interval (its QP has 3 variables per sample)"),
     Choice("controller.kind", "vs", "vs|vs_published|backstepping|off",
            "sets the ahc.controller kind (when given; otherwise the model's)"),
     Choice("controller.prediction", "on", "on|off",
@@ -290,6 +296,13 @@ void ReadRun(const ParamSet& top, Scenario* s) {
   s->camera = top.Text("render.camera");
   s->quality = top.Text("render.quality");
   s->render_threads = static_cast<int>(top.Integer("render.threads"));
+  s->ideal_dt = top.Text("metrics.ideal") == "on" ? top.Real("metrics.ideal_dt") : 0.0;
+  if (s->ideal_dt > 0 && s->duration / s->ideal_dt > kIdealMaxSamples) {
+    FailConfig("metrics.ideal: duration = " + FormatNumber(s->duration) + " s at metrics.ideal_dt"
+               " = " + FormatNumber(s->ideal_dt) + " s is " + FormatFigure(s->duration /
+               s->ideal_dt) + " samples; allowed: at most " + FormatFigure(kIdealMaxSamples) +
+               " (a longer ideal_dt, or a shorter run)");
+  }
 }
 
 // A vector key ("x y z", from [x, y, z]) as three ahc.controller attributes, each checked

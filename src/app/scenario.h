@@ -42,6 +42,7 @@ struct Scenario {
   std::string camera;
   std::string quality;     // render.quality: fast | high
   int render_threads = 0;  // 0: one per hardware thread, at most 4
+  double ideal_dt = 0;     // [s] metrics.ideal: the optimum's sample interval (0: off)
   ValveCommand valve;
   // sea.* keys the scenario gives explicitly, as (attribute, text); they override the model.
   std::vector<std::pair<std::string, std::string>> sea;

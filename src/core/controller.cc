@@ -24,6 +24,11 @@ std::string ControllerModeName(double mode) {
 namespace {
 
 constexpr double kGravity = 9.81;
+// The share of the annulus' force by which the nominal model may miss the plant's before the
+// persistent tension check may trip: the annulus is the bore's area less the rod's, so a rod
+// diameter's error multiplies there (a 0.08 m rod against a nominal 0.063 m in a 0.09 m bore:
+// 59 % less annulus), and the law still holds such a plant.
+constexpr double kAnnulusTolerance = 0.75;
 // A tension residual this many times fault_tension_error trips the tension fault at once.
 constexpr double kGrossTension = 2.5;
 // The safe state's stop decelerates at this fraction of the acceleration bound (or harder, up to
@@ -734,6 +739,13 @@ int VsController::MonitorFaults(const ControllerState& s, const ControlInput& in
   const bool spool_off =
       std::isfinite(in.spool) && std::abs(next->u_lag - in.spool) > f.spool_error;
   if (persists(spool_off, s.spool_timer, &next->spool_timer)) return kValveStuck;
+  // The last resort of the default law: the rod well past its bound (the law cannot hold this
+  // plant) locks before it reaches the end stop.
+  if (p_.kind == ControllerKind::kVs && f.control_margin > 0 &&
+      (in.x > p_.position_max + f.control_margin * std::abs(p_.position_max) ||
+       in.x < p_.position_min - f.control_margin * std::abs(p_.position_min))) {
+    return kControlLost;
+  }
   // The force balance misses an end stop's force: not checked within 5 mm of the stroke's ends.
   if (in.tension_measured && in.x > x_min_ + 0.005 && in.x < x_max_ - 0.005) {
     const double static_tension = 0.25 * (p_.mass - p_.rod_mass) * kGravity;
@@ -742,9 +754,13 @@ int VsController::MonitorFaults(const ControllerState& s, const ControlInput& in
     // +-330 kN against 25 kN of friction), and would make its own residual. Seal friction is a
     // few percent of the load, far inside the threshold.
     const double residual = std::abs(in.tension - BalanceTension(s, in, x3, false));
-    const bool off = residual > f.tension_error * static_tension;
     // A gross mismatch (a lost signal reads 0) trips at once, before the law acts on it.
-    // (On the first tick the rod is taken at rest: its acceleration is not known yet.)
+    // (On the first tick the rod is taken at rest: its acceleration is not known yet.) A
+    // smaller one that persists trips too, but only past what the nominal annulus can miss:
+    // that error grows with the rod-side pressure (a 0.08 m rod against a nominal 0.063 m gives
+    // 16 kN in 39 kN at 17 MPa in the annulus).
+    const double annulus_error = kAnnulusTolerance * 0.5 * a_rod_ * std::abs(in.p_rod);
+    const bool off = residual > f.tension_error * static_tension + annulus_error;
     const bool gross = residual > kGrossTension * f.tension_error * static_tension;
     if (persists(off, s.tension_timer, &next->tension_timer) || gross) return kTensionSensorLost;
   }
@@ -787,15 +803,20 @@ VsController::Reference VsController::StopReference(const ControllerState& s, in
   // lost supply (nothing left to move the rod with).
   if (next->lock_elapsed >= 0) {
     next->lock_elapsed = s.lock_elapsed >= 0 ? s.lock_elapsed + tc : 0.0;
-  } else if (fault == kValveStuck || (fault == kSupplyLost && next->stop_time >= t_stop)) {
+  } else if (fault == kValveStuck || fault == kControlLost ||
+             (fault == kSupplyLost && next->stop_time >= t_stop)) {
     next->lock_elapsed = 0.0;
   }
   // The valves close over fault_lock_time, sooner where the rod (still moving: a stuck valve)
-  // would pass the position bound, but not so soon that it decelerates beyond the bound.
+  // would pass the position bound, but not so soon that it decelerates beyond the bound; with
+  // control lost, as fast as the room to the end stop needs (the bound is behind it).
   const double speed = std::abs(v0);
+  const double stop_room = v0 > 0 ? x_max_ - next->stop_x : next->stop_x - x_min_;
   const double lock =
-      speed > 0 ? std::clamp(2 * std::max(room, 0.0) / speed, speed / a_bound, p_.faults.lock_time)
-                : p_.faults.lock_time;
+      speed <= 0              ? p_.faults.lock_time
+      : fault == kControlLost ? std::min(2 * std::max(stop_room, 0.0) / speed, p_.faults.lock_time)
+                              : std::clamp(2 * std::max(room, 0.0) / speed, speed / a_bound,
+                                           p_.faults.lock_time);
   out->block = next->lock_elapsed < 0 ? 1.0
                : lock > 0            ? std::max(0.0, 1.0 - next->lock_elapsed / lock)
                                      : 0.0;

@@ -39,6 +39,10 @@ constexpr ParamSpec kDetectionSpecs[] = {
     Real("fault_lock_time", "s", 1.0, 0.0, 60.0, "the blocking valves close over this time"),
     Real("fault_recovery_time", "s", 5.0, 0.0, 600.0,
          "MRU healthy this long after a fault: compensation fades in again"),
+    Real("fault_control_margin", "1", 0.1, 0.0, 10.0,
+         "kind vs: the rod past a position bound by this fraction of it is control lost (the "
+         "law no longer holds the plant): the blocking valves close before the end stop; 0: "
+         "off"),
     Real("fault_mru_ride_through", "s", 3.0, 0.0, 60.0,
          "MRU lost: compensate on the locked predictor's coast for up to this long, then stop "
          "and hold (0: stop at once)"),
@@ -54,6 +58,7 @@ std::string FaultName(double code) {
     case kMruFrozen: return "MRU frozen";
     case kMruLost: return "MRU lost";
     case kTensionSensorLost: return "tension sensor lost";
+    case kControlLost: return "control lost";
   }
   return "fault " + FormatNumber(code);
 }
@@ -95,6 +100,7 @@ FaultDetectionParams FaultDetectionParams::From(const ParamSet& s) {
   p.lock_time = s.Real("fault_lock_time");
   p.recovery_time = s.Real("fault_recovery_time");
   p.mru_ride_through = s.Real("fault_mru_ride_through");
+  p.control_margin = s.Real("fault_control_margin");
   return p;
 }
 

@@ -29,7 +29,13 @@
 //                   away from the tension the rod's force balance gives from the pressures
 //                   ((A_cap p_cap - A_rod p_rod - F_f_hat - m_rod (g + w'' + x'')) / 2, x'' from
 //                   the measured velocity), for fault_confirm_time; 2.5 times that at once (a
-//                   lost signal reads 0: tripped before the law acts on it).
+//                   lost signal reads 0: tripped before the law acts on it); the persistent
+//                   one with a margin of 0.75 of the annulus' nominal force (a rod diameter's
+//                   error multiplies in the annulus: a plant whose rod is larger than the
+//                   nominal one is no lost sensor);
+//   control lost    (kind vs) the rod past a position bound by fault_control_margin of it: the
+//                   law no longer holds the plant (a mismatch beyond its reach): the last resort
+//                   before the end stop.
 // Safe states (ctrl_mode 4 stopping, 5 holding, 6 locking/locked):
 //   (a stop decelerates at 0.7 of the acceleration bound, harder up to the bound where the
 //   position bound ahead needs it)
@@ -47,7 +53,9 @@
 //                   bounds; it stops only if the gap outlasts fault_mru_ride_through (samples
 //                   back in time: it never stops, and the fault clears after recovery_time);
 //   tension sensor the force balance's tension replaces the lost signal; decelerate to rest and
-//                   hold.
+//                   hold;
+//   control lost    close the blocking valves at once, over fault_lock_time or as fast as the
+//                   room to the end stop needs (past the acceleration bound: a hit is worse).
 // Hardware faults (supply, valve, tension sensor) latch until mj_resetData; MRU faults recover.
 #ifndef AHC_CORE_FAULTS_H_
 #define AHC_CORE_FAULTS_H_
@@ -62,10 +70,11 @@ namespace ahc {
 
 // Codes reported as the `fault` quantity.
 enum FaultCode { kNoFault = 0, kSupplyLost = 1, kValveStuck = 2, kMruFrozen = 3, kMruLost = 4,
-                 kTensionSensorLost = 5 };
+                 kTensionSensorLost = 5, kControlLost = 6 };
 std::string FaultName(double code);  // "none", "supply lost", ...
 inline bool LatchingFault(int code) {
-  return code == kSupplyLost || code == kValveStuck || code == kTensionSensorLost;
+  return code == kSupplyLost || code == kValveStuck || code == kTensionSensorLost ||
+         code == kControlLost;
 }
 
 // The plant's own faults (ahc.cylinder attributes).
@@ -107,6 +116,7 @@ struct FaultDetectionParams {
   double lock_time = 1.0;        // [s]
   double recovery_time = 5.0;    // [s]
   double mru_ride_through = 3.0;  // [s]
+  double control_margin = 0.1;   // [1] of the position bound; 0: off
   static std::span<const ParamSpec> Specs();  // names prefixed "fault_"
   static FaultDetectionParams From(const ParamSet& set);
   // An MRU sample stepping from the last accepted one (`since` seconds ago; infinite: none yet)

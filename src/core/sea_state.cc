@@ -17,7 +17,12 @@ constexpr double kPi = std::numbers::pi;
 
 constexpr ParamSpec kSeaSpecs[] = {
     Choice("kind", "regular", "regular|irregular|file",
-           "regular sine, irregular JONSWAP through the heave RAO, or a t,z file"),
+           "regular sine, irregular (sea.spectrum) through the heave RAO, or a t,z file"),
+    Choice("spectrum", "jonswap", "jonswap|torsethaugen|ochi_hubble",
+           "irregular: jonswap (plus a swell_* JONSWAP system), torsethaugen (the two-peak wind "
+           "sea and swell of hs and tp, DNV-RP-C205 3.5.7) or ochi_hubble (two terms: hs, tp, "
+           "lambda and swell_hs, swell_tp, swell_lambda, DNV-RP-C205 3.5.6); each system scaled "
+           "to m0 = Hs^2 / 16 exactly"),
     Real("amplitude", "m", 0.2, 0.0, 10.0,
          "regular: crane-tip heave amplitude (vessel motion six_dof: the wave amplitude)"),
     Real("period", "s", 8.0, 1.0, 60.0, "regular: heave period"),
@@ -33,9 +38,18 @@ constexpr ParamSpec kSeaSpecs[] = {
     Real("rao_peak_period", "s", 7.0, 2.0, 30.0, "irregular: period of the heave RAO peak"),
     Real("rao_peak", "1", 1.2, 1.01, 5.0, "irregular: heave RAO peak value"),
     Real("swell_hs", "m", 0.0, 0.0, 20.0,
-         "irregular: significant height of a second (swell) JONSWAP system; 0: none"),
+         "irregular: significant height of a second (swell) system, JONSWAP or Ochi-Hubble's "
+         "second term; 0: none"),
     Real("swell_tp", "s", 11.0, 2.0, 30.0, "irregular: peak period of the swell system"),
-    Real("swell_gamma", "1", 3.3, 1.0, 10.0, "irregular: peak enhancement of the swell system"),
+    Real("swell_gamma", "1", 3.3, 1.0, 10.0,
+         "irregular, jonswap: peak enhancement of the swell system"),
+    Real("lambda", "1", 1.0, 0.5, 20.0,
+         "irregular, ochi_hubble: shape of the first term (1: Bretschneider; larger: narrower)"),
+    Real("swell_lambda", "1", 3.0, 0.5, 20.0,
+         "irregular, ochi_hubble: shape of the second (swell) term"),
+    Real("swell_direction_offset", "deg", 0.0, -180.0, 180.0,
+         "irregular, vessel motion six_dof: the swell system's direction minus sea.direction "
+         "(torsethaugen: the peak of the longer period)"),
     Real("ramp", "s", 10.0, 0.0, 600.0, "start-up ramp time (C2 smootherstep)"),
     Real("direction", "deg", 180.0, 0.0, 360.0,
          "vessel motion six_dof: direction the waves travel toward, in the vessel frame, "
@@ -75,12 +89,22 @@ void SeaRamp(double t, double duration, double* r, double* rd, double* rdd) {
 }
 
 
+std::vector<const char*> SpectrumUnreadKeys(const std::string& spectrum) {
+  if (spectrum == "jonswap") return {"lambda", "swell_lambda"};
+  if (spectrum == "torsethaugen") {
+    return {"gamma", "swell_hs", "swell_tp", "swell_gamma", "lambda", "swell_lambda"};
+  }
+  if (spectrum == "ochi_hubble") return {"gamma", "sigma_a", "sigma_b", "swell_gamma"};
+  return {};
+}
+
 std::string SeaKeyKind(const std::string& key) {
   if (key == "amplitude" || key == "period") return "regular";
   if (key == "file") return "file";
   for (const char* k : {"hs", "tp", "gamma", "sigma_a", "sigma_b", "seed", "components",
                         "band_low", "band_high", "rao_peak_period", "rao_peak", "swell_hs",
-                        "swell_tp", "swell_gamma", "max_steepness"}) {
+                        "swell_tp", "swell_gamma", "max_steepness", "spectrum", "lambda",
+                        "swell_lambda", "swell_direction_offset"}) {
     if (key == k) return "irregular";
   }
   return "";
@@ -98,10 +122,31 @@ void CheckSteepness(const std::string& prefix, const char* hs_key, double hs, co
              "the bound if you mean it");
 }
 
+namespace {
+
+// The keys a spectrum does not read, refused where given.
+void RejectOtherSpectrumKeys(const ParamSet& set) {
+  const std::string& spectrum = set.Text("spectrum");
+  for (const char* key : SpectrumUnreadKeys(spectrum)) {
+    if (!set.IsSet(key)) continue;
+    FailConfig(set.prefix() + key + " = " + set.ValueText(key) + ": not a key of " +
+               set.prefix() + "spectrum = " + spectrum + (spectrum == "torsethaugen"
+               ? " (its two peaks and their gamma follow from hs and tp, DNV-RP-C205 3.5.7)"
+               : "") + "; leave it out, or give the spectrum it belongs to");
+  }
+}
+
+}  // namespace
+
 SeaStateParams SeaStateParams::From(const ParamSet& set) {
   SeaStateParams p;
   const std::string& kind = set.Text("kind");
   p.kind = kind == "regular" ? Kind::kRegular : kind == "irregular" ? Kind::kIrregular : Kind::kFile;
+  const std::string& spectrum = set.Text("spectrum");
+  p.spectrum = spectrum == "jonswap"        ? Spectrum::kJonswap
+               : spectrum == "torsethaugen" ? Spectrum::kTorsethaugen
+                                            : Spectrum::kOchiHubble;
+  if (p.kind == Kind::kIrregular) RejectOtherSpectrumKeys(set);
   p.amplitude = set.Real("amplitude");
   p.period = set.Real("period");
   p.hs = set.Real("hs");
@@ -118,6 +163,9 @@ SeaStateParams SeaStateParams::From(const ParamSet& set) {
   p.swell_hs = set.Real("swell_hs");
   p.swell_tp = set.Real("swell_tp");
   p.swell_gamma = set.Real("swell_gamma");
+  p.lambda = set.Real("lambda");
+  p.swell_lambda = set.Real("swell_lambda");
+  p.swell_direction_offset = set.Real("swell_direction_offset") * kPi / 180.0;
   p.ramp = set.Real("ramp");
   p.direction = set.Real("direction") * kPi / 180.0;
   p.file = set.Text("file");
@@ -133,9 +181,44 @@ SeaStateParams SeaStateParams::From(const ParamSet& set) {
   }
   if (p.kind == Kind::kIrregular) {
     CheckSteepness(set.prefix(), "hs", p.hs, "tp", p.tp, p.max_steepness);
-    CheckSteepness(set.prefix(), "swell_hs", p.swell_hs, "swell_tp", p.swell_tp, p.max_steepness);
+    if (p.spectrum != Spectrum::kTorsethaugen) {
+      CheckSteepness(set.prefix(), "swell_hs", p.swell_hs, "swell_tp", p.swell_tp,
+                     p.max_steepness);
+    }
   }
   return p;
+}
+
+std::vector<WaveSystemParams> SeaStateParams::Systems() const {
+  std::vector<WaveSystemParams> systems;
+  if (kind != Kind::kIrregular) return systems;
+  WaveSystemParams first, swell;
+  first.sigma_a = swell.sigma_a = sigma_a;
+  first.sigma_b = swell.sigma_b = sigma_b;
+  swell.direction_offset = swell_direction_offset;
+  switch (spectrum) {
+    case Spectrum::kJonswap:
+      first.hs = hs, first.tp = tp, first.gamma = gamma;
+      swell.hs = swell_hs, swell.tp = swell_tp, swell.gamma = swell_gamma;
+      break;
+    case Spectrum::kTorsethaugen: {
+      const auto peaks = TorsethaugenPeaks(hs, tp);
+      first = peaks[0];
+      swell = peaks[1];
+      // The swell is the peak of the longer period.
+      (first.tp > swell.tp ? first : swell).direction_offset = swell_direction_offset;
+      break;
+    }
+    case Spectrum::kOchiHubble:
+      first.form = swell.form = WaveSystemParams::Form::kOchiHubble;
+      first.hs = hs, first.tp = tp, first.lambda = lambda;
+      swell.hs = swell_hs, swell.tp = swell_tp, swell.lambda = swell_lambda;
+      break;
+  }
+  for (const WaveSystemParams& s : {first, swell}) {
+    if (s.hs > 0.0) systems.push_back(s);
+  }
+  return systems;
 }
 
 HeaveRecord HeaveRecord::Read(const std::string& path, const std::string& what) {
@@ -213,28 +296,28 @@ SeaState::SeaState(const SeaStateParams& params) : params_(params) {
     case SeaStateParams::Kind::kRegular:
       break;
     case SeaStateParams::Kind::kIrregular: {
-      // Equal bins over [band_low, band_high] * omega_p, one component per bin at a random
-      // frequency inside it: this keeps the record from repeating with period 2 pi / d_omega.
-      // A bimodal sea adds a second (swell) system the same way, with the same generator.
+      // Equal bins over [band_low, band_high] * omega_p of each wave system, one component per
+      // bin at a random frequency inside it: this keeps the record from repeating with period
+      // 2 pi / d_omega. The systems draw from one generator, in turn.
       std::mt19937_64 rng(params_.seed);
       const HeaveRao rao(params_.rao_peak_period, params_.rao_peak);
-      auto add_system = [&](double hs, double tp, double gamma) {
-        const JonswapParams jp{hs, tp, gamma, params_.sigma_a, params_.sigma_b};
-        const double wp = 2.0 * kPi / tp;
+      const std::vector<WaveSystemParams> systems = params_.Systems();
+      components_.reserve(params_.components * systems.size());
+      for (const WaveSystemParams& sp : systems) {
+        const WaveSystem system(sp);
+        const double wp = 2.0 * kPi / sp.tp;
         const double lo = params_.band_low * wp, hi = params_.band_high * wp;
         const int n = params_.components;
         const double dw = (hi - lo) / n;
         for (int i = 0; i < n; ++i) {
           const double omega = lo + (i + UnitUniform(rng())) * dw;
           const double phase = 2.0 * kPi * UnitUniform(rng());
-          const double a = std::sqrt(2.0 * JonswapDensity(jp, omega) * dw);
+          const double a = std::sqrt(2.0 * system.Density(omega) * dw);
           const std::complex<double> h = rao(omega);
-          components_.push_back({omega, a, phase, std::abs(h) * a, phase + std::arg(h)});
+          components_.push_back(
+              {omega, a, phase, std::abs(h) * a, phase + std::arg(h), sp.direction_offset});
         }
-      };
-      components_.reserve(params_.components * (params_.swell_hs > 0 ? 2 : 1));
-      add_system(params_.hs, params_.tp, params_.gamma);
-      if (params_.swell_hs > 0) add_system(params_.swell_hs, params_.swell_tp, params_.swell_gamma);
+      }
       break;
     }
     case SeaStateParams::Kind::kFile: {
@@ -328,11 +411,18 @@ void SeaState::CheckMotion(double dt) const {
   // fastest component.
   const bool irregular = params_.kind == SeaStateParams::Kind::kIrregular;
   const bool file = params_.kind == SeaStateParams::Kind::kFile;
-  const double slow = irregular ? params_.tp : params_.period;
-  const double fast = irregular ? params_.tp / params_.band_high : params_.period;
+  double slow = params_.period, fast = params_.period;
+  if (irregular) {
+    slow = 0.0, fast = INFINITY;
+    for (const WaveSystemParams& sp : params_.Systems()) {
+      slow = std::max(slow, sp.tp);
+      fast = std::min(fast, sp.tp / params_.band_high);
+    }
+    if (!(slow > 0.0)) slow = fast = params_.tp;  // no system: a calm sea
+  }
   const double span = file ? std::min(end_time(), params_.ramp + 120.0)
                            : params_.ramp + 3.0 * slow;
-  const int n = file ? 4000 : std::clamp(static_cast<int>(20.0 * span / fast), 100, 20000);
+  const int n = file ? 2000 : std::clamp(static_cast<int>(20.0 * span / fast), 100, 2000);
   for (int i = 0; i <= n; ++i) {
     const double t = span * i / n;
     const HeaveSample h = Heave(t);

@@ -1,7 +1,8 @@
 // Sea state and the crane-tip heave it imposes (design note section 5).
 //   regular:   z = amplitude sin(2 pi t / period)                  (crane-tip heave directly)
-//   irregular: eta = sum_i a_i cos(omega_i t + phi_i), JONSWAP a_i = sqrt(2 S(omega_i) d_omega)
-//              (plus a second, swell, JONSWAP system for a bimodal sea),
+//   irregular: eta = sum_i a_i cos(omega_i t + phi_i), a_i = sqrt(2 S(omega_i) d_omega) over the
+//              sea's wave systems (spectrum.h): one JONSWAP (plus a swell JONSWAP), the two peaks
+//              of a Torsethaugen sea, or the two terms of an Ochi-Hubble one,
 //              z   = sum_i |H(omega_i)| a_i cos(omega_i t + phi_i + arg H(omega_i))   (RAO)
 //   file:      z from a t,z record, natural cubic spline             (crane-tip heave directly)
 // Every kind is multiplied by a C2 start-up ramp so the vessel starts at rest.
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "core/params.h"
+#include "core/spectrum.h"
 
 namespace ahc {
 
@@ -22,7 +24,9 @@ inline constexpr double kHeadSea = 3.141592653589793;  // [rad]
 
 struct SeaStateParams {
   enum class Kind { kRegular, kIrregular, kFile };
+  enum class Spectrum { kJonswap, kTorsethaugen, kOchiHubble };
   Kind kind = Kind::kRegular;
+  Spectrum spectrum = Spectrum::kJonswap;
   double amplitude = 0;  // [m]
   double period = 0;     // [s]
   double hs = 0;         // [m]
@@ -39,6 +43,9 @@ struct SeaStateParams {
   double swell_hs = 0;         // [m] second JONSWAP system (0: none)
   double swell_tp = 0;         // [s]
   double swell_gamma = 0;      // [1]
+  double lambda = 0;           // [1] ochi_hubble: shape of the first term
+  double swell_lambda = 0;     // [1] ochi_hubble: shape of the second term
+  double swell_direction_offset = 0;  // [rad] the swell system's direction minus `direction`
   double ramp = 0;             // [s]
   double direction = kHeadSea;  // [rad] six-DOF motion: waves travel toward (vessel frame)
   std::string file;
@@ -48,11 +55,18 @@ struct SeaStateParams {
 
   static std::span<const ParamSpec> Specs();
   static SeaStateParams From(const ParamSet& set);  // also checks cross-parameter rules
+  // An irregular sea's wave systems (those of Hs > 0), the spectrum's primary first.
+  std::vector<WaveSystemParams> Systems() const;
 };
 
 // The kind of sea a sea.* key belongs to ("regular", "irregular" or "file"), "" for a key of every
 // kind (kind, ramp, direction, the plausibility bounds).
 std::string SeaKeyKind(const std::string& key);
+
+// The irregular sea's keys a spectrum ("jonswap", ...) does not read: a Torsethaugen sea's
+// peaks are its hs and tp's (DNV's gamma, its own swell); an Ochi-Hubble term has no gamma or
+// sigma; a JONSWAP system no lambda. Refused where given.
+std::vector<const char*> SpectrumUnreadKeys(const std::string& spectrum);
 
 // Standard gravity [m/s^2]: the wavelength of a period, for the plausibility checks.
 inline constexpr double kStandardGravity = 9.80665;
@@ -74,6 +88,7 @@ struct WaveComponent {
   double phase;      // [rad]
   double heave_amplitude;  // |H| a_i [m]
   double heave_phase;      // phase + arg H [rad]
+  double direction_offset = 0;  // [rad] its direction minus the sea's (a swell's own)
 };
 
 // A t,z record; throws ConfigError naming the file, line and value on any malformed row.

@@ -23,6 +23,97 @@ double JonswapDensity(const JonswapParams& p, double omega) {
   return a_gamma * s_pm * std::pow(p.gamma, peak);
 }
 
+namespace {
+
+constexpr double kGravity = 9.80665;  // [m/s^2] DNV-RP-C205's g
+
+double TorsethaugenPeakDensity(const WaveSystemParams& p, double omega) {
+  const double w = omega * p.tp / (2.0 * std::numbers::pi);
+  const double sigma = w <= 1.0 ? p.sigma_a : p.sigma_b;
+  const double a_gamma = (1.0 + 1.1 * std::pow(std::log(p.gamma), 1.19)) / p.gamma;
+  const double e = p.hs * p.hs * p.tp / (32.0 * std::numbers::pi);
+  const double w4 = std::pow(w, -4);
+  return e * 3.26 * a_gamma * w4 * std::exp(-w4) *
+         std::pow(p.gamma, std::exp(-0.5 * std::pow((w - 1.0) / sigma, 2)));
+}
+
+double OchiHubbleDensity(const WaveSystemParams& p, double omega) {
+  const double wp = 2.0 * std::numbers::pi / p.tp;
+  const double c = (4.0 * p.lambda + 1.0) / 4.0 * std::pow(wp, 4);
+  // In logarithms: c^lambda and omega^-(4 lambda + 1) overflow apart for a large lambda.
+  const double log_s = std::log(0.25) + p.lambda * std::log(c) - std::lgamma(p.lambda) +
+                       2.0 * std::log(p.hs) - (4.0 * p.lambda + 1.0) * std::log(omega) -
+                       c * std::pow(omega, -4);
+  return std::exp(log_s);
+}
+
+}  // namespace
+
+double FormulaDensity(const WaveSystemParams& p, double omega) {
+  if (omega <= 0.0 || p.hs <= 0.0) return 0.0;
+  switch (p.form) {
+    case WaveSystemParams::Form::kJonswap:
+      return JonswapDensity({p.hs, p.tp, p.gamma, p.sigma_a, p.sigma_b}, omega);
+    case WaveSystemParams::Form::kTorsethaugenPeak:
+      return TorsethaugenPeakDensity(p, omega);
+    case WaveSystemParams::Form::kOchiHubble:
+      return OchiHubbleDensity(p, omega);
+  }
+  return 0.0;
+}
+
+double SpectralMoment0(const WaveSystemParams& p) {
+  constexpr int kSteps = 8000;
+  const double wp = 2.0 * std::numbers::pi / p.tp;
+  const double lo = std::log(0.1), hi = std::log(400.0), du = (hi - lo) / kSteps;
+  double m0 = 0.0;
+  for (int i = 0; i <= kSteps; ++i) {
+    const double omega = wp * std::exp(lo + i * du);
+    const double f = FormulaDensity(p, omega) * omega;  // d omega = omega du
+    m0 += (i == 0 || i == kSteps ? 0.5 : 1.0) * f * du;
+  }
+  return m0;
+}
+
+WaveSystem::WaveSystem(const WaveSystemParams& params) : params_(params), scale_(0.0) {
+  if (params_.hs <= 0.0) return;
+  const double m0 = SpectralMoment0(params_);
+  if (!(m0 > 0.0) || !std::isfinite(m0)) {
+    throw std::invalid_argument("WaveSystem: the spectrum has no finite energy");
+  }
+  scale_ = params_.hs * params_.hs / 16.0 / m0;
+}
+
+std::array<WaveSystemParams, 2> TorsethaugenPeaks(double hs, double tp) {
+  WaveSystemParams primary, secondary;
+  primary.form = secondary.form = WaveSystemParams::Form::kTorsethaugenPeak;
+  const double tf = 6.6 * std::cbrt(hs);
+  const auto peak_gamma = [](double h, double t) {
+    return 35.0 * std::pow(2.0 * std::numbers::pi * h / (kGravity * t * t), 0.857);
+  };
+  primary.tp = tp;
+  if (tp <= tf) {  // wind dominated: eq. 3.5.7.3
+    const double tl = 2.0 * std::sqrt(hs);
+    const double eps_l = std::clamp((tf - tp) / (tf - tl), 0.0, 1.0);
+    const double r_pw = 0.7 + 0.3 * std::exp(-std::pow(eps_l / 0.5, 2));
+    primary.hs = r_pw * hs;
+    primary.gamma = peak_gamma(primary.hs, tp);
+    secondary.hs = std::sqrt(1.0 - r_pw * r_pw) * hs;
+    secondary.tp = tf + 2.0;
+  } else {  // swell dominated: eq. 3.5.7.4
+    const double eps_u = std::clamp((tp - tf) / (25.0 - tf), 0.0, 1.0);
+    const double r_ps = 0.6 + 0.4 * std::exp(-std::pow(eps_u / 0.3, 2));
+    primary.hs = r_ps * hs;
+    primary.gamma = peak_gamma(hs, tf) * (1.0 + 6.0 * eps_u);
+    secondary.hs = std::sqrt(1.0 - r_ps * r_ps) * hs;
+    secondary.tp = 6.6 * std::cbrt(secondary.hs);
+  }
+  // gamma below 1 (a gentle sea) would carve a notch at the peak: DNV's form is for gamma >= 1.
+  primary.gamma = std::max(1.0, primary.gamma);
+  secondary.gamma = 1.0;
+  return {primary, secondary};
+}
+
 HeaveRao::HeaveRao(double peak_period, double peak) {
   if (!(peak > 1.0) || !(peak_period > 0.0)) {
     throw std::invalid_argument("HeaveRao: needs peak > 1 and peak_period > 0");

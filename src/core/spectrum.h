@@ -2,6 +2,7 @@
 #ifndef AHC_CORE_SPECTRUM_H_
 #define AHC_CORE_SPECTRUM_H_
 
+#include <array>
 #include <complex>
 #include <vector>
 
@@ -19,6 +20,55 @@ struct JonswapParams {
   double sigma_b;  // spectral width above the peak [1]
 };
 double JonswapDensity(const JonswapParams& p, double omega);
+
+// One wave system of a sea: its spectral form, significant height and peak period.
+//   jonswap:     JonswapDensity (above).
+//   torsethaugen_peak: one peak of the Torsethaugen two-peak spectrum, DNV-RP-C205 (2021)
+//                eq. 3.5.7.1-3.5.7.3 (Torsethaugen and Haver 2004): with w_j = omega Tp / (2 pi),
+//                S = H^2 Tp / (32 pi) G0 A_gamma w_j^-4 exp(-w_j^-4) gamma^exp(-(w_j-1)^2/(2 s^2)),
+//                G0 = 3.26, A_gamma = (1 + 1.1 ln(gamma)^1.19) / gamma (the 1/(2 pi): per rad/s).
+//   ochi_hubble: one term of the Ochi-Hubble six-parameter spectrum (Ochi and Hubble 1976;
+//                DNV-RP-C205 3.5.6): with c = (4 lambda + 1) / 4 w_p^4,
+//                S = 1/4 c^lambda / Gamma(lambda) H^2 omega^-(4 lambda + 1) exp(-c omega^-4).
+struct WaveSystemParams {
+  enum class Form { kJonswap, kTorsethaugenPeak, kOchiHubble };
+  Form form = Form::kJonswap;
+  double hs = 0;           // [m]
+  double tp = 0;           // [s]
+  double gamma = 1;        // [1] jonswap, torsethaugen_peak
+  double sigma_a = 0.07;   // [1] jonswap, torsethaugen_peak
+  double sigma_b = 0.09;   // [1]
+  double lambda = 1;       // [1] ochi_hubble shape (1: Bretschneider)
+  double direction_offset = 0;  // [rad] its waves' direction relative to the sea's
+};
+
+// The density [m^2 s/rad] of the published formula, at omega [rad/s].
+double FormulaDensity(const WaveSystemParams& p, double omega);
+
+// The zeroth moment of a density over omega in (0, inf) [m^2]: trapezoids on ln(omega / w_p)
+// over [0.1, 400] w_p (8000 of them; the formulas' tails beyond hold < 1e-7 of it).
+double SpectralMoment0(const WaveSystemParams& p);
+
+// A wave system whose density is the formula's scaled so that its m0 is exactly hs^2 / 16 (Hs is
+// 4 sqrt(m0)): the formulas' normalizations are approximations (DNV's A_gamma: JONSWAP's m0 is
+// 1.8 % low at gamma 7, a Torsethaugen peak's 3 % high at gamma 2). The scale is kept.
+class WaveSystem {
+ public:
+  explicit WaveSystem(const WaveSystemParams& params);
+  double Density(double omega) const { return scale_ * FormulaDensity(params_, omega); }
+  double scale() const { return scale_; }
+  const WaveSystemParams& params() const { return params_; }
+
+ private:
+  WaveSystemParams params_;
+  double scale_;
+};
+
+// The two peaks of a Torsethaugen sea of significant height hs [m] and peak period tp [s],
+// DNV-RP-C205 (2021) 3.5.7.3-3.5.7.4: the primary (at tp) first. T_f = 6.6 hs^(1/3) parts a
+// wind-dominated sea (tp <= T_f; the swell at T_f + 2 s) from a swell-dominated one (the wind
+// sea at 6.6 H_2^(1/3)).
+std::array<WaveSystemParams, 2> TorsethaugenPeaks(double hs, double tp);
 
 // Heave RAO of the vessel (crane-tip heave per unit wave amplitude): a second-order fit,
 //   H(omega) = 1 / (1 - r^2 + 2 i zeta r),  r = omega / omega_n,

@@ -256,7 +256,7 @@ VesselMotion::VesselMotion(const SeaState& sea, const RaoTable& raos, double dir
                    "period", sea.params().period, sea.params().max_steepness);
   }
   for (const WaveComponent& w : sea.SurfaceComponents()) {
-    Component c{w.omega, w.phase, raos.At(2 * kPi / w.omega, direction)};
+    Component c{w.omega, w.phase, raos.At(2 * kPi / w.omega, direction + w.direction_offset)};
     for (auto& v : c.c) v *= w.amplitude;
     components_.push_back(c);
   }

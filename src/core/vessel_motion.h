@@ -85,7 +85,8 @@ struct VesselPose {
 // The six motions of a sea state through an RAO table: immutable, shared by threads.
 class VesselMotion {
  public:
-  // `direction` [rad]. The sea's surface components (SeaState::SurfaceComponents(); a regular
+  // `direction` [rad], each component's plus its direction_offset (a swell system's own). The
+  // sea's surface components (SeaState::SurfaceComponents(); a regular
   // sea's amplitude is the wave amplitude here). Throws ConfigError for a file sea (heave only).
   VesselMotion(const SeaState& sea, const RaoTable& raos, double direction);
 
