@@ -579,6 +579,25 @@ namespace ahc::app {
 namespace {
 
 // settle, when not given, is min(20 s, duration / 3): a short `--set duration=5` just works.
+// A --set sea.spectrum switches the spectrum as sea.kind switches the kind: the file's JONSWAP
+// gamma is moot under a Torsethaugen sea and left out; in one source the two contradict.
+TEST(Scenario, SetSpectrumLeavesTheFilesKeysOfAnotherSpectrumOut) {
+  const std::string file = "model: ../ahc_scene.xml\nsea:\n  kind: irregular\n  gamma: 3.3\n"
+                           "  hs: 1\n";
+  const Scenario s = Parse(file, {"sea.spectrum=torsethaugen"});
+  bool gamma = false, spectrum = false;
+  for (const auto& [k, v] : s.sea) gamma |= k == "gamma", spectrum |= k == "spectrum";
+  EXPECT_FALSE(gamma);
+  EXPECT_TRUE(spectrum);
+  const std::string e = ErrorOf([&] { Parse(file + "  spectrum: torsethaugen\n"); });
+  EXPECT_NE(e.find("sea.gamma = 3.3: not a key of sea.spectrum = torsethaugen"),
+            std::string::npos) << e;
+  // Given by the same --set, it is the user's contradiction again.
+  EXPECT_NE(ErrorOf([&] { Parse(file, {"sea.spectrum=torsethaugen", "sea.gamma=2"}); })
+                .find("sea.gamma = 2"),
+            std::string::npos);
+}
+
 TEST(Scenario, SettleDefaultsToAThirdOfAShortRun) {
   const std::string base = "model: ../ahc_scene.xml\n";
   EXPECT_DOUBLE_EQ(Parse(base + "duration: 5\n").settle, 5.0 / 3);

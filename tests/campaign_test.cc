@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -245,6 +246,47 @@ TEST(Campaign, SmallGridMatchesSingleRunsForAnyJobs) {
   EXPECT_EQ(t[0].at("pass"), "true");
   EXPECT_EQ(t[3].at("governing"), "heave");
   EXPECT_EQ(t[3].at("pass"), "false");
+}
+
+// metrics.ideal in a campaign: ideal_ratio scored like any metric, and the summary's quantiles
+// of every metric (type 7, computed here from campaign.csv on its own).
+TEST(Campaign, IdealRatioIsScoredAndEveryMetricHasItsQuantiles) {
+  const std::string file = WriteCampaign(
+      "ideal", Base("jonswap_overrange.yaml", 40, 10) +
+                   "  metrics.ideal: on\nsweep:\n  list:\n    - {sea.spectrum: jonswap}\n"
+                   "    - {sea.spectrum: torsethaugen}\n  random:\n    count: 2\n    seed: 5\n"
+                   "    ranges:\n      sea.hs: [0.3, 1.5]\n      sea.tp: [6, 12]\n"
+                   "criteria:\n  ideal: ideal_ratio >= 0.5\n");
+  const Campaign c = LoadCampaign(file);
+  const fs::path dir = TempDir("ideal");
+  const nlohmann::json summary = RunCampaign(c, dir.string(), Quiet(2));
+  const Table t = ReadCsv(dir / "campaign.csv");
+  ASSERT_EQ(t.size(), 4u);
+  std::vector<double> ratios;
+  for (const auto& row : t) {
+    double ratio = 0, run = 0, ideal = 0;
+    ASSERT_TRUE(ParseReal(row.at("ideal_ratio"), &ratio)) << row.at("ideal_ratio");
+    ASSERT_TRUE(ParseReal(row.at("heave_reduction"), &run));
+    ASSERT_TRUE(ParseReal(row.at("ideal_reduction"), &ideal));
+    EXPECT_NEAR(ratio, run / ideal, 1e-12 * std::abs(ratio));
+    EXPECT_GT(ideal, run);  // over range: the run never beats the optimum
+    EXPECT_EQ(row.at("ideal"), ratio >= 0.5 ? "true" : "false");
+    ratios.push_back(ratio);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  const auto type7 = [&](double q) {
+    const double h = 3 * q;
+    const int i = static_cast<int>(h);
+    return i + 1 < 4 ? ratios[i] + (h - i) * (ratios[i + 1] - ratios[i]) : ratios[3];
+  };
+  const nlohmann::json& e = summary["extremes"]["ideal_ratio"];
+  EXPECT_NEAR(e["median"].get<double>(), 0.5 * (ratios[1] + ratios[2]), 1e-12);
+  EXPECT_NEAR(e["p05"].get<double>(), type7(0.05), 1e-12);
+  EXPECT_NEAR(e["p95"].get<double>(), type7(0.95), 1e-12);
+  EXPECT_EQ(e["min"].get<double>(), ratios[0]);
+  EXPECT_EQ(e["count"].get<int>(), 4);
+  std::printf("ideal_ratio over 4 cases: %.3f %.3f %.3f %.3f (median %.3f)\n", ratios[0],
+              ratios[1], ratios[2], ratios[3], e["median"].get<double>());
 }
 
 // A kill mid-campaign, then a rerun into the same folder: the finished cases are not run again

@@ -525,7 +525,8 @@ std::vector<std::string> Validate(const Campaign& c, int jobs) {
       const Case check(CaseScenario(c, i));
       digests[i] = InputsDigest(check);
       if (i != 0) return;
-      const Metrics probe(check.model(), check.scenario().settle);
+      Metrics probe(check.model(), check.scenario().settle);
+      if (check.scenario().ideal_dt > 0) probe.RecordIdeal(check.scenario().ideal_dt, 0);
       const nlohmann::json keys = CaseResults(probe.Finish(), check);
       auto metric = [&](const std::string& name, const std::string& where) {
         const auto it = keys.find(name);

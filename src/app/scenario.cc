@@ -403,8 +403,26 @@ void ReadOverrides(const ParamSet& top, bool off_by_override, Scenario* s) {
 // file's path resolved and its record checked to cover the run. A --set sea.kind=... switches the
 // sea: the file's keys of another kind are moot and left out (the same keys in one source
 // contradict each other: Case refuses them).
-void ReadSea(const ParamSet& sea, const std::string& base_dir, const std::set<std::string>& set_keys,
-             Scenario* s) {
+// A --set (or a campaign's) sea.spectrum switches the spectrum as sea.kind switches the kind:
+// the file's keys that the new spectrum does not read (a JONSWAP gamma under a Torsethaugen sea)
+// are moot and left out. In one source they contradict each other (SeaStateParams refuses them).
+ParamSet WithoutMootSpectrumKeys(const ParamSet& sea, const std::set<std::string>& set_keys) {
+  if (!set_keys.count("sea.spectrum")) return sea;
+  const std::vector<const char*> unread = SpectrumUnreadKeys(sea.Text("spectrum"));
+  ParamSet out(sea.specs(), sea.prefix());
+  for (const ParamSpec& spec : sea.specs()) {
+    if (!sea.IsSet(spec.name)) continue;
+    const bool moot = !set_keys.count("sea." + std::string(spec.name)) &&
+                      std::any_of(unread.begin(), unread.end(),
+                                  [&](const char* k) { return spec.name == k; });
+    if (!moot) out.Set(spec.name, sea.ValueText(spec.name));
+  }
+  return out;
+}
+
+void ReadSea(const ParamSet& given, const std::string& base_dir,
+             const std::set<std::string>& set_keys, Scenario* s) {
+  const ParamSet sea = WithoutMootSpectrumKeys(given, set_keys);
   SeaStateParams sea_params = SeaStateParams::From(sea);
   std::error_code ec;
   const bool kind_set = set_keys.count("sea.kind") > 0;

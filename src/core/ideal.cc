@@ -1,6 +1,7 @@
 #include "core/ideal.h"
 
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -106,6 +107,10 @@ IdealResult IdealTracking(const std::vector<double>& w, double dt, const IdealBo
   lo[n] = hi[n] = 0;          // at rest
   std::vector<double> gl(ng, 0.0), gu(ng, 0.0);
   Data data{&w, dt, n};
+  // Ipopt's linear solver in Debian's build, MUMPS, keeps Fortran SAVE state: not reentrant. A
+  // campaign's threads solve one at a time (a lock on the library, no state of ours).
+  static std::mutex mumps;
+  const std::lock_guard<std::mutex> lock(mumps);
   IpoptProblem problem = CreateIpoptProblem(nv, lo.data(), hi.data(), ng, gl.data(), gu.data(),
                                             7 * (n - 1), n, 0, &EvalF, &EvalG, &EvalGradF,
                                             &EvalJacG, &EvalH);
