@@ -490,25 +490,30 @@ TEST(Spectrum, HeaveRaoShape) {
   EXPECT_LT(std::abs(rao(2 * kPi / 3.0)), 0.5);  // short waves are filtered
 }
 
+// 4 sqrt(variance) of 3 h of the sea's elevation, sampled every dt (the record in *eta).
+double ThreeHourHs(const SeaState& sea, double dt, std::vector<double>* eta) {
+  for (double t = 0; t < 3 * 3600.0; t += dt) eta->push_back(sea.WaveElevation(t));
+  double mean = 0, var = 0;
+  for (double v : *eta) mean += v;
+  mean /= eta->size();
+  for (double v : *eta) var += (v - mean) * (v - mean);
+  return 4.0 * std::sqrt(var / eta->size());
+}
+
 TEST(SeaState, JonswapThreeHoursHasRightHsAndTp) {
   const SeaState sea(Sea({{"kind", "irregular"}, {"hs", "2"}, {"tp", "8"}, {"gamma", "3.3"},
                           {"seed", "7"}}));
   const double dt = 0.25;
   std::vector<double> eta;
-  for (double t = 0; t < 3 * 3600.0; t += dt) eta.push_back(sea.WaveElevation(t));
-  double mean = 0, var = 0;
-  for (double v : eta) mean += v;
-  mean /= eta.size();
-  for (double v : eta) var += (v - mean) * (v - mean);
-  const double hs = 4.0 * std::sqrt(var / eta.size());
+  const double hs = ThreeHourHs(sea, dt, &eta);
   const double tp = 1.0 / PeakFrequency(WelchPsd(eta, dt, 2048));
   std::printf("JONSWAP 3 h: Hs = %.4f m (target 2), Tp = %.3f s (target 8)\n", hs, tp);
   EXPECT_NEAR(hs, 2.0, 0.05 * 2.0);
   EXPECT_NEAR(tp, 8.0, 0.05 * 8.0);
 }
 
-// Every kind of two-peak sea: a generated 3 h record's Hs within 3 % (of the total, the
-// systems' Hs added in quadrature) and its spectrum's two peaks where the systems put them.
+// Every kind of two-peak sea: a generated 3 h record's Hs within 3 % of the total (the systems'
+// Hs added in quadrature).
 TEST(SeaState, TwoPeakSeasThreeHoursHaveTheirHs) {
   struct Case {
     std::vector<std::pair<std::string, std::string>> keys;
@@ -525,15 +530,8 @@ TEST(SeaState, TwoPeakSeasThreeHoursHaveTheirHs) {
   for (const Case& c : cases) {
     auto keys = c.keys;
     keys.emplace_back("kind", "irregular");
-    const SeaState sea(Sea(keys));
-    const double dt = 0.25;
     std::vector<double> eta;
-    for (double t = 0; t < 3 * 3600.0; t += dt) eta.push_back(sea.WaveElevation(t));
-    double mean = 0, var = 0;
-    for (double v : eta) mean += v;
-    mean /= eta.size();
-    for (double v : eta) var += (v - mean) * (v - mean);
-    const double hs = 4.0 * std::sqrt(var / eta.size());
+    const double hs = ThreeHourHs(SeaState(Sea(keys)), 0.25, &eta);
     std::printf("%s 3 h: Hs = %.4f m (target %.4f)\n", keys[0].second.c_str(), hs, c.hs);
     EXPECT_NEAR(hs, c.hs, 0.03 * c.hs) << keys[0].second;
   }
