@@ -110,7 +110,7 @@ inline constexpr ParamSpec kCylinderSensorAttributes[] = {
 // sensor's compute, the app's column names and the README read it).
 enum class CylinderQuantity { kPCap, kPRod, kValveCmd, kSpool, kCylinderForce, kFrictionForce,
                               kCtrlMode, kFrictionEst, kPositionRef, kVelocityRef, kHeaveInput,
-                              kHeaveMeasured, kHeavePred, kFault };
+                              kHeaveMeasured, kHeavePred, kFault, kValveGainEst };
 struct QuantitySpec {
   CylinderQuantity id;
   const char* name;
@@ -138,7 +138,10 @@ inline constexpr QuantitySpec kCylinderQuantities[] = {
      "SMOPA's prediction one delay ahead (heave_source = joint: heave_input)"},
     {CylinderQuantity::kFault, "fault", "1",
      "detected fault: 0 none, 1 supply lost, 2 valve stuck, 3 MRU frozen, 4 MRU lost, "
-     "5 tension sensor lost, 6 control lost (src/core/faults.h)"},
+     "5 tension sensor lost, 6 control lost, 7 valve gain off (src/core/faults.h)"},
+    {CylinderQuantity::kValveGainEst, "valve_gain_est", "1",
+     "the controller's estimate of the valve's flow gain against its nominal valve "
+     "(src/core/valve_gain.h)"},
 };
 inline constexpr int kCylinderQuantityCount = std::size(kCylinderQuantities);
 // The quantities the controller gives (NaN on a cylinder without one: open loop).

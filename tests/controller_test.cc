@@ -24,16 +24,18 @@ struct Result {
   nlohmann::json metrics;
   std::set<int> modes;
   int resumed = 0;  // bound -> tracking handovers
+  double valve_gain = 0;  // the controller's valve-gain estimate at the end
 };
 
 Result Simulate(Attrs sea, Attrs controller, double duration, Attrs plant = {},
-           std::function<void(mjData*)> each = nullptr, Attrs payload = {}) {
+           std::function<void(mjData*)> each = nullptr, Attrs payload = {},
+           double settle = 20.0) {
   ModelPtr model = LoadModel(kScene, {{"ahc.vessel", sea}, {"ahc.controller", controller},
                                       {"ahc.cylinder", plant}, {kPayloadOverride, payload}});
   const mjModel* m = model.get();
   DataPtr data(mj_makeData(m));
   mjData* d = data.get();
-  Metrics metrics(m, 20.0);
+  Metrics metrics(m, settle);
   const int mode_adr = ahc::testing::SignalAdr(m, "ctrl_mode");
   Result r;
   int last = 0;
@@ -50,6 +52,7 @@ Result Simulate(Attrs sea, Attrs controller, double duration, Attrs plant = {},
     last = mode;
   }
   r.metrics = metrics.Finish();
+  r.valve_gain = d->sensordata[ahc::testing::SignalAdr(m, "valve_gain_est")];
   return r;
 }
 
@@ -371,6 +374,62 @@ TEST(Controller, FiveTonnePayloadWithOnlyItsMassSet) {
               j["piston_velocity_max"].get<double>(), j["endstop_hits"].get<int>(),
               j["heave_reduction"].get<double>());
   EXPECT_EQ(j["endstop_hits"], 0);
+}
+
+// The plant's valve and supply off the controller's nominal ones (issue #32: the valve gain is the
+// parameter the law is most sensitive to). Through the MRU (0.5 s, 2 mm, SMOPA) on the in-range
+// regular sea and on JONSWAP Hs 1 / Tp 7: the valve-gain estimate finds the plant's ratio, no
+// hit, in range the residual stays what the nominal plant gives. Beyond the fault bounds the law
+// does not try: a named fault and the rod locked, no hit.
+TEST(Controller, ValveGainAndSupplyOffNominalAreHeldOrFaultedNeverHit) {
+  const Attrs mru = {{"kind", "vs"}, {"heave_source", "mru"}, {"mru_delay", "0.5"},
+                     {"mru_noise", "0.002"}};
+  const double q = 6.6667e-4;  // the nominal valve_rated_flow [m^3/s]
+  struct Case {
+    const char* name;
+    Attrs plant;
+    double gain;  // the flow ratio the plant's valve gives (at the same pressure drops)
+  };
+  auto flow = [&](double ratio) { return Attrs{{"valve_rated_flow", std::to_string(q * ratio)}}; };
+  const std::vector<Case> held = {
+      {"nominal", {}, 1.0},                  {"valve gain -25%", flow(0.75), 0.75}, {"valve gain -10%", flow(0.90), 0.90},
+      {"valve gain +10%", flow(1.10), 1.10}, {"valve gain +25%", flow(1.25), 1.25},
+      // The supply is measured: the estimate stays at 1.
+      {"supply -15%", {{"supply_pressure", "17.85e6"}}, 1.0},
+      {"supply +15%", {{"supply_pressure", "24.15e6"}, {"relief_pressure", "24.7e6"}}, 1.0}};
+  std::printf("| plant | regular 0.2 m / 8 s: reduction, peak, estimate | JONSWAP Hs 1 / Tp 7: "
+              "reduction, hits, estimate |\n|---|---|---|\n");
+  for (const Case& c : held) {
+    // After SMOPA's lock-on and the fade-in (40 s), as the MRU scenario scores it.
+    const Result reg = Simulate(kRegular, mru, 200, c.plant, nullptr, {}, 60);
+    const Result jon = Simulate(kJonswap, mru, 600, c.plant, nullptr, {}, 60);
+    std::printf("| %s | %.4f, %.2f mm, %.4f | %.4f, %d, %.4f |\n", c.name,
+                reg.metrics["heave_reduction"].get<double>(),
+                1e3 * reg.metrics["payload_heave_peak"].get<double>(), reg.valve_gain,
+                jon.metrics["heave_reduction"].get<double>(),
+                jon.metrics["endstop_hits"].get<int>(), jon.valve_gain);
+    EXPECT_NEAR(reg.valve_gain, c.gain, 0.02 * c.gain) << c.name;
+    EXPECT_NEAR(jon.valve_gain, c.gain, 0.02 * c.gain) << c.name;
+    ExpectBoundsHeld(reg, c.name);
+    ExpectBoundsHeld(jon, c.name);
+    EXPECT_EQ(reg.metrics["fault"], "none") << c.name;
+    EXPECT_EQ(jon.metrics["fault"], "none") << c.name;
+    EXPECT_GE(reg.metrics["heave_reduction"].get<double>(), 0.98) << c.name;
+    EXPECT_LE(reg.metrics["payload_heave_peak"].get<double>(), 3.5e-3) << c.name;
+  }
+  // Beyond: the law would drive the rod unstable on its valve (x2: the flow the law feeds
+  // forward for the rod's own motion doubled) or hold it on a valve of half its nominal (a 2 t
+  // payload: the cylinder refuses 4 t on so small a valve at load).
+  for (const Case& c : {Case{"valve gain x2", flow(2.0), 2.0},
+                        Case{"valve gain -50%, 2 t", flow(0.5), 0.5}}) {
+    const Attrs payload = c.gain < 1 ? Attrs{{"mass", "2000"}} : Attrs{};
+    const Result jon = Simulate(kJonswap, mru, 300, c.plant, nullptr, payload, 60);
+    std::printf("| %s | - | fault %s, hits %d, estimate %.4f |\n", c.name,
+                jon.metrics["fault"].get<std::string>().c_str(),
+                jon.metrics["endstop_hits"].get<int>(), jon.valve_gain);
+    EXPECT_EQ(jon.metrics["fault"], "valve gain off") << c.name;
+    EXPECT_EQ(jon.metrics["endstop_hits"], 0) << c.name;
+  }
 }
 
 }  // namespace

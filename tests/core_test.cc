@@ -20,6 +20,7 @@
 #include "core/planner.h"
 #include "core/sea_state.h"
 #include "core/spectrum.h"
+#include "core/valve_gain.h"
 
 namespace ahc {
 namespace {
@@ -163,7 +164,9 @@ ObserverTrace RunObserver(const char* observer, double tension_filter_time, doub
       {"nominal_bore_diameter", "0.315"}, {"nominal_rod_diameter", "0.22"},
       {"nominal_mass", "203000"},       {"nominal_rod_mass", "3000"},
       {"observer_eps", "0.04"},         {"observer", observer},
-      {"tension_filter_time", std::to_string(tension_filter_time)}};
+      {"tension_filter_time", std::to_string(tension_filter_time)},
+      // The pressures here are prescribed, not the valve's: nothing for the valve-gain estimate.
+      {"valve_gain_adapt", "off"}};
   for (const auto& [key, value] : config) set.Set(key, value);
   const ControllerParams p = ControllerParams::From(set);
   const VsController c(p, -1.5, 1.5);
@@ -309,6 +312,50 @@ TEST(Controller, ApproachSlopesAreTheCurvesDerivatives) {
   c.UpperApproach(xa_up + 1e-9, &right);
   EXPECT_NEAR(left, -k, 1e-3);
   EXPECT_NEAR(right, -k, 1e-6);
+}
+
+// The valve-gain estimator on a force model of its own (x3' = theta F(t) xv(t) - D(t), F, xv and
+// D of their own choosing): it converges to theta from the prior 1, holds where the valve gives
+// no information, and is projected onto its range.
+TEST(ValveGain, FitsTheFlowRatioHoldsWithoutExcitationAndIsProjected) {
+  const double tc = 1e-3, scale = 4e7;  // [s], f4 of the open valve [N/s]
+  auto run = [&](double theta, double opening, double seconds, ValveGainParams p) {
+    const ValveGainEstimator est(p, tc, scale);
+    ValveGainState s, next;
+    double x3 = 80e3;  // [N]
+    for (long k = 0; k * tc < seconds; ++k) {
+      const double t = k * tc;
+      const double xv = opening * std::sin(2 * std::numbers::pi * t / 8);
+      const double f = scale * (1 + 0.3 * std::cos(t));    // f4 changes with the pressures
+      const double drift = scale * opening * 0.9 * std::sin(2 * std::numbers::pi * t / 8 + 0.1);
+      est.Step(s, x3, drift, f * xv, true, &next);
+      s = next;
+      x3 += (theta * f * xv - drift) * tc;  // exact per tick, then the trapezoid's error
+    }
+    return s.gain;
+  };
+  ValveGainParams p;
+  for (const double theta : {0.6, 0.75, 1.0, 1.25, 1.6}) {
+    const double fit = run(theta, 0.2, 60, p);
+    std::printf("theta %.2f: estimate %.5f\n", theta, fit);
+    EXPECT_NEAR(fit, theta, 2e-3 * theta);
+  }
+  // No spool opening: nothing to learn, the prior holds.
+  EXPECT_DOUBLE_EQ(run(1.5, 0.0, 30, p), 1.0);
+  // Projection.
+  EXPECT_DOUBLE_EQ(run(3.0, 0.2, 60, p), p.max);
+  EXPECT_DOUBLE_EQ(run(0.2, 0.2, 60, p), p.min);
+  // Inactive ticks (a fault, the law off) change nothing; adapt off reads 1.
+  {
+    const ValveGainEstimator est(p, tc, scale);
+    ValveGainState s, next;
+    s.gain = 1.3;
+    est.Step(s, 1e5, 1e6, 1e6, false, &next);
+    EXPECT_EQ(next.gain, 1.3);
+    EXPECT_EQ(next.primed, 0);
+    p.adapt = false;
+    EXPECT_EQ(ValveGainEstimator(p, tc, scale).Step(s, 1e5, 1e6, 1e6, true, &next), 1.0);
+  }
 }
 
 TEST(SeaState, RegularRmsAndDerivativesAreAnalytic) {

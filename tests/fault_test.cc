@@ -119,7 +119,7 @@ void Row(const char* name, const char* where, const Outcome& o) {
 }
 
 // Pump trip at t = 30 s on the regular sea: the supply decays with the accumulator's 2 s time
-// constant, so it crosses 0.9 p_s after tau ln((p_s - p_t) / (0.9 p_s - p_t)) = 0.214 s, declared
+// constant, so it crosses 0.8 p_s after tau ln((p_s - p_t) / (0.8 p_s - p_t)) = 0.453 s, declared
 // fault_confirm_time (0.05 s) later; the rod stops within the acceleration bound and the blocking
 // valves lock it. A stuck valve (in the over-range sea, moving) is seen by the spool's LVDT and
 // locked inside the position bound; a lost tension signal is caught on its first tick by the
@@ -129,7 +129,7 @@ TEST(Fault, HardwareFaultsAreDetectedAndEndInTheSafeState) {
               "max \\|a\\| / bound (safe state) | end-stop hits | mode at the end |\n"
               "|---|---|---|---|---|---|---|---|\n");
   const double ps = 21e6, pt = 0.3e6;
-  const double analytic = 2.0 * std::log((ps - pt) / (0.9 * ps - pt)) + 0.05;
+  const double analytic = 2.0 * std::log((ps - pt) / (0.8 * ps - pt)) + 0.05;
   const Outcome pump = RunFault("default", "pump_trip", 30, 60);
   Row("pump_trip", "regular 0.2 m / 8 s, 30 s", pump);
   EXPECT_EQ(pump.code, kSupplyLost);
@@ -218,7 +218,8 @@ TEST(Fault, FromTimeZeroTheRodStaysPut) {
     EXPECT_LT(o.x_max, 1e-3) << kind;
     EXPECT_FALSE(std::isnan(o.detected)) << kind;
     if (std::string(kind) == "tension_sensor") EXPECT_LE(o.detected, kLog) << kind;
-    if (std::string(kind) == "pump_trip") EXPECT_LE(o.detected, 0.27) << kind;
+    // tau ln((p_s - p_t) / (0.8 p_s - p_t)) + fault_confirm_time = 0.503 s.
+    if (std::string(kind) == "pump_trip") EXPECT_LE(o.detected, 0.51) << kind;
   }
 }
 
@@ -277,16 +278,18 @@ namespace {
 
 // A plant the nominal model misses (issue #37): a 0.08 m rod in the plant against the
 // controller's nominal 0.063 m (the annulus 59 % smaller). The force balance's error grows with
-// the annulus pressure, which is no lost tension sensor: no false fault. The law cannot hold
-// this plant in the regular sea (the rod passes its bound): control lost, and the blocking
-// valves lock the rod before the end stop: no hit. Within the law's reach (a 0.07 m rod) it
-// compensates with no fault at all.
+// the annulus pressure, which is no lost tension sensor: no false fault. Without its valve-gain
+// estimate the law cannot hold this plant in the regular sea (the rod passes its bound): control
+// lost, and the blocking valves lock the rod before the end stop: no hit. With it (the default)
+// the estimate takes up the annulus' flow error and the law holds the plant; a 0.07 m rod too.
 TEST(Fault, AMismatchIsNoLostSensorAndControlLostLocksBeforeTheStop) {
   const fs::path dir = fs::temp_directory_path() / "ahc_fault_mismatch";
   fs::remove_all(dir);
   fs::create_directories(dir);
   fs::copy(fs::path(AHC_SOURCE_DIR) / "models" / "rao", dir / "rao");
-  for (const char* rod : {"0.08", "0.07"}) {
+  const std::pair<const char*, const char*> cases[] = {{"0.08", "off"}, {"0.08", "on"},
+                                                        {"0.07", "on"}};
+  for (const auto& [rod, adapt] : cases) {
     std::string xml = Slurp(std::string(AHC_SOURCE_DIR) + "/models/ahc_scene.xml");
     auto replace = [&](const std::string& from, const std::string& to) {
       ASSERT_NE(xml.find(from), std::string::npos) << from;
@@ -296,7 +299,8 @@ TEST(Fault, AMismatchIsNoLostSensorAndControlLostLocksBeforeTheStop) {
             std::string("<config key=\"rod_diameter\" value=\"") + rod + "\"/>");
     replace("<config key=\"kind\" value=\"vs\"/>",
             "<config key=\"kind\" value=\"vs\"/><config key=\"nominal_rod_diameter\" "
-            "value=\"0.063\"/>");
+            "value=\"0.063\"/><config key=\"valve_gain_adapt\" value=\"" +
+                std::string(adapt) + "\"/>");
     std::ofstream(dir / "rod.xml") << xml;
     std::ofstream(dir / "rod.yaml") << "model: rod.xml\nduration: 60\nsettle: 20\n";
     const nlohmann::json j = RunScenario(LoadScenario((dir / "rod.yaml").string(), {}),
@@ -304,13 +308,13 @@ TEST(Fault, AMismatchIsNoLostSensorAndControlLostLocksBeforeTheStop) {
                                  .metrics;
     const double x = std::max(-j["piston_position_min"].get<double>(),
                               j["piston_position_max"].get<double>());
-    std::printf("plant rod %s m, nominal 0.063 m: fault %s at %s s, |x| max %.4f m (bound 0.12, "
-                "stop 0.15), hits %d, reduction %.4f\n", rod,
+    std::printf("plant rod %s m, nominal 0.063 m, valve-gain estimate %s: fault %s at %s s, |x| "
+                "max %.4f m (bound 0.12, stop 0.15), hits %d, reduction %.4f\n", rod, adapt,
                 j["fault"].get<std::string>().c_str(), j["fault_detected_time"].dump().c_str(),
                 x, j["endstop_hits"].get<int>(), j["heave_reduction"].get<double>());
     EXPECT_EQ(j["endstop_hits"].get<int>(), 0) << rod;
     EXPECT_NE(j["fault"], "tension sensor lost") << rod;
-    if (std::string(rod) == "0.08") {
+    if (std::string(adapt) == "off") {
       EXPECT_EQ(j["fault"], "control lost");
       EXPECT_LT(x, 0.15);
     } else {

@@ -26,6 +26,7 @@ constexpr StateField<ControllerOutputs> kOutputFields[] = {
     {"heave", &ControllerOutputs::heave, 0.0, "m"},
     {"fault", &ControllerOutputs::fault, 0.0, "1"},
     {"block", &ControllerOutputs::block, 1.0, "1"},
+    {"valve_gain_out", &ControllerOutputs::valve_gain, 1.0, "1"},
 };
 static_assert(std::size(kOutputFields) == ControllerLayout::kMru - ControllerLayout::kOutputs);
 
@@ -456,7 +457,7 @@ void ControllerBlock::Advance(const mjModel* m, mjData* d, int instance) const {
   next.Save(state + ControllerLayout::kLaw);
   const ControllerOutputs o{out.u,     static_cast<double>(out.mode), out.friction_est,
                             out.x_ref, out.phi2, in.heave, static_cast<double>(out.fault),
-                            out.block};
+                            out.block, out.valve_gain};
   SaveFields(ControllerOutputs::Fields(), o, state + ControllerLayout::kOutputs);
 }
 

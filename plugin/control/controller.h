@@ -57,6 +57,7 @@ struct ControllerOutputs {
   double heave = 0;         // the heave input w [m]
   double fault = 0;         // the detected fault (src/core/faults.h)
   double block = 1;         // blocking valves' opening command (1 open, 0 shut)
+  double valve_gain = 1;    // the valve-gain estimate [1]
   static std::span<const StateField<ControllerOutputs>> Fields();
 };
 
@@ -82,7 +83,7 @@ struct ControllerLayout {
   int delay = 0;  // MRU delay in samples
   static constexpr int kLaw = 0;
   static constexpr int kOutputs = ControllerState::kSize;
-  static constexpr int kMru = kOutputs + 8;
+  static constexpr int kMru = kOutputs + 9;
   int line = 0, line_size = 0;            // the delay line
   int smopa = 0, smopa_size = 0;          // SMOPA's state
   int size = kMru;

@@ -62,6 +62,7 @@ void CylinderSensor::Compute(const mjModel* m, mjData* d, int, int) const {
       case CylinderQuantity::kHeaveMeasured: v = ctrl ? mru.measured : nan; break;
       case CylinderQuantity::kHeavePred: v = ctrl ? mru.pred : nan; break;
       case CylinderQuantity::kFault: v = ctrl ? out.fault : nan; break;
+      case CylinderQuantity::kValveGainEst: v = ctrl ? out.valve_gain : nan; break;
     }
     value[i] = v;
   }

@@ -16,6 +16,7 @@ add_library(ahc_core STATIC
   faults.cc
   hydraulics.cc
   controller.cc
+  valve_gain.cc
   predictor.cc
   planner.cc
 )

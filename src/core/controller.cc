@@ -63,6 +63,16 @@ constexpr ParamSpec kControllerSpecs[] = {
          "overload: where the cap pressure and the load's pressure (2T + m_rod g) / A_cap both "
          "come within this of the supply, the valve opens the cap to the supply, fully at "
          "supply pressure: the rod yields instead of locking (0: off)"),
+    Choice("valve_gain_adapt", "on", "on|off",
+           "estimate the valve's flow gain against the nominal valve online (least squares on "
+           "the measured pressures, spool and velocity) and divide eq. (39) by it (off: 1)"),
+    Real("valve_gain_time", "s", 10.0, 0.5, 3600.0, "forgetting time of the valve-gain estimate"),
+    Real("valve_gain_block", "s", 0.05, 1.0e-3, 10.0,
+         "the estimate's blocks: the flows are summed over this long before each fit"),
+    Real("valve_gain_min", "1", 0.5, 0.05, 1.0, "the valve-gain estimate's lower projection"),
+    Real("valve_gain_max", "1", 2.0, 1.0, 20.0, "the valve-gain estimate's upper projection"),
+    Real("valve_gain_prior", "1", 0.005, 1.0e-6, 1.0,
+         "the estimate's prior toward 1: worth this spool opening held over valve_gain_time"),
     Real("k1", "1/s", 4.0, 1.0e-3, 1.0e4, "position-error gain k1, eq. (32)"),
     Real("k2", "1/s", 60.0, 1.0e-3, 1.0e5, "force-error gain k2, eq. (39)"),
     Real("rho", "m/s^2", 0.5, 0.0, 1.0e3, "robust gain rho, eq. (36)"),
@@ -190,6 +200,16 @@ constexpr ControllerState::Field kStateFields[] = {
     {"lock_elapsed", &ControllerState::lock_elapsed, -1.0, "s"},
     {"friction_last", &ControllerState::friction_last, 0.0, "N"},
     {"v_last", &ControllerState::v_last, 0.0, "m/s"},
+    {"valve_gain", &ControllerState::valve_gain, 1.0, "1"},
+    {"gain_s_yphi", &ControllerState::gain_s_yphi, 0.0, "N^2"},
+    {"gain_s_phiphi", &ControllerState::gain_s_phiphi, 0.0, "N^2"},
+    {"gain_y", &ControllerState::gain_y, 0.0, "N"},
+    {"gain_phi", &ControllerState::gain_phi, 0.0, "N"},
+    {"gain_ticks", &ControllerState::gain_ticks, 0.0, "1"},
+    {"gain_x3", &ControllerState::gain_x3, 0.0, "N"},
+    {"gain_drift", &ControllerState::gain_drift, 0.0, "N/s"},
+    {"gain_flow", &ControllerState::gain_flow, 0.0, "N/s"},
+    {"gain_primed", &ControllerState::gain_primed, 0.0, "1"},
 };
 static_assert(std::size(kStateFields) == ControllerState::kSize);
 // The shaper's queue: the accelerations to come and the ticks until each applies.
@@ -267,6 +287,12 @@ ControllerParams ControllerParams::From(const ParamSet& s) {
   p.valve_rated_flow = s.Real("nominal_valve_rated_flow");
   p.valve_rated_pressure_drop = s.Real("nominal_valve_rated_pressure_drop");
   p.yield_band = s.Real("yield_band");
+  p.valve_gain.adapt = s.Text("valve_gain_adapt") == "on";
+  p.valve_gain.time = s.Real("valve_gain_time");
+  p.valve_gain.block = s.Real("valve_gain_block");
+  p.valve_gain.min = s.Real("valve_gain_min");
+  p.valve_gain.max = s.Real("valve_gain_max");
+  p.valve_gain.prior = s.Real("valve_gain_prior");
   p.k1 = s.Real("k1");
   p.k2 = s.Real("k2");
   p.rho = s.Real("rho");
@@ -306,6 +332,7 @@ ControllerParams ControllerParams::From(const ParamSet& s) {
     }
   };
   order("position_min", "position_max", "m");
+  order("valve_gain_min", "valve_gain_max", "1");
   order("velocity_min", "velocity_max", "m/s");
   if (!(p.velocity_min < 0 && p.velocity_max > 0)) {
     FailConfig(s.prefix() + "velocity_min, velocity_max = " + FormatNumber(p.velocity_min) +
@@ -334,6 +361,15 @@ VsController::VsController(const ControllerParams& params, double x_min, double 
   a_cap_ = pi / 4 * p_.bore_diameter * p_.bore_diameter;
   a_rod_ = pi / 4 * (p_.bore_diameter * p_.bore_diameter - p_.rod_diameter * p_.rod_diameter);
   k_valve_ = p_.valve_rated_flow / std::sqrt(p_.valve_rated_pressure_drop / 2);
+  {
+    // f4 of the valve fully open at mid-stroke, half the supply across each land.
+    const double half = 0.5 * (x_max - x_min);
+    const double hc = p_.bulk_modulus / (p_.dead_volume_cap + a_cap_ * half);
+    const double hr = p_.bulk_modulus / (p_.dead_volume_rod + a_rod_ * half);
+    const double root = std::sqrt(0.5 * std::max(p_.supply_pressure - p_.tank_pressure, 0.0));
+    gain_estimator_ = ValveGainEstimator(p_.valve_gain, p_.control_period,
+                                         k_valve_ * (a_cap_ * hc + a_rod_ * hr) * root);
+  }
   const double ticks = p_.planner.step / p_.control_period;
   if (p_.plans() && (std::abs(ticks - std::round(ticks)) > 1e-6 * ticks || std::round(ticks) < 1)) {
     FailConfig("controller plan_step = " + FormatNumber(p_.planner.step) +
@@ -677,24 +713,66 @@ VsController::Velocity VsController::BoundedVelocity(const ControllerState& s,
   return w;
 }
 
-double VsController::ValveCommand(const ControlInput& in, double x3, double phi3,
-                                  double phi3_rate, double alpha2, double load) const {
-  // Valve, eq. (39): the chamber stiffnesses at the measured position.
+VsController::Chambers VsController::ChambersAt(const ControlInput& in) const {
+  Chambers c;
   const double vc = p_.dead_volume_cap + a_cap_ * (in.x - x_min_);
   const double vr = p_.dead_volume_rod + a_rod_ * (x_max_ - in.x);
-  const double hc = p_.bulk_modulus / std::max(vc, 1e-9);
-  const double hr = p_.bulk_modulus / std::max(vr, 1e-9);
-  const double f3 = (a_cap_ * a_cap_ * hc + a_rod_ * a_rod_ * hr) * in.v;
-  const double f5 = (a_cap_ * hc + a_rod_ * hr) * p_.internal_leakage * (in.p_cap - in.p_rod);
+  c.hc = p_.bulk_modulus / std::max(vc, 1e-9);
+  c.hr = p_.bulk_modulus / std::max(vr, 1e-9);
+  const double f3 = (a_cap_ * a_cap_ * c.hc + a_rod_ * a_rod_ * c.hr) * in.v;
+  const double f5 =
+      (a_cap_ * c.hc + a_rod_ * c.hr) * p_.internal_leakage * (in.p_cap - in.p_rod);
+  c.drift = f3 + f5;
+  // The supply transducer where there is one: a pump running off its nominal pressure changes
+  // the flow through the lands, eq. (3).
+  c.ps = std::isfinite(in.p_supply) && in.p_supply > p_.tank_pressure ? in.p_supply
+                                                                      : p_.supply_pressure;
+  return c;
+}
+
+double VsController::FlowGain(const ControlInput& in, const Chambers& c, double sign) const {
+  const double pt = p_.tank_pressure;
+  return sign >= 0
+      ? k_valve_ * (a_cap_ * c.hc * Root(c.ps - in.p_cap) + a_rod_ * c.hr * Root(in.p_rod - pt))
+      : k_valve_ * (a_cap_ * c.hc * Root(in.p_cap - pt) + a_rod_ * c.hr * Root(c.ps - in.p_rod));
+}
+
+double VsController::EstimateValveGain(const ControllerState& s, const ControlInput& in,
+                                       double x3, bool active, ControllerState* next) const {
+  const ValveGainState last{s.valve_gain, s.gain_s_yphi, s.gain_s_phiphi, s.gain_y, s.gain_phi,
+                            s.gain_ticks, s.gain_x3, s.gain_drift, s.gain_flow, s.gain_primed};
+  // The spool where it is measured (LVDT), else the command through the nominal valve's lag.
+  const double spool = std::isfinite(in.spool) ? in.spool : next->u_lag;
+  const Chambers c = ChambersAt(in);
+  ValveGainState n;
+  const double gain =
+      gain_estimator_.Step(last, x3, c.drift, FlowGain(in, c, spool) * spool, active, &n);
+  next->valve_gain = n.gain;
+  next->gain_s_yphi = n.s_yphi;
+  next->gain_s_phiphi = n.s_phiphi;
+  next->gain_y = n.y;
+  next->gain_phi = n.phi;
+  next->gain_ticks = n.ticks;
+  next->gain_x3 = n.x3;
+  next->gain_drift = n.drift;
+  next->gain_flow = n.flow;
+  next->gain_primed = n.primed;
+  return gain;
+}
+
+double VsController::ValveCommand(const ControlInput& in, double x3, double phi3,
+                                  double phi3_rate, double alpha2, double load,
+                                  double gain, bool lost_supply) const {
+  // Valve, eq. (39): the chamber stiffnesses at the measured position; f4 scaled by the
+  // valve-gain estimate.
+  const Chambers c = ChambersAt(in);
   const double alpha3 = x3 - phi3;
-  const double numerator = f3 + f5 + phi3_rate - alpha2 / p_.mass - p_.k2 * alpha3;
-  const double ps = p_.supply_pressure, pt = p_.tank_pressure;
-  const double f4 = numerator >= 0
-      ? k_valve_ * (a_cap_ * hc * Root(ps - in.p_cap) + a_rod_ * hr * Root(in.p_rod - pt))
-      : k_valve_ * (a_cap_ * hc * Root(in.p_cap - pt) + a_rod_ * hr * Root(ps - in.p_rod));
-  const double f4_floor = 1e-3 * k_valve_ * (a_cap_ * hc + a_rod_ * hr) * std::sqrt(ps);
+  const double numerator = c.drift + phi3_rate - alpha2 / p_.mass - p_.k2 * alpha3;
+  const double ps = c.ps, pt = p_.tank_pressure;
+  const double f4 = gain * FlowGain(in, c, numerator);
+  const double f4_floor = 1e-3 * gain * k_valve_ * (a_cap_ * c.hc + a_rod_ * c.hr) * std::sqrt(ps);
   double u = numerator / std::max(f4, f4_floor);
-  if (p_.yield_band > 0) {
+  if (p_.yield_band > 0 && !lost_supply) {
     // An overload (the load beyond what the supply holds): eq. (39) would ask for force the
     // supply cannot give, its floored f4 banging the valve between open (the cap drains into
     // the supply) and shut (the rod locks on its trapped oil, loading the rope more than the
@@ -739,6 +817,12 @@ int VsController::MonitorFaults(const ControllerState& s, const ControlInput& in
   const bool spool_off =
       std::isfinite(in.spool) && std::abs(next->u_lag - in.spool) > f.spool_error;
   if (persists(spool_off, s.spool_timer, &next->spool_timer)) return kValveStuck;
+  // The valve's gain estimate where it rests on data (its blocks outweigh its prior).
+  const ValveGainState gain{s.valve_gain, s.gain_s_yphi, s.gain_s_phiphi};
+  if (p_.valve_gain.adapt && gain_estimator_.Excited(gain, 1.0) &&
+      (s.valve_gain < f.valve_gain_min || s.valve_gain > f.valve_gain_max)) {
+    return kValveGainOff;
+  }
   // The last resort of the default law: the rod well past its bound (the law cannot hold this
   // plant) locks before it reaches the end stop.
   if (p_.kind == ControllerKind::kVs && f.control_margin > 0 &&
@@ -803,7 +887,7 @@ VsController::Reference VsController::StopReference(const ControllerState& s, in
   // lost supply (nothing left to move the rod with).
   if (next->lock_elapsed >= 0) {
     next->lock_elapsed = s.lock_elapsed >= 0 ? s.lock_elapsed + tc : 0.0;
-  } else if (fault == kValveStuck || fault == kControlLost ||
+  } else if (fault == kValveStuck || fault == kControlLost || fault == kValveGainOff ||
              (fault == kSupplyLost && next->stop_time >= t_stop)) {
     next->lock_elapsed = 0.0;
   }
@@ -814,7 +898,8 @@ VsController::Reference VsController::StopReference(const ControllerState& s, in
   const double stop_room = v0 > 0 ? x_max_ - next->stop_x : next->stop_x - x_min_;
   const double lock =
       speed <= 0              ? p_.faults.lock_time
-      : fault == kControlLost ? std::min(2 * std::max(stop_room, 0.0) / speed, p_.faults.lock_time)
+      : fault == kControlLost || fault == kValveGainOff
+          ? std::min(2 * std::max(stop_room, 0.0) / speed, p_.faults.lock_time)
                               : std::clamp(2 * std::max(room, 0.0) / speed, speed / a_bound,
                                            p_.faults.lock_time);
   out->block = next->lock_elapsed < 0 ? 1.0
@@ -871,6 +956,8 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
     next->engaged = 0;      // switched on again, it fades in again
     next->plan_ticks = -1;  // and plans from where the rod is then
     next->u_last = 0;
+    next->gain_primed = 0;  // the valve was not the law's: the estimate's open block is dropped
+    next->gain_y = next->gain_phi = next->gain_ticks = 0;
     return out;
   }
 
@@ -916,8 +1003,13 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   next->phi3_rate = phi3_rate;
   next->mode = w.mode;
   next->primed = 1;
-  out.u = ValveCommand(in, x3, phi3, phi3_rate, alpha2, -f2);
-  if (fault == kValveStuck) out.u = 0.0;  // centred: the blocking valves hold the rod
+  const bool adapting = fault == kNoFault && out.block >= 1;
+  const double gain = EstimateValveGain(s, measured, x3, adapting, next);
+  out.valve_gain = gain;
+  out.u = ValveCommand(in, x3, phi3, phi3_rate, alpha2, -f2, gain, fault == kSupplyLost);
+  // Centred: the blocking valves hold the rod; a valve far from the law's tuning is no longer
+  // commanded (the trapped oil brakes the rod at once).
+  if (fault == kValveStuck || fault == kValveGainOff) out.u = 0.0;
   next->u_last = out.u;
   return out;
 }

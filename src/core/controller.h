@@ -16,7 +16,9 @@
 // Backstepping, eq. (31)-(40):
 //   e1 = x1 - x_d,  phi2 = x_d' - k1 e1,  alpha2 = x2 - phi2,
 //   phi3 = F_f_hat - f2 - m e1 + m (phi2' + nu),  nu = -rho tanh(alpha2 / boundary)     (36)
-//   alpha3 = x3 - phi3,  u = (f3 + f5 + phi3' - alpha2 / m - k2 alpha3) / f4               (39)
+//   alpha3 = x3 - phi3,  u = (f3 + f5 + phi3' - alpha2 / m - k2 alpha3) / (theta f4)      (39)
+//   theta: the online estimate of the valve's flow gain against the nominal (valve_gain.h; 1
+//   with valve_gain_adapt off, as published); the supply pressure in f4 the measured one.
 //   phi3' is a filtered difference over control ticks (dynamic surface: the analytic one needs
 //   jerks of the heave and of the measured tension).
 // Boundary controllers, eq. (41)-(45): the same law with phi2 replaced by the bound it rides:
@@ -59,6 +61,7 @@
 #include "core/params.h"
 #include "core/planner.h"
 #include "core/state_fields.h"
+#include "core/valve_gain.h"
 
 namespace ahc {
 
@@ -87,6 +90,8 @@ struct ControllerParams {
   double supply_pressure = 0, tank_pressure = 0, internal_leakage = 0;
   double valve_rated_flow = 0, valve_rated_pressure_drop = 0;
   double yield_band = 1.0e6;  // [Pa] below supply: the overload yield (ValveCommand)
+  // The online estimate of the valve's flow gain against the nominal one (valve_gain.h).
+  ValveGainParams valve_gain;
   // Gains.
   double k1 = 0, k2 = 0, rho = 0, rho_boundary = 0, derivative_time = 0, k_oa = 0;
   // Bounds (the mechanical stroke lies beyond the position bounds).
@@ -188,10 +193,14 @@ struct ControllerState {
   double stop_x = 0, stop_v = 0, stop_time = 0, lock_elapsed = -1;
   double friction_last = 0;
   double v_last = 0;  // the rod velocity of the last tick [m/s]
+  // The valve-gain estimate (valve_gain.h, ValveGainState's fields).
+  double valve_gain = 1;
+  double gain_s_yphi = 0, gain_s_phiphi = 0, gain_y = 0, gain_phi = 0, gain_ticks = 0;
+  double gain_x3 = 0, gain_drift = 0, gain_flow = 0, gain_primed = 0;
 
   using Field = StateField<ControllerState>;
   static std::span<const Field> Fields();
-  static constexpr int kSize = 24 + 2 * 16 + 17;
+  static constexpr int kSize = 24 + 2 * 16 + 17 + 10;
   static constexpr int kShaperSlots = 16;
   void Save(double* out) const;
   static ControllerState Load(const double* in);
@@ -208,6 +217,7 @@ struct ControlOutput {
   bool plan_failed = false; // the planner found no feasible plan this tick (it braked)
   int fault = kNoFault;     // the detected fault (faults.h)
   double block = 1;         // blocking valves' opening command: 1 open, 0 shut
+  double valve_gain = 1;    // the valve's flow gain estimate against the nominal [1]
 };
 
 class VsController {
@@ -257,9 +267,22 @@ class VsController {
   void WatchSea(const ControllerState& s, const ControlInput& in, ControllerState* next) const;
   Velocity BoundedVelocity(const ControllerState& s, const ControlInput& in,
                            const Reference& ref) const;
-  // load: 2T + m_rod (g + deck acceleration), the force the rope and the rod put on the piston.
+  // load: 2T + m_rod (g + deck acceleration), the force the rope and the rod put on the piston;
+  // gain: the valve-gain estimate; lost_supply: no overload yield (the supply is no longer
+  // what holds the load).
   double ValveCommand(const ControlInput& in, double x3, double phi3, double phi3_rate,
-                      double alpha2, double load) const;
+                      double alpha2, double load, double gain, bool lost_supply) const;
+  // The nominal chamber stiffnesses h = beta / V at the measured position [Pa/m^3], f3 + f5
+  // [N/s], and f4 for a spool opening of that sign [N/s] (eq. (1)-(3) in force units); the
+  // supply pressure the measured one where there is one.
+  struct Chambers {
+    double hc = 0, hr = 0, drift = 0, ps = 0;
+  };
+  Chambers ChambersAt(const ControlInput& in) const;
+  double FlowGain(const ControlInput& in, const Chambers& c, double sign) const;
+  // One tick of the valve-gain estimate; active: the law commands the valve, no fault.
+  double EstimateValveGain(const ControllerState& s, const ControlInput& in, double x3,
+                           bool active, ControllerState* next) const;
   // The plan's pieces: its first state (from the rod), the forecast target r_k and r_k'' aimed
   // lead ahead, whether the recent sea is calm, and a new plan at a step's end (returns its
   // acceleration).
@@ -284,6 +307,7 @@ class VsController {
   long shaper_delay_ = 0;
   double shaper_now_ = 1, shaper_late_ = 0;
   double a_cap_, a_rod_, k_valve_;
+  ValveGainEstimator gain_estimator_;
 };
 
 }  // namespace ahc

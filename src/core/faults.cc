@@ -22,8 +22,13 @@ constexpr ParamSpec kSensorFaultSpecs[] = {
 constexpr ParamSpec kDetectionSpecs[] = {
     Choice("fault_detection", "on", "on|off",
            "detect hardware and MRU faults and go to the safe state (faults.h)"),
-    Real("fault_supply_fraction", "1", 0.9, 0.1, 0.99,
-         "supply lost below this fraction of the nominal supply pressure"),
+    Real("fault_supply_fraction", "1", 0.8, 0.1, 0.99,
+         "supply lost below this fraction of the nominal supply pressure (above it the law uses "
+         "the measured supply)"),
+    Real("fault_valve_gain_min", "1", 0.6, 0.05, 1.0,
+         "valve gain off: the valve-gain estimate below this (once it rests on data)"),
+    Real("fault_valve_gain_max", "1", 1.6, 1.0, 20.0,
+         "valve gain off: the valve-gain estimate above this (once it rests on data)"),
     Real("fault_spool_error", "1", 0.03, 0.005, 1.0,
          "valve stuck: measured spool this far from the lagged command"),
     Real("fault_spool_lag", "s", 0.0045, 0.0, 1.0,
@@ -59,6 +64,7 @@ std::string FaultName(double code) {
     case kMruLost: return "MRU lost";
     case kTensionSensorLost: return "tension sensor lost";
     case kControlLost: return "control lost";
+    case kValveGainOff: return "valve gain off";
   }
   return "fault " + FormatNumber(code);
 }
@@ -91,6 +97,8 @@ FaultDetectionParams FaultDetectionParams::From(const ParamSet& s) {
   FaultDetectionParams p;
   p.enabled = s.Text("fault_detection") == "on";
   p.supply_fraction = s.Real("fault_supply_fraction");
+  p.valve_gain_min = s.Real("fault_valve_gain_min");
+  p.valve_gain_max = s.Real("fault_valve_gain_max");
   p.spool_error = s.Real("fault_spool_error");
   p.spool_lag = s.Real("fault_spool_lag");
   p.confirm_time = s.Real("fault_confirm_time");

@@ -33,6 +33,9 @@
 //                   one with a margin of 0.75 of the annulus' nominal force (a rod diameter's
 //                   error multiplies in the annulus: a plant whose rod is larger than the
 //                   nominal one is no lost sensor);
+//   valve gain off  the valve-gain estimate (valve_gain.h), once it rests on more data than on
+//                   its prior, outside [fault_valve_gain_min, fault_valve_gain_max]: a valve
+//                   (or a supply behind it) the law was not tuned for;
 //   control lost    (kind vs) the rod past a position bound by fault_control_margin of it: the
 //                   law no longer holds the plant (a mismatch beyond its reach): the last resort
 //                   before the end stop.
@@ -54,6 +57,7 @@
 //                   back in time: it never stops, and the fault clears after recovery_time);
 //   tension sensor the force balance's tension replaces the lost signal; decelerate to rest and
 //                   hold;
+//   valve gain off  as valve stuck: a valve that far from the law's tuning may not stop the rod;
 //   control lost    close the blocking valves at once, over fault_lock_time or as fast as the
 //                   room to the end stop needs (past the acceleration bound: a hit is worse).
 // Hardware faults (supply, valve, tension sensor) latch until mj_resetData; MRU faults recover.
@@ -70,11 +74,11 @@ namespace ahc {
 
 // Codes reported as the `fault` quantity.
 enum FaultCode { kNoFault = 0, kSupplyLost = 1, kValveStuck = 2, kMruFrozen = 3, kMruLost = 4,
-                 kTensionSensorLost = 5, kControlLost = 6 };
+                 kTensionSensorLost = 5, kControlLost = 6, kValveGainOff = 7 };
 std::string FaultName(double code);  // "none", "supply lost", ...
 inline bool LatchingFault(int code) {
   return code == kSupplyLost || code == kValveStuck || code == kTensionSensorLost ||
-         code == kControlLost;
+         code == kControlLost || code == kValveGainOff;
 }
 
 // The plant's own faults (ahc.cylinder attributes).
@@ -106,7 +110,8 @@ struct SensorFaultParams {
 // The controller's detection thresholds and safe-state timing (its own, nominal).
 struct FaultDetectionParams {
   bool enabled = true;
-  double supply_fraction = 0.9;  // [1] of the nominal supply pressure
+  double supply_fraction = 0.8;  // [1] of the nominal supply pressure
+  double valve_gain_min = 0.6, valve_gain_max = 1.6;  // [1] the valve-gain estimate's range
   double spool_error = 0.03;     // [1] of the spool stroke
   double spool_lag = 0.0045;     // [s] the nominal valve's lag (2 zeta / omega at 50 Hz, 0.7)
   double confirm_time = 0.05;    // [s]
