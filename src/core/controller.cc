@@ -738,12 +738,12 @@ double VsController::FlowGain(const ControlInput& in, const Chambers& c, double 
 }
 
 double VsController::EstimateValveGain(const ControllerState& s, const ControlInput& in,
-                                       double x3, bool active, ControllerState* next) const {
+                                       const Chambers& c, double x3, bool active,
+                                       ControllerState* next) const {
   const ValveGainState last{s.valve_gain, s.gain_s_yphi, s.gain_s_phiphi, s.gain_y, s.gain_phi,
                             s.gain_ticks, s.gain_x3, s.gain_drift, s.gain_flow, s.gain_primed};
   // The spool where it is measured (LVDT), else the command through the nominal valve's lag.
   const double spool = std::isfinite(in.spool) ? in.spool : next->u_lag;
-  const Chambers c = ChambersAt(in);
   ValveGainState n;
   const double gain =
       gain_estimator_.Step(last, x3, c.drift, FlowGain(in, c, spool) * spool, active, &n);
@@ -760,12 +760,11 @@ double VsController::EstimateValveGain(const ControllerState& s, const ControlIn
   return gain;
 }
 
-double VsController::ValveCommand(const ControlInput& in, double x3, double phi3,
-                                  double phi3_rate, double alpha2, double load,
+double VsController::ValveCommand(const ControlInput& in, const Chambers& c, double x3,
+                                  double phi3, double phi3_rate, double alpha2, double load,
                                   double gain, bool lost_supply) const {
   // Valve, eq. (39): the chamber stiffnesses at the measured position; f4 scaled by the
   // valve-gain estimate.
-  const Chambers c = ChambersAt(in);
   const double alpha3 = x3 - phi3;
   const double numerator = c.drift + phi3_rate - alpha2 / p_.mass - p_.k2 * alpha3;
   const double ps = c.ps, pt = p_.tank_pressure;
@@ -818,8 +817,7 @@ int VsController::MonitorFaults(const ControllerState& s, const ControlInput& in
       std::isfinite(in.spool) && std::abs(next->u_lag - in.spool) > f.spool_error;
   if (persists(spool_off, s.spool_timer, &next->spool_timer)) return kValveStuck;
   // The valve's gain estimate where it rests on data (its blocks outweigh its prior).
-  const ValveGainState gain{s.valve_gain, s.gain_s_yphi, s.gain_s_phiphi};
-  if (p_.valve_gain.adapt && gain_estimator_.Excited(gain, 1.0) &&
+  if (p_.valve_gain.adapt && gain_estimator_.Excited(s.gain_s_phiphi, 1.0) &&
       (s.valve_gain < f.valve_gain_min || s.valve_gain > f.valve_gain_max)) {
     return kValveGainOff;
   }
@@ -1004,9 +1002,11 @@ ControlOutput VsController::Update(const ControllerState& s, const ControlInput&
   next->mode = w.mode;
   next->primed = 1;
   const bool adapting = fault == kNoFault && out.block >= 1;
-  const double gain = EstimateValveGain(s, measured, x3, adapting, next);
+  const Chambers chambers = ChambersAt(in);  // in differs from measured in tension and heave only
+  const double gain = EstimateValveGain(s, in, chambers, x3, adapting, next);
   out.valve_gain = gain;
-  out.u = ValveCommand(in, x3, phi3, phi3_rate, alpha2, -f2, gain, fault == kSupplyLost);
+  out.u = ValveCommand(in, chambers, x3, phi3, phi3_rate, alpha2, -f2, gain,
+                       fault == kSupplyLost);
   // Centred: the blocking valves hold the rod; a valve far from the law's tuning is no longer
   // commanded (the trapped oil brakes the rod at once).
   if (fault == kValveStuck || fault == kValveGainOff) out.u = 0.0;

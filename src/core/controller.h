@@ -267,11 +267,6 @@ class VsController {
   void WatchSea(const ControllerState& s, const ControlInput& in, ControllerState* next) const;
   Velocity BoundedVelocity(const ControllerState& s, const ControlInput& in,
                            const Reference& ref) const;
-  // load: 2T + m_rod (g + deck acceleration), the force the rope and the rod put on the piston;
-  // gain: the valve-gain estimate; lost_supply: no overload yield (the supply is no longer
-  // what holds the load).
-  double ValveCommand(const ControlInput& in, double x3, double phi3, double phi3_rate,
-                      double alpha2, double load, double gain, bool lost_supply) const;
   // The nominal chamber stiffnesses h = beta / V at the measured position [Pa/m^3], f3 + f5
   // [N/s], and f4 for a spool opening of that sign [N/s] (eq. (1)-(3) in force units); the
   // supply pressure the measured one where there is one.
@@ -280,9 +275,15 @@ class VsController {
   };
   Chambers ChambersAt(const ControlInput& in) const;
   double FlowGain(const ControlInput& in, const Chambers& c, double sign) const;
+  // load: 2T + m_rod (g + deck acceleration), the force the rope and the rod put on the piston;
+  // gain: the valve-gain estimate; lost_supply: no overload yield (the supply is no longer
+  // what holds the load).
+  double ValveCommand(const ControlInput& in, const Chambers& c, double x3, double phi3,
+                      double phi3_rate, double alpha2, double load, double gain,
+                      bool lost_supply) const;
   // One tick of the valve-gain estimate; active: the law commands the valve, no fault.
-  double EstimateValveGain(const ControllerState& s, const ControlInput& in, double x3,
-                           bool active, ControllerState* next) const;
+  double EstimateValveGain(const ControllerState& s, const ControlInput& in, const Chambers& c,
+                           double x3, bool active, ControllerState* next) const;
   // The plan's pieces: its first state (from the rod), the forecast target r_k and r_k'' aimed
   // lead ahead, whether the recent sea is calm, and a new plan at a step's end (returns its
   // acceleration).

@@ -51,8 +51,9 @@ class ValveGainEstimator {
   double Step(const ValveGainState& s, double x3, double drift, double flow, bool active,
               ValveGainState* next) const;
   const ValveGainParams& params() const { return p_; }
-  // Whether the fit rests on data rather than on its prior: S_phiphi at least `times` R.
-  bool Excited(const ValveGainState& s, double times) const { return s.s_phiphi >= times * prior_; }
+  // Whether the fit rests on data rather than on its prior: S_phiphi (ValveGainState's
+  // s_phiphi) at least `times` R.
+  bool Excited(double s_phiphi, double times) const { return s_phiphi >= times * prior_; }
 
  private:
   ValveGainParams p_;
