@@ -1,4 +1,5 @@
 // The MRU and SMOPA in the closed loop (issue: MRU and heave predictor).
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -232,6 +233,64 @@ TEST(Mru, OverRangeBimodalSeaReachesSixTenthsOfTheIdeal) {
   OverRangeTable("bimodal: wind sea Hs 0.3 m Tp 5 s + swell Hs 0.27 m Tp 11 s",
                  {{"kind", "irregular"}, {"hs", "0.3"}, {"tp", "5"}, {"swell_hs", "0.27"},
                   {"swell_tp", "11"}, {"seed", "1"}});
+}
+
+// Start-up through the MRU (0.5 s, 2 mm): SMOPA's first identification waits for 30 s of history,
+// but its observer's prediction on the starting model is used after 5 s (the planner extrapolating
+// one harmonic at the heave's mean frequency until the lock-on) and compensation fades in over
+// 5 s, so it is engaged within 10 s of start: over 10-40 s (the sea's own 10 s ramp included) the
+// reduction is >= 0.8 on regular in-range seas of 6-12 s, and on in-range JONSWAP seas at least
+// half of what the same run reaches over 60-300 s (the rod held to 40 s took out none). From t = 0 the rod stays
+// inside its bounds and never hits.
+TEST(Mru, CompensationEngagesWithinTenSecondsOfStart) {
+  struct Sea {
+    const char* name;
+    Attrs attrs;
+    double duration;
+  };
+  const std::vector<Sea> seas = {
+      {"regular 0.12 m / 6 s", {{"kind", "regular"}, {"amplitude", "0.12"}, {"period", "6"}}, 40},
+      {"regular 0.2 m / 8 s", kRegular, 40},
+      {"regular 0.2 m / 12 s", {{"kind", "regular"}, {"amplitude", "0.2"}, {"period", "12"}}, 40},
+      {"JONSWAP Hs 0.2 / Tp 8, seed 2",
+       {{"kind", "irregular"}, {"hs", "0.2"}, {"tp", "8"}, {"seed", "2"}}, 300},
+      {"JONSWAP Hs 0.3 / Tp 10, seed 5",
+       {{"kind", "irregular"}, {"hs", "0.3"}, {"tp", "10"}, {"seed", "5"}}, 300}};
+  for (const Sea& sea : seas) {
+    ModelPtr model = LoadModel(kScene, {{"ahc.vessel", sea.attrs}, {"ahc.controller", kMru}});
+    const mjModel* m = model.get();
+    DataPtr data(mj_makeData(m));
+    mjData* d = data.get();
+    Metrics early(m, 10.0), late(m, 60.0), all(m, 0.0);
+    const int x = ahc::testing::SignalAdr(m, "piston_pos");
+    const int v = ahc::testing::SignalAdr(m, "piston_vel");
+    double x_max = 0, v_max = 0;
+    while (d->time < sea.duration) {
+      const double t = d->time;
+      mj_step(m, d);
+      if (t < 40) early.Add(t, d->sensordata);
+      late.Add(t, d->sensordata);
+      all.Add(t, d->sensordata);
+      x_max = std::max(x_max, std::abs(d->sensordata[x]));
+      v_max = std::max(v_max, std::abs(d->sensordata[v]));
+    }
+    const double r_early = early.Finish()["heave_reduction"];
+    const nlohmann::json a = all.Finish();
+    std::printf("%s: reduction over 10-40 s %.4f", sea.name, r_early);
+    if (sea.duration > 60) {
+      const double r_late = late.Finish()["heave_reduction"];
+      std::printf(", over 60-%.0f s %.4f", sea.duration, r_late);
+      EXPECT_GE(r_early, 0.5 * r_late) << sea.name;
+    } else {
+      EXPECT_GE(r_early, 0.8) << sea.name;
+    }
+    std::printf("; from t = 0: |x| <= %.4f m, |v| <= %.4f m/s, hits %d\n", x_max, v_max,
+                a["endstop_hits"].get<int>());
+    EXPECT_EQ(a["endstop_hits"], 0) << sea.name;
+    EXPECT_LE(x_max, 0.12) << sea.name;
+    EXPECT_LE(v_max, 1.05 * 0.09) << sea.name;
+    EXPECT_EQ(a["fault"], "none") << sea.name;
+  }
 }
 
 }  // namespace

@@ -78,6 +78,30 @@ TEST(Predictor, JonswapHeave) {
 // A 2 s gap in the measurements (an MRU dropout at 200 s, 0.2 m / 8 s sea): coasting through it
 // keeps the time base, so 30 s on the prediction is as good as without the gap; skipping the
 // slots instead splices a quarter-period phase jump into the record.
+// Before its first identification (30 s) SMOPA's observer runs on the starting model (modes spread
+// over the band); from start_time (5 s) its prediction is usable: 0.5 s ahead of a regular sea of
+// any period in 6-16 s, through 2 mm of noise, within 0.10 of RMS over 5-29 s; not usable before.
+TEST(Predictor, StartingModelPredictsWellEnoughToUseBeforeTheLockOn) {
+  for (double period : {6.0, 9.0, 12.5, 16.0}) {
+    PredictorParams p;
+    SmopaPredictor smopa(p);
+    const auto heave = [&](double t) { return 0.2 * std::sin(2 * kPi * t / period + 0.7); };
+    double se = 0, sy = 0;
+    for (long k = 0; k < std::lround(29 * kRate); ++k) {
+      const double t = k / kRate;
+      const Prediction pr = smopa.Sample(heave(t - kHorizon) + 0.002 * GaussianNoise(3, k));
+      EXPECT_FALSE(pr.locked) << period;
+      EXPECT_EQ(pr.usable, t >= p.start_time - 1e-9) << period << " s at " << t;
+      if (t < p.start_time) continue;
+      se += std::pow(pr.w - heave(t), 2);
+      sy += std::pow(heave(t), 2);
+    }
+    std::printf("regular %.1f s: relative RMS error of the starting model's prediction, 5-29 s: "
+                "%.4f\n", period, std::sqrt(se / sy));
+    EXPECT_LE(std::sqrt(se / sy), 0.10) << period;
+  }
+}
+
 TEST(Predictor, CoastsThroughAGapWithoutAPhaseJump) {
   const auto heave = [](double t) { return 0.2 * std::sin(2 * kPi * t / 8); };
   ParamSet set(PredictorParams::Specs(), "");

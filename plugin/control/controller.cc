@@ -38,6 +38,7 @@ constexpr StateField<MruSample> kMruFields[] = {
     {"mru_pred_rate", &MruSample::pred_rate, 0.0, "m/s"},
     {"mru_pred_accel", &MruSample::pred_accel, 0.0, "m/s^2"},
     {"mru_locked", &MruSample::locked, 0.0, "1"},
+    {"mru_usable", &MruSample::usable, 0.0, "1"},
     {"mru_accepted", &MruSample::accepted, 0.0, "m"},
     {"mru_accepted_time", &MruSample::accepted_time, -1.0, "s"},
 };
@@ -388,7 +389,7 @@ void ControllerBlock::SampleMru(const mjModel*, mjData* d, mjtNum* state, long s
       predictor_->Save(smopa);
       in->heave_raw_period = s.accepted_time < 0 ? 1.0 / layout_.mru.sample_rate : since;
       s = {s.count, d->time, measured, pr.w, pr.w_rate, pr.w_accel, pr.locked ? 1.0 : 0.0,
-           measured, d->time};
+           pr.usable ? 1.0 : 0.0, measured, d->time};
     } else {
       // SMOPA keeps its time base through the gap, and its coast is the heave estimate there
       // (the law's fault handling decides whether to ride a dropout through on it).
@@ -401,25 +402,28 @@ void ControllerBlock::SampleMru(const mjModel*, mjData* d, mjtNum* state, long s
       s.pred_rate = pr.w_rate;
       s.pred_accel = pr.w_accel;
       s.locked = pr.locked ? 1.0 : 0.0;
+      s.usable = pr.usable ? 1.0 : 0.0;
     }
     in->heave_raw_new = accepted || !std::isfinite(measured);
     in->heave_raw = measured;
     if (!std::isfinite(measured)) in->heave_raw_period = 1.0 / layout_.mru.sample_rate;
     SaveFields(MruSample::Fields(), s, state + ControllerLayout::kMru);
-    if (forecast_) {  // accepted or coasted: the planner waits for a forecast at every sample
+    if (forecast_ && s.locked > 0) {  // accepted or coasted: the planner waits for it
       predictor_->Forecast(forecast_->data(), static_cast<int>(forecast_->size()));
       in->forecast = *forecast_;
     }
   }
-  in->forecast_expected = forecast_ != nullptr;
-  const Prediction held{s.pred, s.pred_rate, s.pred_accel, s.locked > 0};
+  // Before SMOPA locks on, its starting model predicts H ahead but not the horizon: the planner
+  // extrapolates one harmonic at the heave's mean frequency instead.
+  in->forecast_expected = forecast_ != nullptr && s.locked > 0;
+  const Prediction held{s.pred, s.pred_rate, s.pred_accel, s.locked > 0, s.usable > 0};
   const Prediction now = held.Advanced(d->time - s.time);
   in->heave = now.w;
   in->heave_rate = now.w_rate;
   in->heave_accel = now.w_accel;
-  // Valid once the delay line holds a real sample and, with prediction, SMOPA has locked on.
+  // Valid once the delay line holds a real sample and, with prediction, SMOPA's is usable.
   const bool filled = s.count > layout_.delay;
-  in->heave_valid = filled && (layout_.predictor.horizon <= 0 || held.locked);
+  in->heave_valid = filled && (layout_.predictor.horizon <= 0 || held.usable);
   in->heave_can_coast = filled && held.locked;
   in->heave_measured = true;
 }

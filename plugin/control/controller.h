@@ -67,6 +67,7 @@ struct MruSample {
   double time = 0;   // of the last sample [s]
   double measured = 0, pred = 0, pred_rate = 0, pred_accel = 0;  // [m], [m], [m/s], [m/s^2]
   double locked = 0;  // SMOPA has locked on
+  double usable = 0;  // its prediction is in use (locked, or past predictor_start_time)
   // The last sample the receiver accepted (not NaN, not a rejected spike) and its time [m, s].
   double accepted = 0, accepted_time = -1;
   static std::span<const StateField<MruSample>> Fields();

@@ -95,7 +95,7 @@ constexpr ParamSpec kControllerSpecs[] = {
     Real("observer_exponent", "1", 1.0, 0.1, 5.0, "observer exponent mu"),
     Real("observer_eps", "m/s", 0.002, 1.0e-6, 1.0,
          "eps of tanh(v / eps), eq. (11): the width of friction's sign change at reversal"),
-    Real("engage_time", "s", 10.0, 0.0, 600.0,
+    Real("engage_time", "s", 5.0, 0.0, 600.0,
          "start-up: compensation fades in over this time once the heave estimate is valid"),
     Real("plan_step", "s", 0.2, 1.0e-3, 1.0, "planner step D (a multiple of control_period)"),
     Integer("plan_steps", 20, 2, 100, "planner horizon K, in steps"),

@@ -103,7 +103,7 @@ struct ControllerParams {
   bool observer_published = false;  // eq. (12)-(13) as published, not the stick-aware form
   double observer_gain = 0, observer_exponent = 0, observer_eps = 0;
   // Start-up: compensation fades in over engage_time once the heave estimate is valid.
-  double engage_time = 10;  // [s]
+  double engage_time = 5;  // [s]
   // Reference planner (kind vs) and its forecast.
   PlannerParams planner;
   double frequency_time = 60;  // [s] averaging time of the heave's mean frequency
@@ -128,7 +128,7 @@ struct ControlInput {
   double p_cap = 0, p_rod = 0;     // [Pa]
   double tension = 0;              // rope tension [N]
   double heave = 0, heave_rate = 0, heave_accel = 0;  // crane-tip w, w', w'' [m, m/s, m/s^2]
-  bool heave_valid = true;         // the heave estimate can be trusted (MRU filled, SMOPA locked)
+  bool heave_valid = true;         // the heave estimate can be trusted (MRU filled, SMOPA usable)
   bool heave_measured = false;     // it comes from an MRU (noisy w'', delayed), not the truth
   // The heave predictor's forecast w at t + k plan_step, k = 1..plan_steps, when it has a fresh
   // one this tick (empty otherwise); forecast_expected: the source gives one at each sample, so

@@ -40,6 +40,9 @@ constexpr ParamSpec kPredictorSpecs[] = {
             "N: most sinusoidal modes of the heave model, eq. (4)"),
     Real("predictor_window", "s", 180.0, 20.0, 3600.0, "frequency identification window"),
     Real("predictor_update_interval", "s", 10.0, 0.5, 600.0, "identification period"),
+    Real("predictor_start_time", "s", 5.0, 0.0, 3600.0,
+         "start-up: the prediction is used this long after the first sample, on the observer's "
+         "starting model, before the first identification (at min(window, 30 s)) locks it"),
     Real("predictor_band_low", "Hz", 0.04, 0.005, 1.0, "lowest mode frequency searched"),
     Real("predictor_band_high", "Hz", 0.4, 0.01, 5.0, "highest mode frequency searched"),
     Real("predictor_observer_pole", "1/s", 1.0, 0.05, 10.0,
@@ -123,6 +126,7 @@ PredictorParams PredictorParams::From(const ParamSet& s) {
   p.modes = static_cast<int>(s.Integer("predictor_modes"));
   p.window = s.Real("predictor_window");
   p.update_interval = s.Real("predictor_update_interval");
+  p.start_time = s.Real("predictor_start_time");
   p.band_low = s.Real("predictor_band_low");
   p.band_high = s.Real("predictor_band_high");
   p.observer_pole = s.Real("predictor_observer_pole");
@@ -709,6 +713,7 @@ Prediction SmopaPredictor::Sample(double y) {
   out.w_rate = n_ > 1 ? zp(1) : 0.0;
   out.w_accel = n_ > 2 ? zp(2) : -std::pow(2 * kPi * freq_[0], 2) * zp(0);
   out.locked = locked_;
+  out.usable = locked_ || count_ > std::lround(p_.start_time * p_.sample_rate);
   return Plausible(out);
 }
 

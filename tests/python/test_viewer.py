@@ -7,7 +7,7 @@ compare.
    (blue), the rod (orange) between its bounds, the tension (violet). It is compared with the
    committed reference renders/viewer_t14.png: mean absolute difference under 4 % of full scale.
 2. The keys, pressed by script (--press): C at 5 s switches compensation off, so the payload
-   follows the crane tip (their lines overlap: fewer blue pixels apart from the red); K restarts
+   follows the crane tip (its line spreads as the red one does; on, it is flatter); K restarts
    with the next controller kind, twice (vs -> vs_published -> backstepping).
 3. The stock route, `python -m mujoco.viewer --mjcf models/ahc_scene.xml` (the plugins load
    through the mujoco.plugins entry point): after a few seconds the window shows the payload and
@@ -74,8 +74,24 @@ off, log = shot("viewer_off.png", "--duration", "14", "--press", "C@5")
 assert "t = 5.00 s: compensation off" in log, log
 c_off = colours(off)
 print(f"compensation off at 5 s: {c_off}")
-# Off, the payload moves with the crane tip: its blue line lies under the red one.
-assert c_off["payload blue"] < 0.6 * c["payload blue"], (c_off, c)
+
+
+def spread(img):
+    """The payload line's vertical spread over the heave plot's newest third, as a fraction of
+    the crane tip's: the rows of its pixels (the legend, in the plot's top corner, left out)."""
+    def rows(lo, hi):
+        return np.nonzero(np.all((img >= lo) & (img <= hi), axis=-1)[img.shape[0] * 2 // 3:])
+    rb, cb = rows((0.2, 0.45, 0.85), (0.45, 0.75, 1.0))
+    rr, cr = rows((0.75, 0.2, 0.15), (1.0, 0.45, 0.4))
+    c0 = cr.min() + 2 * (cr.max() - cr.min()) // 3
+    top = rr.min() + 0.3 * (rr.max() - rr.min())
+    return rb[(cb >= c0) & (rb > top)].std() / rr[(cr >= c0) & (rr > top)].std()
+
+
+# On, the payload line is flatter than the crane tip's; off, it moves with it.
+s_on, s_off = spread(img), spread(off)
+print(f"payload line spread / crane tip's, newest third: on {s_on:.2f}, off {s_off:.2f}")
+assert s_on < 0.5 and s_off > 0.8, (s_on, s_off)
 
 kind, log = shot("viewer_kind.png", "--duration", "3", "--press", "K@1", "--press", "K@2")
 assert "t = 1.00 s: controller kind vs_published (restarts at t = 0)" in log, log
