@@ -670,7 +670,7 @@ VsController::Velocity VsController::BoundedVelocity(const ControllerState& s,
                                                      const ControlInput& in,
                                                      const Reference& ref) const {
   // Virtual control of x2: tracking, eq. (32), then the VS law's switch to the bound
-  // controllers, eq. (22)-(29).
+  // controllers, eq. (41), on the approach surfaces of eq. (22)-(27).
   const double tc = p_.control_period;
   const double e1 = in.x - ref.x;
   Velocity w{ref.v - p_.k1 * e1, ref.a - p_.k1 * (in.v - ref.v), e1, kTracking};
@@ -763,8 +763,8 @@ double VsController::EstimateValveGain(const ControllerState& s, const ControlIn
 double VsController::ValveCommand(const ControlInput& in, const Chambers& c, double x3,
                                   double phi3, double phi3_rate, double alpha2, double load,
                                   double gain, bool lost_supply) const {
-  // Valve, eq. (39): the chamber stiffnesses at the measured position; f4 scaled by the
-  // valve-gain estimate.
+  // Valve, eq. (39) (and (42)-(45) on a bound: the same law on that mode's phi2): the chamber
+  // stiffnesses at the measured position; f4 scaled by the valve-gain estimate.
   const double alpha3 = x3 - phi3;
   const double numerator = c.drift + phi3_rate - alpha2 / p_.mass - p_.k2 * alpha3;
   const double ps = c.ps, pt = p_.tank_pressure;
