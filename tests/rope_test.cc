@@ -122,6 +122,35 @@ TEST(Rope, DeepSceneWithOnlyTheLengthSetStartsAtRest) {
   EXPECT_NE(e.find("rope.length = \"30000\": out of range"), std::string::npos) << e;
 }
 
+// The sheave's static tension at depth is exact (within 0.01 %): the payload's weight in water,
+// the rope's wet weight below the surface and its weight in air above it, in still water and with
+// a sea configured (at rest at t = 0), at any segment count from 5 to 100 (the top half-segment,
+// whose centre is a quarter segment below the sheave, straddles the surface from 20 segments of
+// 2000 m down).
+TEST(Rope, StaticSheaveTensionSplitsTheRopeAtTheSurface) {
+  const std::string file = std::string(AHC_SOURCE_DIR) + "/models/scenarios/deep.yaml";
+  for (const char* sea : {"sea.amplitude=0", "sea.amplitude=0.2"}) {
+    for (const char* segments :
+         {"rope.segments=5", "rope.segments=20", "rope.segments=50", "rope.segments=100"}) {
+      for (double length : {100.0, 2000.0}) {
+        const Scenario s =
+            LoadScenario(file, {"rope.length=" + FormatNumber(length), sea, segments});
+        ModelPtr model = LoadModel(s.model, ScenarioOverrides(s));
+        const mjModel* m = model.get();
+        DataPtr data(mj_makeData(m));
+        mj_forward(m, data.get());
+        const double top = data->sensordata[ahc::testing::SignalAdr(m, "cable_tension")];
+        const double air = data->site_xpos[3 * mj_name2id(m, mjOBJ_SITE, "sheave_exit") + 2];
+        const double exact = InWater(kPayload) +
+                             kG * RopeMass(1.0) * (air + (length - air) * (1 - 1025.0 / 7850.0));
+        std::printf("%s, %s, %5.0f m: sheave %.1f N, exact %.1f N (%+.4f %%)\n", sea, segments,
+                    length, top, exact, 100 * (top / exact - 1));
+        EXPECT_NEAR(top, exact, 1e-4 * exact) << sea << " " << segments << " " << length;
+      }
+    }
+  }
+}
+
 // The fundamental of a mass on a rope with distributed mass: (w L / c) tan(w L / c) = mu L / M,
 // c = sqrt(EA / mu). The simulated period is within 3 % at 100, 1000 and 2000 m; the massless
 // spring formula 2 pi sqrt(M L / EA) misses it at 2000 m.

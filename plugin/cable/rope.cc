@@ -187,10 +187,11 @@ std::unique_ptr<Rope> Rope::Create(const mjModel* m, int instance) {
 void Rope::Reset(mjtNum* state) const { std::copy(initial_.begin(), initial_.end(), state); }
 
 double Rope::EndWet(double x, double z, const WaveField::Phases& phases) const {
+  // z: the end piece's centre (it reaches half a segment from its end).
   if (rope_.water().buoyancy <= 0) return 0.0;
   const double half = 0.5 * rope_.segment_length();
-  if (z - half > waves_.crest()) return 0.0;
-  if (waves_.Deep(z + half)) return 1.0;
+  if (z - 0.5 * half > waves_.crest()) return 0.0;
+  if (waves_.Deep(z + 0.5 * half)) return 1.0;
   return WetFraction(z, waves_.Elevation(phases, x), half);
 }
 
@@ -209,8 +210,13 @@ RopeEnds Rope::Ends(const mjModel* m, const mjData* d, double t) const {
   }
   if (rope_.water().buoyancy > 0) {
     const WaveField::Phases& phases = waves_.Prepare(e.top.x(), t, &phases_);
-    e.top_wet = EndWet(e.top.x(), e.top.z(), phases);
-    e.hook_wet = EndWet(e.hook.x(), e.hook.z(), phases);
+    // The end pieces' centres, a quarter segment along the rope from each end.
+    const Vec3 span = e.hook - e.top;
+    const Vec3 in = span.norm() > 0 ? Vec3(0.25 * rope_.segment_length() * span.normalized())
+                                     : Vec3::Zero();
+    const Vec3 top_piece = e.top + in, hook_piece = e.hook - in;
+    e.top_wet = EndWet(top_piece.x(), top_piece.z(), phases);
+    e.hook_wet = EndWet(hook_piece.x(), hook_piece.z(), phases);
   }
   return e;
 }

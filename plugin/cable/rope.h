@@ -91,7 +91,7 @@ class Rope {
         external_(rope_.water().buoyancy > 0 ? rope_.nodes() : 0, Vec3::Zero()),
         damping_(external_.size(), Eigen::Matrix3d::Zero()) {}
   RopeEnds Ends(const mjModel* m, const mjData* d, double t) const;
-  // Wet fraction of an end's half segment at height z, position x, time t.
+  // Wet fraction of an end's half segment whose centre is at height z, position x.
   double EndWet(double x, double z, const WaveField::Phases& phases) const;
 
   WireRope rope_;

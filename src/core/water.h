@@ -61,9 +61,11 @@ class WaveField {
   };
   const Phases& Prepare(double x0, double t, Phases* out) const;
 
-  // Below every trough and below the reach of every component: water at rest, surely wet.
+  // Below every trough and below the reach of every component: water at rest, surely wet (in
+  // still water: below the surface).
   bool Deep(double z) const {
-    return waves_.empty() || (z < -amplitude_sum_ && waves_.front().k * -z > 7.6);
+    if (waves_.empty()) return z <= 0;
+    return z < -amplitude_sum_ && waves_.front().k * -z > 7.6;
   }
   // Elevation at x (z ignored) and kinematics at (x, z), from prepared phases or at time t.
   WaterKinematics At(const Phases& phases, double x, double z) const;

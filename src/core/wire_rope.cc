@@ -158,8 +158,9 @@ StaticChain WireRope::Static(const Vec3& top, const Vec3& down, double w) const 
   // The wet fractions depend on the heights, the heights on the stretch: a few passes (the
   // stretch moves a node by T / EA of its depth, so this converges at once).
   for (int pass = 0; pass < 4; ++pass) {
-    // Segment j carries the payload, the half piece at the hook and the nodes below it.
-    double t = w + PieceWeight(0.5 * l_, wet(hook.z(), 0.5 * l_));
+    // Segment j carries the payload, the half piece at the hook and the nodes below it. The
+    // end pieces reach half a segment from their end: their centres are a quarter segment in.
+    double t = w + PieceWeight(0.5 * l_, wet(hook.z() - 0.25 * l_ * down.z(), 0.5 * l_));
     c.tension[segs - 1] = t;
     for (int i = n; i >= 1; --i) {
       t += PieceWeight(l_, wet(c.nodes[i - 1].z(), l_));
@@ -173,7 +174,8 @@ StaticChain WireRope::Static(const Vec3& top, const Vec3& down, double w) const 
     hook = p;
   }
   c.hanging_length = (hook - top).norm();
-  c.sheave_tension = c.tension[0] + PieceWeight(0.5 * l_, wet(top.z(), 0.5 * l_));
+  c.sheave_tension =
+      c.tension[0] + PieceWeight(0.5 * l_, wet(top.z() + 0.25 * l_ * down.z(), 0.5 * l_));
   return c;
 }
 
@@ -345,7 +347,7 @@ void WireRope::WaterLoads(const double* state, const RopeEnds& e, const WaveFiel
     double wet = 1;
     if (p.z() - 0.5 * now.l > waves.crest() + water_.surface) {
       wet = 0;  // above every crest: dry
-    } else if (!waves.Deep(p.z())) {
+    } else if (!waves.Deep(p.z() + 0.5 * now.l - water_.surface)) {  // the piece's top
       k = waves.At(phases, p.x(), p.z());
       wet = WetFraction(p.z(), k.eta + water_.surface, now.l);
     }
