@@ -19,9 +19,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-# ctrl_mode (src/core/controller.h): 0 tracking, +-1 position bound, +-2 velocity bound, 3 off.
-MODES = {-2: "lower velocity bound", -1: "lower position bound", 0: "tracking",
-         1: "upper position bound", 2: "upper velocity bound", 3: "off"}
 
 
 def figure_png(fig):
@@ -45,7 +42,13 @@ def load(run_dir):
     cols = json.load(open(os.path.join(run_dir, "columns.json")))
     metrics = json.load(open(os.path.join(run_dir, "metrics.json")))
     names = [c["name"] for c in cols]
-    use = ["time"] + [c for c in COLUMNS if c in names]
+    # The column that plays each role (columns.json names it, as the metrics found it); the
+    # figures know the signals by their roles' names.
+    column = {c.get("role", c["name"]): c["name"] for c in cols}
+    column.update({c["name"]: c["name"] for c in cols if c["name"] not in column})
+    want = {"time": "time"}
+    want.update({r: column[r] for r in COLUMNS if r in column and column[r] in names})
+    use = list(dict.fromkeys(want.values()))
     duration = float(metrics.get("sim_time") or 1.0)
     width = duration / BINS
     raw, rows = [], 0
@@ -65,13 +68,21 @@ def load(run_dir):
             np.maximum.at(hi[c], idx, v)
     if raw is not None:
         frame = pd.concat(raw) if raw else pd.DataFrame(columns=use)
-        data = {c: (frame[c].to_numpy(dtype=float),) for c in use}
+        data = {r: (frame[c].to_numpy(dtype=float),) for r, c in want.items()}
         binned = None
     else:
         keep = np.isfinite(lo["time"])
-        data = {c: (lo[c][keep], hi[c][keep]) for c in use}
+        data = {r: (lo[c][keep], hi[c][keep]) for r, c in want.items()}
         binned = width
     return cols, data, metrics, binned
+
+
+def levels(cols, role):
+    """The names of a coded column's codes, as C++ wrote them to columns.json."""
+    for c in cols:
+        if c.get("role", c["name"]) == role:
+            return {int(k): v for k, v in c.get("levels", {}).items()}
+    return {}
 
 
 def line(ax, t, series, **kw):
@@ -87,7 +98,7 @@ def scaled(series, k):
     return tuple(k * s for s in series)
 
 
-def figures(data, metrics, binned):
+def figures(data, metrics, binned, modes):
     t = data["time"]
     settle = metrics.get("settle", 0)
     note = f" (min-max per {binned:.3g} s)" if binned else ""
@@ -136,8 +147,8 @@ def figures(data, metrics, binned):
         seen = set()
         for m in mode:
             seen |= set(int(v) for v in np.unique(m[np.isfinite(m)]))
-        modes = sorted(seen | {0})
-        ax.set_yticks(modes, [MODES.get(m, f"mode {m}") for m in modes], fontsize=8)
+        shown = sorted(seen | {0})
+        ax.set_yticks(shown, [modes.get(m, f"mode {m}") for m in shown], fontsize=8)
         title = "Controller mode (Fig. 12 kind)" + note
         ax.set(xlabel="time [s]")
         fig.tight_layout()
@@ -176,7 +187,7 @@ def metrics_rows(metrics):
 
 def main(run_dir):
     cols, data, metrics, binned = load(run_dir)
-    figs = figures(data, metrics, binned)
+    figs = figures(data, metrics, binned, levels(cols, "ctrl_mode"))
     resolved = os.path.join(run_dir, "scenario.resolved.yaml")
     resolved_text = open(resolved).read() if os.path.exists(resolved) else ""
     video = os.path.join(run_dir, "run.mp4")

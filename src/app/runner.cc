@@ -157,6 +157,8 @@ std::string CopyRaoTables(const std::string& xml, const fs::path& out) {
   return printer.CStr();
 }
 
+nlohmann::json ColumnsJson(const mjModel* m, const std::vector<Column>& cols);
+
 // The run folder's description of the run, written before it steps: the model as it ran, the
 // resolved scenario, the columns' units. What an earlier run left (frames, video) goes first,
 // from a folder with the run marker only (output.h).
@@ -180,13 +182,34 @@ void WriteRunFolder(const Scenario& s, const mjModel* m, const fs::path& out,
     errno = ec.value();
     FailOutput(out / "frames", "the folder cannot be created");
   }
+  WriteOutputFile(out / "columns.json", ColumnsJson(m, cols).dump(2) + "\n");
+}
+
+nlohmann::json ColumnsJson(const mjModel* m, const std::vector<Column>& cols) {
+  // Each column's unit and meaning, the role it plays (found as the metrics find it: by name or
+  // by an ahc.role text), and for a coded column the names of its codes, so that the report
+  // reads them here rather than keeping copies.
   nlohmann::json units = nlohmann::json::array();
   units.push_back({{"name", "time"}, {"unit", "s"}, {"meaning", "simulated time"}});
   for (const Column& c : cols) {
     const ColumnInfo info = DescribeColumn(m, c);
-    units.push_back({{"name", c.name}, {"unit", info.unit}, {"meaning", info.meaning}});
+    nlohmann::json entry = {{"name", c.name}, {"unit", info.unit}, {"meaning", info.meaning}};
+    for (const RoleSpec& r : Roles()) {
+      if (c.sensor < 0 || RoleAddress(m, r.role) != c.adr) continue;
+      entry["role"] = r.name;
+      nlohmann::json levels = nlohmann::json::object();
+      if (r.role == Role::kCtrlMode) {
+        for (int k = kVelocityLower; k <= kLocking; ++k) {
+          levels[std::to_string(k)] = ControllerModeName(k);
+        }
+      } else if (r.role == Role::kFault) {
+        for (int k = kNoFault; k <= kValveGainOff; ++k) levels[std::to_string(k)] = FaultName(k);
+      }
+      if (!levels.empty()) entry["levels"] = levels;
+    }
+    units.push_back(entry);
   }
-  WriteOutputFile(out / "columns.json", units.dump(2) + "\n");
+  return units;
 }
 
 // The overlay of the signals the model has: (labels, values), one line each.

@@ -5,8 +5,11 @@ real browser.
   metrics, the provenance and inlines the video: no file or network reference;
 - headless Chromium (Debian's package) renders it: the screenshot has the figures' colours and
   the page is not mostly white;
+- columns.json names each column's role and a coded column's codes (the controller's modes, the
+  faults), which the report's labels read;
 - --no-report leaves no report, and a rerun into the folder removes the earlier one.
 """
+import json
 import os
 import re
 import shutil
@@ -24,6 +27,17 @@ out = tempfile.mkdtemp(prefix="ahc_report_")
 sets = ["--set", "duration=6", "--set", "settle=2", "--set", "render.fps=5",
         "--set", "render.width=320", "--set", "render.height=180"]
 subprocess.run([ahc, "run", scenario, "--out", out] + sets, check=True)
+# The coded columns' names come from C++ (columns.json), every one the controller can report:
+# a fault run's figure reads "fault: stopping", not "mode 4".
+cols = json.load(open(os.path.join(out, "columns.json")))
+mode = [c for c in cols if c.get("role") == "ctrl_mode"]
+assert mode and mode[0]["levels"]["4"] == "fault: stopping", mode
+assert mode[0]["levels"]["6"] == "fault: locked" and mode[0]["levels"]["-2"] == "lower velocity bound"
+fault = [c for c in cols if c.get("role") == "fault"]
+assert fault and fault[0]["levels"]["1"] == "supply lost", fault
+sys.path.insert(0, os.path.join(root, "scripts"))
+import report as report_py  # noqa: E402
+assert report_py.levels(cols, "ctrl_mode")[5] == "fault: holding"
 report = os.path.join(out, "report.html")
 page = open(report).read()
 print(f"report.html: {len(page) / 1e3:.0f} kB")
