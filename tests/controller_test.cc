@@ -235,6 +235,10 @@ TEST(Controller, BadConfigIsRefusedWithANamedError) {
             std::string::npos) << period;
   const std::string stroke = LoadError({{"position_max", "0.2"}});
   EXPECT_NE(stroke.find("must lie within the mechanical stroke"), std::string::npos) << stroke;
+  // A dimensionless pair: the values bare, no unit "1" after them.
+  const std::string ratio = LoadError({{"valve_gain_min", "1"}, {"valve_gain_max", "1"}});
+  EXPECT_NE(ratio.find("valve_gain_min = 1: must be below valve_gain_max = 1"),
+            std::string::npos) << ratio;
 }
 
 // A refused load leaves nothing behind: a load of the scene after four refusals steps

@@ -326,9 +326,11 @@ ControllerParams ControllerParams::From(const ParamSet& s) {
   p.rope_period = s.Real("rope_period");
   p.rope_damping_ratio = s.Real("rope_damping_ratio");
   auto order = [&](const char* lo, const char* hi, const char* unit) {
+    // A dimensionless value is written bare ("= 1.2", not "= 1.2 1"), as the range errors do.
+    const std::string u = std::string(unit) == "1" ? "" : std::string(" ") + unit;
     if (!(s.Real(lo) < s.Real(hi))) {
-      FailConfig(s.prefix() + lo + " = " + FormatNumber(s.Real(lo)) + " " + unit +
-                 ": must be below " + hi + " = " + FormatNumber(s.Real(hi)) + " " + unit);
+      FailConfig(s.prefix() + lo + " = " + FormatNumber(s.Real(lo)) + u + ": must be below " + hi +
+                 " = " + FormatNumber(s.Real(hi)) + u);
     }
   };
   order("position_min", "position_max", "m");
