@@ -529,7 +529,7 @@ TEST(Study, DoubleIntegratorWritesTheCsvAndPlots) {
   const std::string csv = Slurp(out / "double_integrator.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,x_d,x1_A,x2_A,u_A,x1_B,x2_B,u_B,x1_ideal,x2_ideal");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2002);  // 0..1 s: property iii is in it
-  // Property iii, as the README states it: tracking again within 2 mm before 0.9 s.
+  // Property iii, as docs/double_integrator.md states it: tracking again within 2 mm before 0.9 s.
   EXPECT_LE(s["tracking_error_B_after_0.85s"].get<double>(), 2e-3);
   EXPECT_GT(s["tracking_within_2mm_B_from"].get<double>(), 0.55);
   EXPECT_LT(s["tracking_within_2mm_B_from"].get<double>(), 0.9);

@@ -49,7 +49,7 @@ TEST(DoubleIntegrator, PaperPropertiesHold) {
   EXPECT_LT(arrived, 0.5);
   EXPECT_LE(below_surface, 0.02 * 6.0);
   EXPECT_LE(off_bound, 0.005);
-  EXPECT_LE(late_error, 0.002);  // the README and `ahc study double-integrator` report it
+  EXPECT_LE(late_error, 0.002);  // docs/double_integrator.md and the study report it
 }
 
 TEST(DoubleIntegrator, VsTracksWhereTheTargetIsFeasibleAndBeatsRefinement) {

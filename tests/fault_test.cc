@@ -1,6 +1,6 @@
 // Hardware faults (src/core/faults.h), injected through the scenario's fault.* keys: each is
 // detected within its stated time from the measured signals, and the controller goes to its safe
-// state without an end-stop hit. Prints the table the README shows.
+// state without an end-stop hit. Prints the table docs/faults.md shows.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

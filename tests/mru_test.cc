@@ -71,7 +71,7 @@ TEST(Mru, PredictionCompensatesTheDelay) {
 // JONSWAP in range (Hs 0.2 m, Tp 8 s) through the delayed, noisy MRU: no end-stop hit, and the
 // residual at most half of what it is without prediction. The paper's law (which does not hold
 // the acceleration bound: this sea's w''/2 peaks at 0.11 m/s^2) keeps its heave_reduction >= 0.85;
-// the default, planning within that bound, >= 0.84 (it was 0.85 before the planner, see README).
+// the default, planning within that bound, >= 0.84 (docs/controller.md).
 TEST(Mru, JonswapInRangeWithPrediction) {
   const Attrs sea = {{"kind", "irregular"}, {"hs", "0.2"}, {"tp", "8"}, {"seed", "1"}};
   for (const char* kind : {"vs_published", "vs"}) {
@@ -155,7 +155,7 @@ TEST(Mru, DropoutIsRiddenThroughSpikeRejectedAndThePredictorRecovers) {
                 held ? " (stop and hold at once)" : "", r.metrics["endstop_hits"].get<int>(),
                 1e3 * peak, 1e3 * healthy_peak, 1e3 * r.late_peak);
     EXPECT_EQ(r.metrics["endstop_hits"], 0);
-    EXPECT_LE(r.late_peak, 3.5e-3);  // recovered within 30 s (README: under 3.5 mm)
+    EXPECT_LE(r.late_peak, 3.5e-3);  // recovered within 30 s (docs/prediction.md: under 3.5 mm)
     if (fault[0].second == "dropout") (held ? held_peak : ridden_peak) = peak;
   }
   EXPECT_LE(ridden_peak, 2 * healthy_peak);
@@ -240,8 +240,8 @@ TEST(Mru, OverRangeBimodalSeaReachesSixTenthsOfTheIdeal) {
 // one harmonic at the heave's mean frequency until the lock-on) and compensation fades in over
 // 5 s, so it is engaged within 10 s of start: over 10-40 s (the sea's own 10 s ramp included) the
 // reduction is >= 0.8 on regular in-range seas of 6-12 s, and on in-range JONSWAP seas at least
-// half of what the same run reaches over 60-300 s (the rod held to 40 s took out none). From t = 0 the rod stays
-// inside its bounds and never hits.
+// half of what the same run reaches over 60-300 s (the rod held to 40 s took out none). From
+// t = 0 the rod stays inside its bounds and never hits.
 TEST(Mru, CompensationEngagesWithinTenSecondsOfStart) {
   struct Sea {
     const char* name;

@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// Defaults: the rig of design note section 4, sized in README.md ("Hydraulic sizing").
+// Defaults: the rig of design note section 4, sized in docs/hydraulics.md.
 constexpr ParamSpec kCylinderSpecs[] = {
     Real("bore_diameter", "m", 0.09, 0.01, 1.0, "piston (bore) diameter"),
     Real("rod_diameter", "m", 0.063, 0.005, 1.0, "rod diameter (< bore)"),
