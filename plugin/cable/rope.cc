@@ -210,11 +210,11 @@ RopeEnds Rope::Ends(const mjModel* m, const mjData* d, double t) const {
   }
   if (rope_.water().buoyancy > 0) {
     const WaveField::Phases& phases = waves_.Prepare(e.top.x(), t, &phases_);
-    // The end pieces' centres, a quarter segment along the rope from each end.
+    // The end pieces' centres, along the straight line between the ends.
     const Vec3 span = e.hook - e.top;
-    const Vec3 in = span.norm() > 0 ? Vec3(0.25 * rope_.segment_length() * span.normalized())
-                                     : Vec3::Zero();
-    const Vec3 top_piece = e.top + in, hook_piece = e.hook - in;
+    const Vec3 in = span.norm() > 0 ? Vec3(span.normalized()) : Vec3::Zero();
+    const Vec3 top_piece = rope_.EndPieceCentre(e.top, in);
+    const Vec3 hook_piece = rope_.EndPieceCentre(e.hook, -in);
     e.top_wet = EndWet(top_piece.x(), top_piece.z(), phases);
     e.hook_wet = EndWet(hook_piece.x(), hook_piece.z(), phases);
   }

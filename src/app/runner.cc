@@ -189,13 +189,16 @@ nlohmann::json ColumnsJson(const mjModel* m, const std::vector<Column>& cols) {
   // Each column's unit and meaning, the role it plays (found as the metrics find it: by name or
   // by an ahc.role text), and for a coded column the names of its codes, so that the report
   // reads them here rather than keeping copies.
+  std::vector<int> role_adr;  // each role's column, found once
+  for (const RoleSpec& r : Roles()) role_adr.push_back(RoleAddress(m, r.role));
   nlohmann::json units = nlohmann::json::array();
   units.push_back({{"name", "time"}, {"unit", "s"}, {"meaning", "simulated time"}});
   for (const Column& c : cols) {
     const ColumnInfo info = DescribeColumn(m, c);
     nlohmann::json entry = {{"name", c.name}, {"unit", info.unit}, {"meaning", info.meaning}};
-    for (const RoleSpec& r : Roles()) {
-      if (c.sensor < 0 || RoleAddress(m, r.role) != c.adr) continue;
+    for (size_t i = 0; i < Roles().size(); ++i) {
+      const RoleSpec& r = Roles()[i];
+      if (c.sensor < 0 || role_adr[i] != c.adr) continue;
       entry["role"] = r.name;
       nlohmann::json levels = nlohmann::json::object();
       if (r.role == Role::kCtrlMode) {

@@ -158,9 +158,8 @@ StaticChain WireRope::Static(const Vec3& top, const Vec3& down, double w) const 
   // The wet fractions depend on the heights, the heights on the stretch: a few passes (the
   // stretch moves a node by T / EA of its depth, so this converges at once).
   for (int pass = 0; pass < 4; ++pass) {
-    // Segment j carries the payload, the half piece at the hook and the nodes below it. The
-    // end pieces reach half a segment from their end: their centres are a quarter segment in.
-    double t = w + PieceWeight(0.5 * l_, wet(hook.z() - 0.25 * l_ * down.z(), 0.5 * l_));
+    // Segment j carries the payload, the half piece at the hook and the nodes below it.
+    double t = w + PieceWeight(0.5 * l_, wet(EndPieceCentre(hook, -down).z(), 0.5 * l_));
     c.tension[segs - 1] = t;
     for (int i = n; i >= 1; --i) {
       t += PieceWeight(l_, wet(c.nodes[i - 1].z(), l_));
@@ -175,7 +174,7 @@ StaticChain WireRope::Static(const Vec3& top, const Vec3& down, double w) const 
   }
   c.hanging_length = (hook - top).norm();
   c.sheave_tension =
-      c.tension[0] + PieceWeight(0.5 * l_, wet(top.z() + 0.25 * l_ * down.z(), 0.5 * l_));
+      c.tension[0] + PieceWeight(0.5 * l_, wet(EndPieceCentre(top, down).z(), 0.5 * l_));
   return c;
 }
 

@@ -161,6 +161,11 @@ class WireRope {
   Current At(double paid_out, double rate = 0) const;
   // The weight vector of the half segment at an end, wet fraction `wet` [N].
   Vec3 EndPieceWeight(const Current& now, double wet) const;
+  // The centre of an end's half piece: a quarter segment from the end along `inward` (a unit
+  // vector into the rope), where its wet fraction is taken.
+  Vec3 EndPieceCentre(const Vec3& end, const Vec3& inward) const {
+    return end + inward * (0.25 * l_);
+  }
 
   RopeForces Forces(const double* state, const RopeEnds& ends, double air_unstretched) const;
 
