@@ -62,6 +62,9 @@ inline constexpr NamedQuantity kWaterQuantities[] = {
     {"hydro_force", "N", "vertical force the water applies (added-mass reaction included)"},
     {"slam_force", "N", "slamming force while the bottom enters"},
     {"static_tension", "N", "the payload's weight in water now, (m - rho V s) g"},
+    {"water_velocity_z", "m/s", "vertical particle velocity of the waves at the payload's centre "
+     "(at the surface while it is above)"},
+    {"water_acceleration_z", "m/s^2", "vertical particle acceleration of the waves there"},
 };
 // The ahc.rope sensor's values, in order (the app's column names).
 inline constexpr NamedQuantity kRopeQuantities[] = {

@@ -438,6 +438,69 @@ TEST(Hydro, SplashLiftResetAndParallelRunsAreBitIdentical) {
   EXPECT_GT(wet, 0.5);
 }
 
+// Phase [rad] of a signal sampled at times t, as A cos(omega t - phase), over whole periods.
+double PhaseOf(const std::vector<double>& t, const std::vector<double>& x, double omega) {
+  double c = 0, s = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    c += x[i] * std::cos(omega * t[i]);
+    s += x[i] * std::sin(omega * t[i]);
+  }
+  return std::atan2(s, c);
+}
+
+double Wrapped(double a) { return std::remainder(a, 2 * kPi); }
+
+// The water's waves travel toward sea.direction: in a regular 8 s sea from 0, 45, 90, 180 and
+// (held out) 270 and 300 deg, the surface elevation and the vertical particle acceleration at
+// the payload (12.6 m to port, 15 m down in the deep scene on 20 m of rope) lag the wave at the
+// vessel's origin (the vessel's heave: a regular sea's heave RAO is 1) by k (the payload's
+// offset along the travel), k = omega^2 / g, within 0.5 deg.
+TEST(Hydro, WavesAtThePayloadLagByItsOffsetAlongTheirTravel) {
+  const std::string file = std::string(AHC_SOURCE_DIR) + "/models/scenarios/deep.yaml";
+  const double period = 8, omega = 2 * kPi / period, k = omega * omega / kG;
+  for (double deg : {0.0, 45.0, 90.0, 180.0, 270.0, 300.0}) {
+    const Scenario sc = LoadScenario(
+        file, {"rope.length=20", "rope.segments=10", "sea.amplitude=0.5", "sea.ramp=2",
+               "controller.kind=off", "sea.direction=" + std::to_string(deg)});
+    ModelPtr model = LoadModel(sc.model, ScenarioOverrides(sc));
+    const mjModel* m = model.get();
+    mjData* d = mj_makeData(m);
+    const int heave = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "vessel_heave")];
+    const int vessel = mj_name2id(m, mjOBJ_BODY, "vessel");
+    const int payload = mj_name2id(m, mjOBJ_BODY, "payload");
+    const int eta = SignalAdr(m, "water_elevation"), acc = SignalAdr(m, "water_acceleration_z");
+    std::vector<double> t, wave, minus_wave, at_payload, acc_payload;
+    double px = 0, py = 0;
+    while (d->time < 4 + 2 * period - 0.5 * m->opt.timestep) {
+      mj_step(m, d);
+      if (d->time < 4 - 0.5 * m->opt.timestep) continue;
+      t.push_back(d->time);
+      wave.push_back(d->qpos[heave]);
+      minus_wave.push_back(-d->qpos[heave]);
+      at_payload.push_back(d->sensordata[eta]);
+      acc_payload.push_back(d->sensordata[acc]);
+      px += d->xpos[3 * payload];
+      py += d->xpos[3 * payload + 1];
+    }
+    px /= t.size();
+    py /= t.size();
+    const double beta = deg * kPi / 180;
+    const double along = (px - m->body_pos[3 * vessel]) * std::cos(beta) +
+                         (py - m->body_pos[3 * vessel + 1]) * std::sin(beta);
+    const double expected = k * along;
+    const double lag_eta = Wrapped(PhaseOf(t, at_payload, omega) - PhaseOf(t, wave, omega));
+    const double lag_acc =
+        Wrapped(PhaseOf(t, acc_payload, omega) - PhaseOf(t, minus_wave, omega));
+    std::printf("toward %5.1f deg: payload at (%.2f, %.2f) m, %.2f m along the travel; lag of "
+                "the elevation %.2f deg, of the acceleration %.2f deg, k x offset %.2f deg\n",
+                deg, px, py, along, lag_eta * 180 / kPi, lag_acc * 180 / kPi,
+                expected * 180 / kPi);
+    EXPECT_NEAR(Wrapped(lag_eta - expected) * 180 / kPi, 0, 0.5) << deg;
+    EXPECT_NEAR(Wrapped(lag_acc - expected) * 180 / kPi, 0, 0.5) << deg;
+    mj_deleteData(d);
+  }
+}
+
 // Bad ahc.water input is refused by name, with the value and the range or the rule.
 TEST(Hydro, BadInputIsRefusedByName) {
   auto error = [](const std::string& water, const std::string& edit_from = "",

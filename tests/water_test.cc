@@ -104,37 +104,67 @@ SeaStateParams Jonswap(double hs, double tp, uint64_t seed) {
   return p;
 }
 
-// The fast wave field (sorted components, decayed ones skipped, phases prepared at a nearby x, the
-// ramp) against the plain sum over every component, on a 400-component JONSWAP sea: after the
-// ramp the two agree to within 1e-3 of the surface velocity scale at every depth, the elevation
-// to 1e-9 m; at t = 0 the water is at rest.
+// The fast wave field (sorted components, decayed ones skipped, phases prepared at a nearby
+// point, the ramp, the waves' world directions) against the plain sum over every component: on a
+// 400-component JONSWAP sea and on a wind sea with a swell 70 deg off it, travelling toward 0,
+// 135 and 250 deg and referred to a point off the origin, each system's plain sum is taken at its
+// distance along its own travel and its u turned to the world's x and y. After the ramp the two
+// agree to within 1e-3 of the surface velocity scale at every depth, the elevation to 1e-9 m; at
+// t = 0 the water is at rest.
 TEST(Water, WaveFieldMatchesThePlainSumAfterTheRamp) {
-  const SeaStateParams p = Jonswap(3, 8, 7);
-  const SeaState sea(p);
-  const std::vector<WaveComponent> comps = sea.SurfaceComponents();
-  for (double depth : {0.0, 80.0}) {
-    const WaveField field(comps, depth, kG, p.ramp);
-    const WaterKinematics rest = field.At(0, -1, 0);
-    EXPECT_EQ(rest.eta, 0);
-    EXPECT_EQ(rest.w, 0);
-    double scale = 0, worst = 0, worst_eta = 0;
-    for (double t = 20; t < 80; t += 0.37) {
-      for (double z : {0.0, -0.5, -3.0, -10.0, -40.0, -79.0}) {
-        const WaterKinematics b = AiryKinematics(comps, depth, kG, 2.5, z, t);
-        scale = std::max(scale, std::abs(b.w));
-        // At the place the phases were prepared, 3 cm and 4 m from it (series and exact shifts).
-        for (double x0 : {2.5, 2.47, -1.5}) {
-          WaveField::Phases phases;
-          const WaterKinematics a = field.At(field.Prepare(x0, t, &phases), 2.5, z);
-          worst = std::max({worst, std::abs(a.u - b.u), std::abs(a.w - b.w)});
-          worst_eta = std::max(worst_eta, std::abs(a.eta - b.eta));
+  SeaStateParams mixed = Jonswap(2, 6, 3);
+  mixed.swell_hs = 1.5;
+  mixed.swell_tp = 13;
+  mixed.swell_gamma = 5;
+  mixed.swell_direction_offset = 70 * kPi / 180;
+  const double px = 2.5, py = -4;  // where the field is evaluated
+  for (const SeaStateParams& p : {Jonswap(3, 8, 7), mixed}) {
+    const SeaState sea(p);
+    const std::vector<WaveComponent> comps = sea.SurfaceComponents();
+    std::vector<WaveComponent> systems[2];  // by direction offset
+    for (const WaveComponent& c : comps) systems[c.direction_offset == 0 ? 0 : 1].push_back(c);
+    for (double deg : {0.0, 135.0, 250.0}) {
+      const WaveFrame frame{deg * kPi / 180, 7, 3};
+      for (double depth : {0.0, 80.0}) {
+        const WaveField field(comps, depth, kG, p.ramp, frame);
+        const WaterKinematics rest = field.At(0, 0, -1, 0);
+        EXPECT_EQ(rest.eta, 0);
+        EXPECT_EQ(rest.w, 0);
+        double scale = 0, worst = 0, worst_eta = 0;
+        for (double t = 20; t < 80; t += 0.37) {
+          for (double z : {0.0, -0.5, -3.0, -10.0, -40.0, -79.0}) {
+            WaterKinematics b;  // the plain sums, system by system
+            for (const std::vector<WaveComponent>& sys : systems) {
+              if (sys.empty()) continue;
+              const double beta = frame.direction + sys.front().direction_offset;
+              const double along =
+                  (px - frame.x) * std::cos(beta) + (py - frame.y) * std::sin(beta);
+              const WaterKinematics k = AiryKinematics(sys, depth, kG, along, z, t);
+              b.eta += k.eta;
+              b.u += k.u * std::cos(beta);
+              b.v += k.u * std::sin(beta);
+              b.w += k.w;
+            }
+            scale = std::max(scale, std::abs(b.w));
+            // At the place the phases were prepared, 3 cm and 4 m from it (series and exact
+            // shifts).
+            for (const auto& [x0, y0] : {std::pair{px, py}, {px - 0.03, py}, {px - 4, py + 1}}) {
+              WaveField::Phases phases;
+              const WaterKinematics a = field.At(field.Prepare(x0, y0, t, &phases), px, py, z);
+              worst = std::max(
+                  {worst, std::abs(a.u - b.u), std::abs(a.v - b.v), std::abs(a.w - b.w)});
+              worst_eta = std::max(worst_eta, std::abs(a.eta - b.eta));
+            }
+          }
         }
+        std::printf("%s, toward %g deg, depth %g m: largest velocity difference %.2e m/s of "
+                    "%.3f m/s, elevation %.1e m\n",
+                    p.swell_hs > 0 ? "wind sea + swell" : "JONSWAP", deg, depth, worst, scale,
+                    worst_eta);
+        EXPECT_LT(worst, 1e-3 * scale);
+        EXPECT_LT(worst_eta, 1e-9);
       }
     }
-    std::printf("depth %g m: largest velocity difference %.2e m/s of %.3f m/s, elevation %.1e m\n",
-                depth, worst, scale, worst_eta);
-    EXPECT_LT(worst, 1e-3 * scale);
-    EXPECT_LT(worst_eta, 1e-9);
   }
 }
 
@@ -150,7 +180,7 @@ TEST(Water, RegularSurfaceIsTheHeave) {
   const WaveField field(sea.SurfaceComponents(), 0, kG, p.ramp);
   double worst = 0;
   for (double t = 0; t < 40; t += 0.013) {
-    worst = std::max(worst, std::abs(field.Elevation(0, t) - sea.Heave(t).z));
+    worst = std::max(worst, std::abs(field.Elevation(0, 0, t) - sea.Heave(t).z));
   }
   std::printf("regular sea: largest |eta(0, t) - heave(t)| %.2e m\n", worst);
   EXPECT_LT(worst, 1e-12);
@@ -215,7 +245,7 @@ TEST(Hydro, CrossingAndAddedMass) {
   const PayloadHydroParams p = Module();
   const WaveField still;
   WaveField::Phases phases;
-  still.Prepare(0, 0, &phases);
+  still.Prepare(0, 0, 0, &phases);
   const double rho = 1025, full = rho * kG * p.volume;
   double prev = -1, biggest_step = 0;
   for (double z = 1.0; z >= -1.0; z -= 0.001) {

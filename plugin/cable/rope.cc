@@ -186,13 +186,13 @@ std::unique_ptr<Rope> Rope::Create(const mjModel* m, int instance) {
 
 void Rope::Reset(mjtNum* state) const { std::copy(initial_.begin(), initial_.end(), state); }
 
-double Rope::EndWet(double x, double z, const WaveField::Phases& phases) const {
+double Rope::EndWet(const Vec3& p, const WaveField::Phases& phases) const {
   // z: the end piece's centre (it reaches half a segment from its end).
   if (rope_.water().buoyancy <= 0) return 0.0;
   const double half = 0.5 * rope_.segment_length();
-  if (z - 0.5 * half > waves_.crest()) return 0.0;
-  if (waves_.Deep(z + 0.5 * half)) return 1.0;
-  return WetFraction(z, waves_.Elevation(phases, x), half);
+  if (p.z() - 0.5 * half > waves_.crest()) return 0.0;
+  if (waves_.Deep(p.z() + 0.5 * half)) return 1.0;
+  return WetFraction(p.z(), waves_.Elevation(phases, p.x(), p.y()), half);
 }
 
 RopeEnds Rope::Ends(const mjModel* m, const mjData* d, double t) const {
@@ -209,14 +209,14 @@ RopeEnds Rope::Ends(const mjModel* m, const mjData* d, double t) const {
     e.paid_out_rate = winch.rate;
   }
   if (rope_.water().buoyancy > 0) {
-    const WaveField::Phases& phases = waves_.Prepare(e.top.x(), t, &phases_);
+    const WaveField::Phases& phases = waves_.Prepare(e.top.x(), e.top.y(), t, &phases_);
     // The end pieces' centres, along the straight line between the ends.
     const Vec3 span = e.hook - e.top;
     const Vec3 in = span.norm() > 0 ? Vec3(span.normalized()) : Vec3::Zero();
     const Vec3 top_piece = rope_.EndPieceCentre(e.top, in);
     const Vec3 hook_piece = rope_.EndPieceCentre(e.hook, -in);
-    e.top_wet = EndWet(top_piece.x(), top_piece.z(), phases);
-    e.hook_wet = EndWet(hook_piece.x(), hook_piece.z(), phases);
+    e.top_wet = EndWet(top_piece, phases);
+    e.hook_wet = EndWet(hook_piece, phases);
   }
   return e;
 }
@@ -264,7 +264,8 @@ void Rope::Advance(const mjModel* m, mjData* d, int instance) const {
   double* state = d->plugin_state + m->plugin_stateadr[instance];
   const RopeEnds e = Ends(m, d, t);
   if (!external_.empty()) {
-    rope_.WaterLoads(state, e, waves_, waves_.Prepare(e.top.x(), t, &phases_), external_, damping_);
+    rope_.WaterLoads(state, e, waves_, waves_.Prepare(e.top.x(), e.top.y(), t, &phases_),
+                     external_, damping_);
   }
   rope_.Step(state, e, air_l0_, m->opt.timestep, external_, damping_, &ws_);
 }

@@ -92,7 +92,7 @@ class Rope {
         damping_(external_.size(), Eigen::Matrix3d::Zero()) {}
   RopeEnds Ends(const mjModel* m, const mjData* d, double t) const;
   // Wet fraction of an end's half segment whose centre is at height z, position x.
-  double EndWet(double x, double z, const WaveField::Phases& phases) const;
+  double EndWet(const Vec3& piece_centre, const WaveField::Phases& phases) const;
 
   WireRope rope_;
   Wiring w_;
@@ -102,7 +102,7 @@ class Rope {
   mutable WireRope::Workspace ws_;  // scratch owned by this mjData
   mutable std::vector<Vec3> external_;  // the water's loads on the nodes (scratch)
   mutable std::vector<Eigen::Matrix3d> damping_;
-  mutable WaveField::Phases phases_;  // the waves at the exit point's x, this step's time
+  mutable WaveField::Phases phases_;  // the waves at the exit point, this step's time
 };
 
 }  // namespace ahc::plugin

@@ -1,5 +1,6 @@
 #include "plugin/vessel/vessel.h"
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -192,6 +193,24 @@ void Vessel::Advance(const mjModel* m, mjData* d) const {
     d->qvel[dof_adr_ + 3 + i] = w[i];
   }
   for (int i = 0; i < 4; ++i) d->qpos[qpos_adr_ + 3 + i] = q[i];
+}
+
+VesselSea Vessel::SeaOf(const mjModel* m, int instance) {
+  const SeaState sea(
+      SeaStateParams::From(ReadConfig(m, instance, SeaStateParams::Specs(), kName)));
+  const std::string joint_name = ReadConfig(m, instance, kVesselMapping, kName).Text("joint");
+  const int joint =
+      RequireId(m, mjOBJ_JOINT, joint_name, std::string(kName) + " attribute 'joint'");
+  const int body = m->jnt_bodyid[joint];
+  // The heading: the angle of the vessel's x axis (the bow) from the world's, about z.
+  const mjtNum* q = m->body_quat + 4 * body;
+  const double heading =
+      std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+  VesselSea out;
+  out.components = sea.SurfaceComponents();
+  out.ramp = sea.params().ramp;
+  out.frame = {heading + sea.params().direction, m->body_pos[3 * body], m->body_pos[3 * body + 1]};
+  return out;
 }
 
 void Vessel::RegisterPlugin() {

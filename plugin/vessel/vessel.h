@@ -28,13 +28,25 @@
 
 #include "src/core/sea_state.h"
 #include "src/core/vessel_motion.h"
+#include "src/core/water.h"
 
 namespace ahc::plugin {
+
+// The free surface around a vessel, from its config alone: the one channel through which
+// ahc.water reads this plugin. The sea's surface components (SeaState::SurfaceComponents),
+// its start-up ramp, and where they lie in the world: referred to the vessel's origin at qpos0
+// (the RAO reference point), travelling toward sea.direction turned by the vessel's heading.
+struct VesselSea {
+  std::vector<WaveComponent> components;
+  double ramp = 0;
+  WaveFrame frame;
+};
 
 class Vessel {
  public:
   static void RegisterPlugin();
   static std::unique_ptr<Vessel> Create(const mjModel* m, int instance);  // throws ConfigError
+  static VesselSea SeaOf(const mjModel* m, int instance);                 // throws ConfigError
 
   void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
   void Advance(const mjModel* m, mjData* d) const;

@@ -8,6 +8,7 @@
 #include "plugin/cable/cable.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
+#include "plugin/vessel/vessel.h"
 
 namespace ahc::plugin {
 namespace {
@@ -62,10 +63,8 @@ WaterSetup Water::Of(const mjModel* m) {
     if (!Is(m, sea, "ahc.vessel")) {
       FailConfig(attr + " = \"" + map.Text("sea") + "\": not an ahc.vessel instance");
     }
-    const SeaState state(
-        SeaStateParams::From(ReadConfig(m, sea, SeaStateParams::Specs(), "ahc.vessel")));
-    const std::vector<WaveComponent> waves = state.SurfaceComponents();
-    w.waves = WaveField(waves, w.water.depth, w.g, state.params().ramp);
+    const VesselSea surface = Vessel::SeaOf(m, sea);
+    w.waves = WaveField(surface.components, w.water.depth, w.g, surface.ramp, surface.frame);
   }
   return w;
 }
@@ -123,9 +122,14 @@ void Water::Compute(const mjModel* m, mjData* d, int instance, int capability) c
       const int b = setup_.payload_body;
       const Vec3 centre(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
       const Vec3 velocity(d->qvel[dof_], d->qvel[dof_ + 1], d->qvel[dof_ + 2]);
-      const PayloadLoads loads = PayloadHydrodynamics(
-          setup_.payload, setup_.water.density, setup_.g, setup_.waves,
-          setup_.waves.Prepare(centre.x(), d->time, &phases_), centre, velocity);
+      const WaveField::Phases& phases =
+          setup_.waves.Prepare(centre.x(), centre.y(), d->time, &phases_);
+      const PayloadLoads loads = PayloadHydrodynamics(setup_.payload, setup_.water.density,
+                                                      setup_.g, setup_.waves, phases, centre,
+                                                      velocity);
+      const WaterKinematics k = setup_.waves.At(phases, centre.x(), centre.y(), centre.z());
+      last_.w = k.w;
+      last_.w_dot = k.w_dot;
       // Every other force on the payload's translation (a free joint's first three dofs are
       // world-frame forces at the frame origin, the centre of mass here).
       Vec3 other;
@@ -145,8 +149,9 @@ void Water::Compute(const mjModel* m, mjData* d, int instance, int capability) c
     }
   }
   if (capability & mjPLUGIN_SENSOR) {
-    const double values[] = {last_.eta, last_.submerged, last_.buoyancy, last_.force, last_.slam,
-                             last_.static_tension};
+    const double values[] = {last_.eta,   last_.submerged,      last_.buoyancy, last_.force,
+                             last_.slam,  last_.static_tension, last_.w,        last_.w_dot};
+    static_assert(std::size(values) == std::size(kWaterQuantities));
     for (int j = 0; j < m->nsensor; ++j) {
       if (m->sensor_type[j] == mjSENS_PLUGIN && m->sensor_plugin[j] == instance) {
         for (int k = 0; k < static_cast<int>(std::size(values)); ++k) {
@@ -162,23 +167,29 @@ void Water::Visualize(const mjModel* m, const mjData* d, mjvScene* scn) const {
   const double cx = setup_.payload_body >= 0 ? d->xpos[3 * setup_.payload_body] : 0.0;
   const double cy = setup_.payload_body >= 0 ? d->xpos[3 * setup_.payload_body + 1] : 0.0;
   const double thickness = 0.02, reach = 400, span = 400;
-  // Strips from edge to edge, each tilted to join its neighbours: a piecewise-linear surface.
-  const WaveField::Phases& phases = setup_.waves.Prepare(cx, d->time, &drawn_);
-  double x = cx - reach, eta0 = setup_.waves.Elevation(phases, x);
-  while (x < cx + reach && scn->ngeom < scn->maxgeom) {
-    const double off = std::abs(x - cx);
+  // Strips across the primary waves' travel (dx, dy), from edge to edge, each tilted to join its
+  // neighbours: a piecewise-linear surface along the travel through the payload.
+  const double dx = std::cos(setup_.waves.direction()), dy = std::sin(setup_.waves.direction());
+  const WaveField::Phases& phases = setup_.waves.Prepare(cx, cy, d->time, &drawn_);
+  auto eta_at = [&](double s) { return setup_.waves.Elevation(phases, cx + s * dx, cy + s * dy); };
+  double s = -reach, eta0 = eta_at(s);
+  while (s < reach && scn->ngeom < scn->maxgeom) {
+    const double off = std::abs(s);
     const double w = off < 25 ? 0.5 : off < 100 ? 5.0 : 20.0;
-    const double eta1 = setup_.waves.Elevation(phases, x + w);
+    const double eta1 = eta_at(s + w);
     const double len = std::hypot(w, eta1 - eta0), c = w / len, sn = (eta1 - eta0) / len;
     mjvGeom* g = scn->geoms + scn->ngeom;
     const mjtNum size[3] = {0.5 * len, span, thickness};
-    // The box's top face on the line between the edges.
-    const mjtNum pos[3] = {x + 0.5 * w + sn * thickness, cy, 0.5 * (eta0 + eta1) - c * thickness};
-    const mjtNum mat[9] = {c, 0, -sn, 0, 1, 0, sn, 0, c};
+    // Box axes: x along the travel up the slope, y along the crest, z their normal; the top face
+    // on the line between the edges.
+    const mjtNum mat[9] = {c * dx, -dy, -sn * dx, c * dy, dx, -sn * dy, sn, 0, c};
+    const double mid = s + 0.5 * w;
+    const mjtNum pos[3] = {cx + mid * dx + sn * dx * thickness, cy + mid * dy + sn * dy * thickness,
+                           0.5 * (eta0 + eta1) - c * thickness};
     mjv_initGeom(g, mjGEOM_BOX, size, pos, mat, kRgba);
     g->category = mjCAT_DECOR;
     ++scn->ngeom;
-    x += w;
+    s += w;
     eta0 = eta1;
   }
   (void)m;

@@ -9,9 +9,11 @@
 //     ahc.vessel instance whose sea state is the surface; empty: still water) and `payload` (a
 //     body on a free joint, centre of mass at its frame origin; empty: none). At most one per
 //     model. Mean sea level is z = 0 of the world.
-//   The surface: the vessel's wave components (SeaState::SurfaceComponents: the irregular sea's
-//     own; a regular sea's heave as the wave at the vessel, a heave RAO of 1; a heave file gives
-//     no elevation: still water), under the vessel's start-up ramp, travelling along +x.
+//   The surface: the vessel's wave components (Vessel::SeaOf, the one channel to ahc.vessel:
+//     the irregular sea's own; a regular sea's heave as the wave at the vessel, a heave RAO of 1;
+//     a heave file gives no elevation: still water), under the vessel's start-up ramp, each
+//     travelling toward sea.direction (a swell's plus its offset) turned by the vessel's heading,
+//     with its phase at the vessel's origin.
 //   compute (passive, velocity stage): the payload's loads at its centre and velocity; the
 //     added mass is applied exactly (AddedMassForce) on the sum of every other force on the
 //     payload: gravity, qfrc_applied, xfrc_applied and the passive forces so far, so it must be
@@ -20,10 +22,11 @@
 //   Ropes: every ahc.rope in a model with ahc.water hangs in it (its weight in water, Morison
 //     drag per node, src/core/wire_rope.h), and every rope's statics use the payload's weight in
 //     water, so a scene starts at rest in still water.
-//   Sensor (one per instance, 6 values, plugin/attributes.h kWaterQuantities): the elevation
+//   Sensor (one per instance, 8 values, plugin/attributes.h kWaterQuantities): the elevation
 //     above the payload, its submerged fraction, the buoyancy, the vertical force the water
 //     applies (added-mass reaction included), the slamming force, the payload's static hook
-//     tension now ((m - rho V s) g).
+//     tension now ((m - rho V s) g), the waves' vertical particle velocity and acceleration at
+//     its centre.
 //   visualize: the sea surface as strips across the waves' travel (0.5 m wide within 25 m of
 //     the payload, 5 m to 100 m, 20 m out to 400 m), translucent, at the elevation of their centre
 //     line: the vessel's waves seen in simulate and in frames, the payload seen through them.
@@ -70,6 +73,7 @@ class Water {
       : setup_(std::move(setup)), dof_(dof), mass_(mass) {}
   struct Report {
     double eta = 0, submerged = 0, buoyancy = 0, force = 0, slam = 0, static_tension = 0;
+    double w = 0, w_dot = 0;  // the waves' vertical particle velocity and acceleration
   };
   WaterSetup setup_;
   int dof_ = -1;       // the payload's free joint's first dof (-1: no payload)

@@ -58,12 +58,12 @@ PayloadLoads PayloadHydrodynamics(const PayloadHydroParams& p, double rho, doubl
                                   const Vec3& centre, const Vec3& velocity) {
   PayloadLoads out;
   const double bottom = centre.z() - 0.5 * p.height;
-  out.eta = waves.Elevation(phases, centre.x());
+  out.eta = waves.Elevation(phases, centre.x(), centre.y());
   const double zeta = std::clamp(out.eta - bottom, 0.0, p.height);
   out.submerged = zeta / p.height;
   if (zeta <= 0) return out;
   // The kinematics at the centre of the wetted part.
-  const WaterKinematics k = waves.At(phases, centre.x(), bottom + 0.5 * zeta);
+  const WaterKinematics k = waves.At(phases, centre.x(), centre.y(), bottom + 0.5 * zeta);
   const double s = out.submerged;
   const double m_a = p.FullAddedMass(rho);
   out.added_mass = m_a * s;
@@ -72,7 +72,7 @@ PayloadLoads PayloadHydrodynamics(const PayloadHydroParams& p, double rho, doubl
   const double wr = k.w - velocity.z();
   out.relative_velocity = wr;
   out.drag.z() = 0.5 * rho * p.drag_coefficient * p.area * s * std::abs(wr) * wr;
-  const double ur = k.u - velocity.x(), vr = -velocity.y();
+  const double ur = k.u - velocity.x(), vr = k.v - velocity.y();
   const double side = 0.5 * rho * p.drag_coefficient * p.SideArea() * s;
   out.drag.x() = side * std::abs(ur) * ur;
   out.drag.y() = side * std::abs(vr) * vr;

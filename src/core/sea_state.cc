@@ -48,12 +48,13 @@ constexpr ParamSpec kSeaSpecs[] = {
     Real("swell_lambda", "1", 3.0, 0.5, 20.0,
          "irregular, ochi_hubble: shape of the second (swell) term"),
     Real("swell_direction_offset", "deg", 0.0, -180.0, 180.0,
-         "irregular, vessel motion six_dof: the swell system's direction minus sea.direction "
-         "(torsethaugen: the peak of the longer period)"),
+         "irregular: the swell system's direction minus sea.direction, for the six_dof motion "
+         "and the water (torsethaugen: the peak of the longer period)"),
     Real("ramp", "s", 10.0, 0.0, 600.0, "start-up ramp time (C2 smootherstep)"),
     Real("direction", "deg", 180.0, 0.0, 360.0,
-         "vessel motion six_dof: direction the waves travel toward, in the vessel frame, "
-         "counter-clockwise from the bow (0 following, 90 beam waves from starboard, 180 head)"),
+         "direction the waves travel toward, in the vessel frame, counter-clockwise from the bow "
+         "(0 following, 90 beam waves from starboard, 180 head): the six_dof motion's RAOs and "
+         "the water's waves"),
     Text("file", "", "file: path of a t,z CSV of crane-tip heave [s, m]"),
     // A vessel's heave stays far inside these; a sea beyond them is a unit or logging error, or
     // not a sea. The upper ends switch the checks off, for a deliberately violent motion.

@@ -47,7 +47,7 @@ struct SeaStateParams {
   double swell_lambda = 0;     // [1] ochi_hubble: shape of the second term
   double swell_direction_offset = 0;  // [rad] the swell system's direction minus `direction`
   double ramp = 0;             // [s]
-  double direction = kHeadSea;  // [rad] six-DOF motion: waves travel toward (vessel frame)
+  double direction = kHeadSea;  // [rad] waves travel toward (vessel frame): RAOs and water
   std::string file;
   double max_velocity = 10;      // [m/s] plausibility of the heave (any kind)
   double max_acceleration = 20;  // [m/s^2]

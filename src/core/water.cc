@@ -68,21 +68,27 @@ WaterKinematics AiryKinematics(std::span<const WaveComponent> components, double
 }
 
 WaveField::WaveField(std::span<const WaveComponent> components, double depth, double g,
-                     double ramp)
-    : depth_(depth), ramp_(ramp) {
+                     double ramp, const WaveFrame& frame)
+    : depth_(depth), ramp_(ramp), direction_(frame.direction), x_ref_(frame.x), y_ref_(frame.y) {
   waves_.reserve(components.size());
   for (const WaveComponent& c : components) {
     if (c.amplitude == 0) continue;
-    waves_.push_back({WaveNumber(c.omega, depth, g), c.omega, c.amplitude, c.phase});
+    const double beta = frame.direction + c.direction_offset;
+    waves_.push_back({WaveNumber(c.omega, depth, g), c.omega, c.amplitude, c.phase,
+                      std::cos(beta), std::sin(beta)});
     amplitude_sum_ += std::abs(c.amplitude);
   }
   std::stable_sort(waves_.begin(), waves_.end(),
                    [](const Wave& a, const Wave& b) { return a.k < b.k; });
 }
 
-const WaveField::Phases& WaveField::Prepare(double x0, double t, Phases* out) const {
-  if (out->ready && out->x0 == x0 && out->t == t && out->c.size() == waves_.size()) return *out;
+const WaveField::Phases& WaveField::Prepare(double x0, double y0, double t, Phases* out) const {
+  if (out->ready && out->x0 == x0 && out->y0 == y0 && out->t == t &&
+      out->c.size() == waves_.size()) {
+    return *out;
+  }
   out->x0 = x0;
+  out->y0 = y0;
   out->t = t;
   out->ready = true;
   out->c.resize(waves_.size());
@@ -91,7 +97,7 @@ const WaveField::Phases& WaveField::Prepare(double x0, double t, Phases* out) co
   SeaRamp(t, ramp_, &out->r, &out->rd, &rdd);
   for (size_t i = 0; i < waves_.size(); ++i) {
     const Wave& c = waves_[i];
-    const double theta = c.omega * t - c.k * x0 + c.phase;
+    const double theta = c.omega * t - c.k * Along(c, x0 - x_ref_, y0 - y_ref_) + c.phase;
     out->c[i] = std::cos(theta);
     out->s[i] = std::sin(theta);
   }
@@ -114,30 +120,30 @@ inline void Shift(double a, double* ca, double* sa) {
 
 }  // namespace
 
-double WaveField::Elevation(const Phases& ph, double x) const {
+double WaveField::Elevation(const Phases& ph, double x, double y) const {
   if (waves_.empty() || (ph.r == 0 && ph.rd == 0)) return 0.0;
-  const double dx = x - ph.x0;
+  const double dx = x - ph.x0, dy = y - ph.y0;
   double eta = 0;
   for (size_t i = 0; i < waves_.size(); ++i) {
     double ca, sa;
-    Shift(waves_[i].k * dx, &ca, &sa);
+    Shift(waves_[i].k * Along(waves_[i], dx, dy), &ca, &sa);
     eta += waves_[i].amplitude * (ph.c[i] * ca + ph.s[i] * sa);
   }
   return ph.r * eta;
 }
 
-WaterKinematics WaveField::At(const Phases& ph, double x, double z) const {
+WaterKinematics WaveField::At(const Phases& ph, double x, double y, double z) const {
   WaterKinematics out;
   if (waves_.empty() || (ph.r == 0 && ph.rd == 0)) return out;
   const double zc = std::min(z, 0.0);
   const double k_max = zc < 0 ? 7.6 / -zc : INFINITY;
-  const double dx = x - ph.x0;
-  double eta = 0, u = 0, w = 0, ud = 0, wd = 0;
+  const double dx = x - ph.x0, dy = y - ph.y0;
+  double eta = 0, u = 0, v = 0, w = 0, ud = 0, vd = 0, wd = 0;
   for (size_t i = 0; i < waves_.size(); ++i) {
     const Wave& c = waves_[i];
     double ca, sa;
-    Shift(c.k * dx, &ca, &sa);
-    // theta = theta0 - k dx
+    Shift(c.k * Along(c, dx, dy), &ca, &sa);
+    // theta = theta0 - k . dp
     const double cs = ph.c[i] * ca + ph.s[i] * sa, sn = ph.s[i] * ca - ph.c[i] * sa;
     eta += c.amplitude * cs;
     if (c.k > k_max) continue;  // decayed below 1e-3 here (the elevation still counts)
@@ -151,28 +157,33 @@ WaterKinematics WaveField::At(const Phases& ph, double x, double z) const {
       vertical = (e - f) / denom;
     }
     const double wa = c.omega * c.amplitude;
-    u += wa * horizontal * cs;
+    const double along = wa * horizontal * cs, along_dot = -wa * c.omega * horizontal * sn;
+    u += c.cx * along;
+    v += c.cy * along;
     w += -wa * vertical * sn;
-    ud += -wa * c.omega * horizontal * sn;
+    ud += c.cx * along_dot;
+    vd += c.cy * along_dot;
     wd += -wa * c.omega * vertical * cs;
   }
   const double r = ph.r, rd = ph.rd;
   out.eta = r * eta;
   out.u = r * u;
+  out.v = r * v;
   out.w = r * w;
   out.u_dot = r * ud + rd * u;
+  out.v_dot = r * vd + rd * v;
   out.w_dot = r * wd + rd * w;
   return out;
 }
 
-WaterKinematics WaveField::At(double x, double z, double t) const {
+WaterKinematics WaveField::At(double x, double y, double z, double t) const {
   Phases ph;
-  return At(Prepare(x, t, &ph), x, z);
+  return At(Prepare(x, y, t, &ph), x, y, z);
 }
 
-double WaveField::Elevation(double x, double t) const {
+double WaveField::Elevation(double x, double y, double t) const {
   Phases ph;
-  return Elevation(Prepare(x, t, &ph), x);
+  return Elevation(Prepare(x, y, t, &ph), x, y);
 }
 
 }  // namespace ahc

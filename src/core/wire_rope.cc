@@ -347,7 +347,7 @@ void WireRope::WaterLoads(const double* state, const RopeEnds& e, const WaveFiel
     if (p.z() - 0.5 * now.l > waves.crest() + water_.surface) {
       wet = 0;  // above every crest: dry
     } else if (!waves.Deep(p.z() + 0.5 * now.l - water_.surface)) {  // the piece's top
-      k = waves.At(phases, p.x(), p.z());
+      k = waves.At(phases, p.x(), p.y(), p.z());
       wet = WetFraction(p.z(), k.eta + water_.surface, now.l);
     }
     force[i - 1] = up * (water_.buoyancy * now.l * wet);
@@ -358,7 +358,7 @@ void WireRope::WaterLoads(const double* state, const RopeEnds& e, const WaveFiel
     const Vec3 material = v + e.paid_out_rate * (1.0 - double(i) / p_.segments) * along;
     const RopePieceLoad load =
         RopeMorison(water_.density, p_.diameter, p_.normal_drag, p_.tangential_drag, now.l, wet,
-                    along, Vec3(k.u, 0, k.w) - material);
+                    along, Vec3(k.u, k.v, k.w) - material);
     force[i - 1] += load.force;
     damping[i - 1] = load.damping;
   }
