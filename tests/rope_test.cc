@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -268,6 +269,210 @@ TEST(Rope, WinchPaysOutSmoothlyAlongItsProfile) {
   EXPECT_LE(worst_length, 0.005 * 30);
   EXPECT_NEAR(drop, expected, 0.005 * expected);
   EXPECT_LE(worst_jump, 0.01 * static_top);
+}
+
+// The winch's acceleration a moves the whole hanging rope with the payload: over the start and
+// the braking of a 0.5 m/s payout at 0.02 m/s^2 (25 s each, eleven periods of the fundamental
+// at 1000 m), the mean top (sheave) tension departs from static by (M + mu L + m_a) a within 3 %,
+// at 1000 and 2000 m, in air and in still water (m_a: the payload's added mass, DNV Table A-2;
+// in water the payload's drag is added back, and the rope's, which grows with the line speed,
+// is taken out as the half difference of the two phases, at the same speeds). The static
+// tension is taken at the length paid out.
+TEST(Rope, WinchAccelerationCarriesTheWholeRope) {
+  const double a = 0.02, speed = 0.5, start = 5;
+  const double ta = speed / a, cruise = 10;  // 25 s each way, 10 s at speed
+  const double added = 0.579 * 1025 * 0.25 * kPi * std::pow(4.0, 1.5);  // the column's module
+  for (double length : {1000.0, 2000.0}) {
+    for (bool water : {false, true}) {
+      Column c;
+      c.length = length;
+      c.segments = 20;
+      const double stop = length + speed * ta + speed * cruise;
+      c.winch = "<config key=\"speed\" value=\"0.5\"/><config key=\"start\" value=\"5\"/>"
+                "<config key=\"stop_length\" value=\"" + std::to_string(stop) + "\"/>"
+                "<config key=\"acceleration\" value=\"0.02\"/>";
+      if (water) c.water = "<config key=\"payload\" value=\"payload\"/>";
+      ModelPtr model = LoadColumn(c);
+      const mjModel* m = model.get();
+      DataPtr data(mj_makeData(m));
+      mjData* d = data.get();
+      mj_forward(m, d);
+      const int top = ahc::testing::SignalAdr(m, "cable_tension");
+      const int paid = ahc::testing::SignalAdr(m, "paid_out");
+      const double static_top = d->sensordata[top];
+      // The static top tension grows with the rope paid out, by its weight (in water) per length.
+      const double weight = 4160 * 0.025 * 0.025 * kG * (water ? 1 - 1025.0 / 7850 : 1.0);
+      double sum[2] = {0, 0}, length_sum[2] = {0, 0};
+      long count[2] = {0, 0};
+      while (d->time < start + 2 * ta + cruise + 5) {
+        mj_step(m, d);
+        const double t = d->time - start;
+        const int phase = t > 0 && t <= ta ? 0 : t > ta + cruise && t <= 2 * ta + cruise ? 1 : -1;
+        if (phase < 0) continue;
+        // In water, the payload's drag (DNV-RP-H103 4.3.7, C_D 2.5 on 4 m^2) added back: the
+        // payload lags the line starting and overtakes it braking, so its drag differs.
+        const double vz = d->qvel[2];
+        const double drag = water ? 0.5 * 1025 * 2.5 * 4 * std::abs(vz) * vz : 0.0;
+        sum[phase] += d->sensordata[top] - weight * (d->sensordata[paid] - length) - drag;
+        length_sum[phase] += d->sensordata[paid];
+        ++count[phase];
+      }
+      const double accel = sum[0] / count[0], brake = sum[1] / count[1];
+      const double l_mean = 0.5 * (length_sum[0] / count[0] + length_sum[1] / count[1]);
+      const double expected = (kPayload + RopeMass(l_mean) + (water ? added : 0)) * a;
+      const double half = 0.5 * (brake - accel);
+      std::printf("%4.0f m %s: static %.1f N; starting %+.1f N, braking %+.1f N, half the "
+                  "difference %.1f N; (M + mu L%s) a = %.1f N (%+.2f %%)\n", length,
+                  water ? "in water" : "in air  ", static_top, accel - static_top,
+                  brake - static_top, half, water ? " + m_a" : "", expected,
+                  100 * (half / expected - 1));
+      EXPECT_NEAR(half, expected, 0.03 * expected);
+      if (!water) {
+        EXPECT_NEAR(static_top - accel, expected, 0.03 * expected);
+        EXPECT_NEAR(brake - static_top, expected, 0.03 * expected);
+      }
+    }
+  }
+}
+
+// An independent reference for a winch stop: the hanging rope as a 1-D axial chain of its own
+// (200 material elements, the payload at the bottom, the top half element at the sheave, the
+// same strain-rate damping: tau = 2 zeta / omega_1 of the continuum's fundamental), its top
+// driven down by the paid-out length of a trapezoid (a to `speed`, cruise, a to rest), stepped
+// by Newmark's average acceleration at 0.1 ms. Returns the sheave tension's departure from
+// static [N] at the sample times.
+// The paid-out length u, its rate v and acceleration a0 at t of a trapezoid from `start`: a to
+// `speed`, `cruise` s at speed, a to rest.
+void Trapezoid(double t, double speed, double a, double start, double cruise, double* u,
+               double* v, double* a0) {
+  const double s = t - start, ta = speed / a, da = 0.5 * a * ta * ta;
+  if (s <= 0) {
+    *u = *v = *a0 = 0;
+  } else if (s < ta) {
+    *u = 0.5 * a * s * s, *v = a * s, *a0 = a;
+  } else if (s < ta + cruise) {
+    *u = da + speed * (s - ta), *v = speed, *a0 = 0;
+  } else {
+    const double b = std::min(s - ta - cruise, ta);
+    *u = da + speed * cruise + speed * b - 0.5 * a * b * b;
+    *v = speed - a * b;
+    *a0 = s - ta - cruise < ta ? -a : 0;
+  }
+}
+
+// The fundamental of payload M on the rope: (w L / c) tan(w L / c) = mu L / M, by bisection.
+double Fundamental(double ea, double mu, double length, double payload) {
+  const double r = mu * length / payload;
+  double lo = 1e-9, hi = 0.5 * kPi - 1e-12;
+  for (int i = 0; i < 200; ++i) {
+    const double b = 0.5 * (lo + hi);
+    (b * std::tan(b) < r ? lo : hi) = b;
+  }
+  return lo * std::sqrt(ea / mu) / length;
+}
+
+std::vector<double> ReferenceStop(double length, double payload, double speed, double a,
+                                  double start, double cruise, double zeta,
+                                  const std::vector<double>& times) {
+  const int n = 200;
+  const double ea = 0.58 * 110e9 * 0.025 * 0.025, mu = 4160 * 0.025 * 0.025;
+  const double l = length / n, k = ea / l, m = mu * l;
+  const double tau = 2 * zeta / Fundamental(ea, mu, length, payload), c = tau * k;
+  std::vector<double> mass(n, m), u(n, 0), v(n, 0), acc(n, 0);
+  mass[n - 1] = payload + 0.5 * m;
+  // K u for the chain (node j joins j - 1 above by element j; node -1 is the top, held at 0).
+  auto kx = [&](const std::vector<double>& x, int j) {
+    const double up = j > 0 ? x[j - 1] : 0.0, below = j < n - 1 ? x[j + 1] : x[j];
+    return k * (2 * x[j] - up - below);
+  };
+  const double dt = 1e-4, s_m = 4 / (dt * dt), s_c = 2 / dt;
+  // The effective matrix s_m M + s_c C + K, tridiagonal: factor once (Thomas).
+  std::vector<double> diag(n), cp(n), rhs(n), dp(n);
+  const double off = -(s_c * c + k);
+  for (int j = 0; j < n; ++j) diag[j] = s_m * mass[j] + (s_c * c + k) * (j < n - 1 ? 2 : 1);
+  cp[0] = off / diag[0];
+  for (int j = 1; j < n; ++j) cp[j] = off / (diag[j] - off * cp[j - 1]);
+  std::vector<double> out;
+  size_t next = 0;
+  double t = 0;
+  while (next < times.size()) {
+    double u0, v0, a0;
+    Trapezoid(t + dt, speed, a, start, cruise, &u0, &v0, &a0);
+    for (int j = 0; j < n; ++j) {
+      rhs[j] = mass[j] * (s_m * u[j] + 4 / dt * v[j] + acc[j]) +
+               tau * (s_c * kx(u, j) + kx(v, j));
+      if (j == 0) rhs[j] += k * u0 + c * v0;  // the driven top
+    }
+    dp[0] = rhs[0] / diag[0];
+    for (int j = 1; j < n; ++j) dp[j] = (rhs[j] - off * dp[j - 1]) / (diag[j] - off * cp[j - 1]);
+    std::vector<double> un(n);
+    un[n - 1] = dp[n - 1];
+    for (int j = n - 2; j >= 0; --j) un[j] = dp[j] - cp[j] * un[j + 1];
+    for (int j = 0; j < n; ++j) {
+      const double an = s_m * (un[j] - u[j]) - 4 / dt * v[j] - acc[j];
+      v[j] += 0.5 * dt * (acc[j] + an);
+      acc[j] = an;
+      u[j] = un[j];
+    }
+    t += dt;
+    while (next < times.size() && times[next] <= t + 0.5 * dt) {
+      // The top element's tension, less the top half element's inertia.
+      out.push_back(k * (u[0] - u0) + c * (v[0] - v0) - 0.5 * m * a0);
+      ++next;
+    }
+  }
+  return out;
+}
+
+// An emergency stop from 1 m/s at 10 m/s^2 (after a start at the same rate and 15 s at speed):
+// the peak of the sheave tension above static from the stop on equals the independent
+// reference's within 5 %, at 1000 and 2000 m, with 20 and 50 segments, in air.
+TEST(Rope, EmergencyStopPeakMatchesAnIndependentChain) {
+  const double speed = 1, a = 10, start = 1, cruise = 15;
+  for (double length : {1000.0, 2000.0}) {
+    for (int segments : {20, 50}) {
+      Column c;
+      c.length = length;
+      c.segments = segments;
+      const double stop = length + speed * speed / a + speed * cruise;
+      c.winch = "<config key=\"speed\" value=\"1\"/><config key=\"start\" value=\"1\"/>"
+                "<config key=\"stop_length\" value=\"" + std::to_string(stop) + "\"/>"
+                "<config key=\"acceleration\" value=\"10\"/>";
+      ModelPtr model = LoadColumn(c);
+      const mjModel* m = model.get();
+      DataPtr data(mj_makeData(m));
+      mjData* d = data.get();
+      mj_forward(m, d);
+      const int top = ahc::testing::SignalAdr(m, "cable_tension");
+      const int paid = ahc::testing::SignalAdr(m, "paid_out");
+      const double static_top = d->sensordata[top];
+      const double weight = 4160 * 0.025 * 0.025 * kG;
+      std::vector<double> times, rise;
+      const double t_stop = start + speed / a + cruise;
+      while (d->time < t_stop + 8) {
+        mj_step(m, d);
+        times.push_back(d->time);
+        rise.push_back(d->sensordata[top] - static_top - weight * (d->sensordata[paid] - length));
+      }
+      const std::vector<double> ref =
+          ReferenceStop(length + speed * cruise, kPayload, speed, a, start, cruise, 0.05, times);
+      double peak = -1e300, ref_peak = -1e300, start_low = 1e300, ref_low = 1e300;
+      for (size_t i = 0; i < times.size(); ++i) {
+        if (times[i] >= t_stop) {
+          peak = std::max(peak, rise[i]);
+          ref_peak = std::max(ref_peak, ref[i]);
+        } else {
+          start_low = std::min(start_low, rise[i]);
+          ref_low = std::min(ref_low, ref[i]);
+        }
+      }
+      std::printf("%4.0f m, %d segments: stop peak %+.2f kN above static, reference %+.2f kN "
+                  "(%+.2f %%); start low %+.2f kN, reference %+.2f kN\n", length, segments,
+                  1e-3 * peak, 1e-3 * ref_peak, 100 * (peak / ref_peak - 1), 1e-3 * start_low,
+                  1e-3 * ref_low);
+      EXPECT_NEAR(peak, ref_peak, 0.05 * ref_peak);
+    }
+  }
 }
 
 // The compensator at depth, in water: the shipped deep scenario (rope with mass, the payload's

@@ -207,6 +207,7 @@ RopeEnds Rope::Ends(const mjModel* m, const mjData* d, double t) const {
     const WinchState winch = WinchPlugin::ReadState(m, d, w_.winch);
     e.paid_out = winch.paid_out;
     e.paid_out_rate = winch.rate;
+    e.paid_out_acceleration = winch.acceleration;
   }
   if (rope_.water().buoyancy > 0) {
     const WaveField::Phases& phases = waves_.Prepare(e.top.x(), e.top.y(), t, &phases_);
@@ -233,9 +234,8 @@ void Rope::Compute(const mjModel* m, mjData* d, int instance, int capability) co
     mjtNum force[3], torque[3] = {0, 0, 0}, point[3];
     // The top segment pulls the exit point toward node 1; its upper half hangs there.
     const WireRope::Current now = rope_.At(e.paid_out, e.paid_out_rate);
-    const Vec3 top_half = rope_.EndPieceWeight(now, e.top_wet);
     for (int k = 0; k < 3; ++k) {
-      force[k] = f.top_tension * f.top_direction(k) + top_half(k);
+      force[k] = f.top_tension * f.top_direction(k) + f.top_piece(k);
       point[k] = e.top(k);
     }
     mj_applyFT(m, d, force, torque, point, w_.exit_body, d->qfrc_passive);

@@ -6,11 +6,11 @@
 //     plugin/README.md (speed, start, stop_length, acceleration) and `rope`, the ahc.rope
 //     instance it feeds. Declared before that rope (MuJoCo advances plugins in declaration
 //     order; the rope steps with the length the winch has just advanced to). One winch per rope.
-//   No capabilities. advance: the paid-out length and its rate, speed tracking with the
-//     acceleration limit and a braking curve to the stop.
+//   No capabilities. advance: the paid-out length, its rate and acceleration, speed tracking
+//     with the acceleration limit and constant braking to rest at the stop.
 //   Output channel: its state, read by the rope through WinchState::Fields() (ReadState()).
-//   plugin_state (2): paid_out [m], rate [m/s]; reset to the rope's derived paid-out length, at
-//     rest. Refused by name: a speed without a stop_length, a stop behind the direction of
+//   plugin_state (3): paid_out [m], rate [m/s], acceleration [m/s^2] (over the last step); reset
+//     to the rope's derived paid-out length, at rest. Refused by name: a speed without a stop_length, a stop behind the direction of
 //     travel, a stop_length whose static top tension is above the rope's MBL.
 #ifndef AHC_PLUGIN_WINCH_WINCH_H_
 #define AHC_PLUGIN_WINCH_WINCH_H_

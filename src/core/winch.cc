@@ -18,6 +18,7 @@ constexpr ParamSpec kWinchSpecs[] = {
 constexpr StateField<WinchState> kWinchFields[] = {
     {"paid_out", &WinchState::paid_out, 0.0, "m"},
     {"rate", &WinchState::rate, 0.0, "m/s"},
+    {"acceleration", &WinchState::acceleration, 0.0, "m/s^2"},
 };
 static_assert(std::size(kWinchFields) == WinchState::kSize);
 
@@ -47,13 +48,27 @@ Winch::Winch(const WinchParams& p, double initial_length) : p_(p), initial_(init
 }
 
 WinchState Winch::Step(const WinchState& s, double t, double dt) const {
-  if (p_.speed == 0 || t < p_.start) return {s.paid_out, 0.0};
-  const double dir = p_.speed > 0 ? 1.0 : -1.0;
-  const double left = std::max(0.0, dir * (p_.stop_length - s.paid_out));
-  const double v_cmd = dir * std::min(std::abs(p_.speed), std::sqrt(2 * p_.acceleration * left));
-  const double dv = std::clamp(v_cmd - s.rate, -p_.acceleration * dt, p_.acceleration * dt);
-  WinchState next{s.paid_out + (s.rate + 0.5 * dv) * dt, s.rate + dv};
-  if (dir * (next.paid_out - p_.stop_length) >= 0) next = {p_.stop_length, 0.0};
+  if (p_.speed == 0 || t < p_.start) return {s.paid_out, 0.0, 0.0};
+  const double dir = p_.speed > 0 ? 1.0 : -1.0, a = p_.acceleration;
+  const double left = dir * (p_.stop_length - s.paid_out);  // to go [m]
+  const double v = dir * s.rate;                             // toward the stop [m/s]
+  const WinchState stopped{p_.stop_length, 0.0, -s.rate / dt};
+  if (left <= 0) return stopped;
+  // Braking at the constant deceleration b = v^2 / (2 left) that arrives at the stop at rest,
+  // from the step after which b would pass the limit: b then stays constant (the trapezoidal
+  // update below integrates a linear ramp exactly), so the line stops on the mark with no jump
+  // in its speed (a braking curve sqrt(2 a r) tracked step by step ends in one).
+  const double ahead = left - v * dt;
+  double v_next;
+  if (v > 0 && (ahead <= 0 || v * v >= 2 * a * ahead)) {
+    v_next = v - v * v / (2 * left) * dt;
+    if (v_next <= 0) return stopped;
+  } else {
+    v_next = std::clamp(std::abs(p_.speed), v - a * dt, v + a * dt);
+  }
+  WinchState next{s.paid_out + dir * 0.5 * (v + v_next) * dt, dir * v_next, 0.0};
+  if (dir * (next.paid_out - p_.stop_length) >= 0) next = stopped;
+  next.acceleration = (next.rate - s.rate) / dt;
   return next;
 }
 

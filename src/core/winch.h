@@ -1,6 +1,7 @@
 // The storage winch: pays rope out (or hauls it in) at a set speed from a start time, with an
-// acceleration limit, and stops at a set paid-out length. Speed tracking with a braking curve:
-// |v| <= sqrt(2 a r) toward the stop r metres away, so it arrives there at rest.
+// acceleration limit, and stops at a set paid-out length: speed tracking, then braking at the
+// constant deceleration (at most the limit) that arrives at the stop at rest, the speed going
+// continuously to 0 (the closed-form trapezoid of ProfileLength, step by step).
 #ifndef AHC_CORE_WINCH_H_
 #define AHC_CORE_WINCH_H_
 
@@ -23,8 +24,9 @@ struct WinchParams {
 struct WinchState {
   double paid_out = 0;  // unstretched paid-out length [m]
   double rate = 0;      // [m/s]
+  double acceleration = 0;  // the line's over the last step, (rate - previous rate) / dt [m/s^2]
   static std::span<const StateField<WinchState>> Fields();
-  static constexpr int kSize = 2;
+  static constexpr int kSize = 3;
   void Save(double* out) const { SaveFields(Fields(), *this, out); }
   static WinchState Load(const double* in) { return LoadFields(Fields(), in); }
 };
@@ -34,7 +36,7 @@ class Winch {
   // initial_length: the paid-out length at reset. Throws ConfigError where the stop lies behind
   // the direction of travel, or a speed has no stop.
   Winch(const WinchParams& p, double initial_length);
-  WinchState Initial() const { return {initial_, 0.0}; }
+  WinchState Initial() const { return {initial_, 0.0, 0.0}; }
   // The state at t + dt from the state at t.
   WinchState Step(const WinchState& s, double t, double dt) const;
   // The commanded profile in closed form (trapezoid to the stop), for checks.

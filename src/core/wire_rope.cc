@@ -241,7 +241,10 @@ RopeForces WireRope::Forces(const double* state, const RopeEnds& e, double air_l
   f.top_direction = len > 0 ? Vec3(d / len) : Vec3(0, 0, -1);
   f.top_tension = Tension(p_.ea, now.tau, air_l0 + now.l, now.l_rate, e.air_length + len,
                           e.air_rate + f.top_direction.dot(v1 - e.top_velocity));
-  f.sheave_tension = f.top_tension + EndPieceWeight(now, e.top_wet).dot(f.top_direction);
+  // The top half piece's material accelerates at L'' along the rope (into it, paying out).
+  f.top_piece = EndPieceWeight(now, e.top_wet) -
+                0.5 * now.m * e.paid_out_acceleration * f.top_direction;
+  f.sheave_tension = f.top_tension + f.top_piece.dot(f.top_direction);
   if (n == 0) {
     f.bottom_tension = f.top_tension;
     f.bottom_direction = -f.top_direction;
@@ -293,6 +296,12 @@ void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
     ws->upper[i].setZero();
     ws->rhs[i] = h * (m * g_ + (external.empty() ? Vec3::Zero() : external[i]));
     if (!damping.empty()) ws->diag[i] += h * damping[i];
+    if (e.paid_out_acceleration != 0) {
+      // The material's acceleration beyond the node's: (1 - i/S) L'' along the rope (down).
+      const Vec3 along = (pos(i + 2) - pos(i)).normalized();
+      const double slide = 1.0 - double(i + 1) / p_.segments;
+      ws->rhs[i] -= h * m * slide * e.paid_out_acceleration * along;
+    }
   }
   // Segment j joins point j - 1 (upper) and point j (lower), j = 1 .. n + 1.
   for (int j = 1; j <= n + 1; ++j) {

@@ -16,6 +16,13 @@
 //
 // Damping acts on the strain rate: while a winch pays out, the segments grow without stretching.
 //
+// Paying out, node i (i/S down the rope) moves at i/S of the line speed while the rope's
+// material there moves at the full speed: it slides down through the node at (1 - i/S) dL/dt.
+// Its inertia is the material's: node i's equation carries -m (1 - i/S) L'' along the rope,
+// and the top half piece's -(m/2) L'' at the sheave, so a winch that accelerates the line
+// carries the whole rope's mass, mu L, besides the payload's (the hook half piece's inertia is
+// still missing: m/2 of mu L).
+//
 // In water (RopeWater): each piece of rope weighs mu g l less its steel's buoyancy b l times its
 // wet fraction (src/core/hydrodynamics.h); the statics iterate the wet fractions on the node
 // heights so a chain that crosses the still surface also starts at rest. WaterLoads gives the
@@ -82,7 +89,8 @@ struct RopeEnds {
   // The paid-out unstretched length now [m] (a winch changes it; every segment takes its share,
   // so no segment boundary moves through the rope); 0: the length the rope was built with.
   double paid_out = 0;
-  double paid_out_rate = 0;  // [m/s]
+  double paid_out_rate = 0;          // [m/s]
+  double paid_out_acceleration = 0;  // [m/s^2]
   // Wet fractions of the half segments at the ends (their weight acts there).
   double top_wet = 0, hook_wet = 0;
 };
@@ -113,8 +121,11 @@ struct RopeForces {
   double bottom_tension = 0;  // in the bottom segment [N]
   // At the ends: the segment's tension with the weight of its half that hangs between the end
   // and the segment's middle: at the sheave (what the in-air part, the sheaves and the pulley
-  // carry) and at the hook (what the payload feels) [N].
+  // carry; with the top half's inertia as the line accelerates) and at the hook (what the
+  // payload feels) [N].
   double sheave_tension = 0, hook_tension = 0;
+  // The top half piece's load on the exit point: its weight less its material's inertia [N].
+  Vec3 top_piece = Vec3::Zero();
   Vec3 top_direction = Vec3::Zero();     // unit, from the exit point to node 1
   Vec3 bottom_direction = Vec3::Zero();  // unit, from the hook to node S-1
 };
