@@ -190,6 +190,43 @@ TEST(Rope, AxialPeriodMatchesTheDistributedMassSolution) {
   }
 }
 
+// Refining the rope converges on the continuum: the kicked payload's axial period on the
+// column (damping ratio 0.05; the analytic damped fundamental of the frequency equation) within
+// 1.5 % at 10-200 segments on 100 m and 5-200 on 2000 m, at timesteps of 0.5, 1 and 2 ms, and
+// the spread over segment counts under 1 % at each length and timestep.
+TEST(Rope, RefiningTheSegmentsConvergesOnTheFundamental) {
+  const double ea = 0.58 * 110e9 * 0.025 * 0.025, mu = 4160 * 0.025 * 0.025, zeta = 0.05;
+  const std::pair<double, std::vector<int>> cases[] = {{100.0, {10, 20, 50, 100, 200}},
+                                                       {2000.0, {5, 10, 20, 40, 100, 200}}};
+  for (const auto& [length, counts] : cases) {
+    const double analytic =
+        2 * kPi / RopeFundamental(ea, mu, length, kPayload) / std::sqrt(1 - zeta * zeta);
+    for (double dt : {0.0005, 0.001, 0.002}) {
+      double lo = INFINITY, hi = -INFINITY;
+      std::string row;
+      for (int segments : counts) {
+        Column c;
+        c.length = length;
+        c.segments = segments;
+        c.damping_ratio = zeta;
+        c.timestep = dt;
+        const double sim = ahc::testing::KickedPeriod(c, 0.05, 6, 12 * analytic);
+        const double err = sim / analytic - 1;
+        lo = std::min(lo, err);
+        hi = std::max(hi, err);
+        char cell[32];
+        std::snprintf(cell, sizeof(cell), " %d: %+.2f %%", segments, 100 * err);
+        row += cell;
+        EXPECT_NEAR(sim, analytic, 0.015 * analytic) << length << " m, " << segments
+                                                       << " segments, dt " << dt;
+      }
+      std::printf("%4.0f m, dt %.1f ms, analytic %.4f s;%s; spread %.2f %%\n", length, 1e3 * dt,
+                  analytic, row.c_str(), 100 * (hi - lo));
+      EXPECT_LT(hi - lo, 0.01) << length << " m, dt " << dt;
+    }
+  }
+}
+
 // Peak top tension of a resonant case: 1000 m, the exit point heaving 0.1 m at the fundamental.
 double ResonantPeak(int segments) {
   const double ea = 0.58 * 110e9 * 0.025 * 0.025, mu = 4160 * 0.025 * 0.025;

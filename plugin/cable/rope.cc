@@ -23,10 +23,23 @@ constexpr float kRopeRgba[4] = {0.12f, 0.12f, 0.12f, 1.0f};
 Vec3 ToVec(const mjtNum* p) { return Vec3(p[0], p[1], p[2]); }
 
 // Linear velocity of a site (world frame) from the step's kinematics.
+// After the nodes' state: the exit point's and the hook's velocities at the last step's start
+// and whether they are set (0 after a reset): the ends' accelerations over the step.
+constexpr int kEndsState = 7;
+
 Vec3 SiteVelocity(const mjModel* m, const mjData* d, int site) {
   mjtNum v[6];
   mj_objectVelocity(m, d, mjOBJ_SITE, site, v, 0);
   return Vec3(v[3], v[4], v[5]);
+}
+
+// A site's velocity from qvel through its Jacobian at the kinematics now: in advance, where qvel
+// is already the step's new one and the kinematics still the old (jac: 3 nv scratch).
+Vec3 SiteVelocityFromQvel(const mjModel* m, const mjData* d, int site, mjtNum* jac) {
+  mj_jacSite(m, d, jac, nullptr, site);
+  mjtNum v[3];
+  mju_mulMatVec(v, jac, d->qvel, 3, m->nv);
+  return Vec3(v[0], v[1], v[2]);
 }
 
 }  // namespace
@@ -176,12 +189,14 @@ std::unique_ptr<Rope> Rope::Create(const mjModel* m, int instance) {
         k, k * rope.damping_time(), ref.InverseMass(m, row.data()),
         "Use fewer segments (rope.segments), a smaller timestep, or a softer rope (rope.ea).");
   }
-  std::vector<double> initial(rope.StateSize());
+  std::vector<double> initial(rope.StateSize() + kEndsState, 0.0);
   const double air_l0 =
       rope.StaticState(st.top, st.hook, st.payload_weight, st.air_length, initial.data());
   WaveField waves = st.water.buoyancy > 0 ? Water::Of(m).waves : WaveField();
-  return std::unique_ptr<Rope>(
+  std::unique_ptr<Rope> out(
       new Rope(std::move(rope), w, air_l0, std::move(initial), std::move(waves)));
+  out->jac_.assign(3 * m->nv, 0.0);
+  return out;
 }
 
 void Rope::Reset(mjtNum* state) const { std::copy(initial_.begin(), initial_.end(), state); }
@@ -224,7 +239,13 @@ RopeEnds Rope::Ends(const mjModel* m, const mjData* d, double t) const {
 
 void Rope::Compute(const mjModel* m, mjData* d, int instance, int capability) const {
   const mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
-  const RopeEnds e = Ends(m, d, d->time);
+  RopeEnds e = Ends(m, d, d->time);
+  const mjtNum* last = state + rope_.StateSize();  // the ends' velocities a step ago
+  if (last[6] != 0) {
+    const double dt = m->opt.timestep;
+    e.top_acceleration = (e.top_velocity - Vec3(last[0], last[1], last[2])) / dt;
+    e.hook_acceleration = (e.hook_velocity - Vec3(last[3], last[4], last[5])) / dt;
+  }
   const RopeForces f = rope_.Forces(state, e, air_l0_);
   if (capability & mjPLUGIN_PASSIVE) {
     const int adr = m->ten_J_rowadr[w_.tendon];
@@ -239,10 +260,9 @@ void Rope::Compute(const mjModel* m, mjData* d, int instance, int capability) co
       point[k] = e.top(k);
     }
     mj_applyFT(m, d, force, torque, point, w_.exit_body, d->qfrc_passive);
-    // The bottom segment and the weight of its lower half on the payload, at the hook.
-    const Vec3 hook_half = rope_.EndPieceWeight(now, e.hook_wet);
+    // The bottom segment and its lower half (weight and inertia) on the payload, at the hook.
     for (int k = 0; k < 3; ++k) {
-      force[k] = f.bottom_tension * f.bottom_direction(k) + hook_half(k);
+      force[k] = f.bottom_tension * f.bottom_direction(k) + f.hook_piece(k);
       point[k] = e.hook(k);
     }
     mj_applyFT(m, d, force, torque, point, w_.hook_body, d->qfrc_passive);
@@ -262,12 +282,30 @@ void Rope::Advance(const mjModel* m, mjData* d, int instance) const {
   // d->time is already t + dt here; the ends (site kinematics) are still those at t.
   const double t = d->time - m->opt.timestep;
   double* state = d->plugin_state + m->plugin_stateadr[instance];
-  const RopeEnds e = Ends(m, d, t);
+  RopeEnds e = Ends(m, d, t);
+  const Vec3 top_now = e.top_velocity, hook_now = e.hook_velocity;  // at t, for the next compute
+  // The ends move over the step with their new velocities (MuJoCo's semi-implicit Euler: q(t +
+  // dt) = q(t) + dt qvel(t + dt)), so the end segments act with the ends where they arrive; with
+  // the old ones the bottom segment pulled the payload one step late, an apparent extra mass
+  // (EA / l)(dt^2 + tau dt) that grew as the segments were refined.
+  e.top_velocity = SiteVelocityFromQvel(m, d, w_.exit_site, jac_.data());
+  e.hook_velocity = SiteVelocityFromQvel(m, d, w_.hook_site, jac_.data());
+  const int adr = m->ten_J_rowadr[w_.tendon];
+  e.air_rate = 0;
+  for (int k = 0; k < m->ten_J_rownnz[w_.tendon]; ++k) {
+    e.air_rate += d->ten_J[adr + k] * d->qvel[m->ten_J_colind[adr + k]];
+  }
   if (!external_.empty()) {
     rope_.WaterLoads(state, e, waves_, waves_.Prepare(e.top.x(), e.top.y(), t, &phases_),
                      external_, damping_);
   }
   rope_.Step(state, e, air_l0_, m->opt.timestep, external_, damping_, &ws_);
+  double* last = state + rope_.StateSize();
+  for (int k = 0; k < 3; ++k) {
+    last[k] = top_now(k);
+    last[3 + k] = hook_now(k);
+  }
+  last[6] = 1;
 }
 
 void Rope::Visualize(const mjModel* m, const mjData* d, mjvScene* scn, int instance) const {
@@ -292,7 +330,7 @@ void Rope::RegisterPlugin() {
     try {
       const WireRopeParams p =
           WireRopeParams::From(ReadConfig(m, instance, WireRopeParams::Specs(), kName));
-      return 6 * (p.segments - 1);
+      return 6 * (p.segments - 1) + kEndsState;
     } catch (const ConfigError&) {
       return 0;  // init reports the error
     }

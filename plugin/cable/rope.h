@@ -14,16 +14,19 @@
 //     vertical), a static top tension above the MBL.
 //   compute (passive, at the velocity stage): the tension at the sheave (the top segment's,
 //     plus the weight of its upper half) acts along the tendon (-T J); the top segment and its
-//     upper half's weight act on the exit point's body; the bottom segment and its lower half's
-//     weight on the payload at the hook. (The in-air part stretches with the top segment's
+//     upper half's weight and inertia act on the exit point's body; the bottom segment and its
+//     lower half's weight and inertia (its mass times the hook's acceleration over the last
+//     step) on the payload at the hook. (The in-air part stretches with the top segment's
 //     strain: the half segment's weight is left out of its stretch, < 1 mm.)
-//   advance: the nodes take one linearly implicit Euler step with the ends moving as at the
-//     step's start.
+//   advance: the nodes take one linearly implicit Euler step with the ends moving at their new
+//     velocities (qvel after MuJoCo's step, through the sites' Jacobians), so the end segments
+//     act where the ends arrive.
 //   Sensor (one per instance, 3 values): cable_tension (at the sheave: what the in-air part,
 //     the sheaves and the pulley carry) and payload_tension (at the hook) [N], paid_out (the
 //     unstretched paid-out length) [m].
-//   plugin_state: the S - 1 nodes' positions, then their velocities [m], [m/s] (world frame);
-//     reset to the static chain.
+//   plugin_state: the S - 1 nodes' positions, then their velocities [m], [m/s] (world frame),
+//     then the exit point's and the hook's velocities at the last step's start [m/s] and 1
+//     once they are set (their accelerations); reset to the static chain, the ends unset.
 //   visualize: the chain drawn as the rope, from the exit point to the hook.
 //   Winch: an ahc.winch naming this instance sets the paid-out length at every step (read from
 //     the winch's state); every segment takes its share of the change.
@@ -102,6 +105,7 @@ class Rope {
   mutable WireRope::Workspace ws_;  // scratch owned by this mjData
   mutable std::vector<Vec3> external_;  // the water's loads on the nodes (scratch)
   mutable std::vector<Eigen::Matrix3d> damping_;
+  mutable std::vector<mjtNum> jac_;  // a site's Jacobian (scratch, sized once)
   mutable WaveField::Phases phases_;  // the waves at the exit point, this step's time
 };
 

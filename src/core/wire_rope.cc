@@ -241,14 +241,17 @@ RopeForces WireRope::Forces(const double* state, const RopeEnds& e, double air_l
   f.top_direction = len > 0 ? Vec3(d / len) : Vec3(0, 0, -1);
   f.top_tension = Tension(p_.ea, now.tau, air_l0 + now.l, now.l_rate, e.air_length + len,
                           e.air_rate + f.top_direction.dot(v1 - e.top_velocity));
-  // The top half piece's material accelerates at L'' along the rope (into it, paying out).
+  // The top half piece's material accelerates with the exit point and at L'' along the rope
+  // (into it, paying out); the hook's moves with the hook.
   f.top_piece = EndPieceWeight(now, e.top_wet) -
-                0.5 * now.m * e.paid_out_acceleration * f.top_direction;
+                0.5 * now.m * (e.top_acceleration + e.paid_out_acceleration * f.top_direction);
+  const Vec3 hook_piece = EndPieceWeight(now, e.hook_wet) - 0.5 * now.m * e.hook_acceleration;
   f.sheave_tension = f.top_tension + f.top_piece.dot(f.top_direction);
   if (n == 0) {
     f.bottom_tension = f.top_tension;
     f.bottom_direction = -f.top_direction;
-    f.hook_tension = f.bottom_tension + EndPieceWeight(now, e.hook_wet).dot(f.bottom_direction);
+    f.hook_piece = hook_piece;
+    f.hook_tension = f.bottom_tension + hook_piece.dot(f.bottom_direction);
     return f;
   }
   const Vec3 pn(state[3 * (n - 1)], state[3 * (n - 1) + 1], state[3 * (n - 1) + 2]);
@@ -258,7 +261,8 @@ RopeForces WireRope::Forces(const double* state, const RopeEnds& e, double air_l
   f.bottom_direction = len > 0 ? Vec3(d / len) : Vec3(0, 0, 1);
   f.bottom_tension = Tension(p_.ea, now.tau, now.l, now.l_rate, len,
                              f.bottom_direction.dot(vn - e.hook_velocity));
-  f.hook_tension = f.bottom_tension + EndPieceWeight(now, e.hook_wet).dot(f.bottom_direction);
+  f.hook_piece = hook_piece;
+  f.hook_tension = f.bottom_tension + hook_piece.dot(f.bottom_direction);
   return f;
 }
 

@@ -20,8 +20,10 @@
 // material there moves at the full speed: it slides down through the node at (1 - i/S) dL/dt.
 // Its inertia is the material's: node i's equation carries -m (1 - i/S) L'' along the rope,
 // and the top half piece's -(m/2) L'' at the sheave, so a winch that accelerates the line
-// carries the whole rope's mass, mu L, besides the payload's (the hook half piece's inertia is
-// still missing: m/2 of mu L).
+// carries the whole rope's mass, mu L, besides the payload's.
+//
+// The half pieces at the ends move with the ends: their weight and their inertia, -(m/2) times
+// the end's acceleration, act there (MoorDyn gives an attached body its end node's half mass).
 //
 // In water (RopeWater): each piece of rope weighs mu g l less its steel's buoyancy b l times its
 // wet fraction (src/core/hydrodynamics.h); the statics iterate the wet fractions on the node
@@ -93,6 +95,8 @@ struct RopeEnds {
   double paid_out_acceleration = 0;  // [m/s^2]
   // Wet fractions of the half segments at the ends (their weight acts there).
   double top_wet = 0, hook_wet = 0;
+  // The ends' accelerations [m/s^2]: the half segments there move with them (their inertia).
+  Vec3 top_acceleration = Vec3::Zero(), hook_acceleration = Vec3::Zero();
 };
 
 // The water a rope hangs in: its steel's buoyancy per length (0: in air) below the still
@@ -124,8 +128,9 @@ struct RopeForces {
   // carry; with the top half's inertia as the line accelerates) and at the hook (what the
   // payload feels) [N].
   double sheave_tension = 0, hook_tension = 0;
-  // The top half piece's load on the exit point: its weight less its material's inertia [N].
-  Vec3 top_piece = Vec3::Zero();
+  // The half pieces' loads on the exit point and on the payload at the hook: their weight less
+  // their material's inertia [N].
+  Vec3 top_piece = Vec3::Zero(), hook_piece = Vec3::Zero();
   Vec3 top_direction = Vec3::Zero();     // unit, from the exit point to node 1
   Vec3 bottom_direction = Vec3::Zero();  // unit, from the hook to node S-1
 };
