@@ -17,6 +17,7 @@ x11grab on $DISPLAY, e.g. under Xvfb) into FILE and close: the viewer test.
 scripted session: the test's way to press the keys).
 """
 import argparse
+import json
 import os
 import subprocess
 import sys
@@ -26,7 +27,7 @@ import mujoco
 import mujoco.viewer
 import numpy as np
 
-from ahc_mujoco import load_plugin
+from ahc_mujoco import ahc_binary, load_plugin
 
 KINDS = ["vs", "vs_published", "backstepping"]
 WINDOW = 20.0      # [s] of history in the figures
@@ -34,9 +35,15 @@ POINTS = 400       # per line (mjMAXLINEPNT is 1000)
 KEY_C, KEY_K = ord("C"), ord("K")
 
 
-def _sensor(m, d, name):
-    i = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, name)
-    return (lambda: d.sensordata[m.sensor_adr[i]]) if i >= 0 else None
+def role_addresses(path):
+    """Each role's sensordata address in the model at `path`, found by the C++ side as the
+    metrics find it (the column named for the role, or the one an ahc.role text names):
+    `ahc params MODEL --columns`, the run's columns.json with the addresses."""
+    r = subprocess.run([ahc_binary(), "params", os.fspath(path), "--columns"],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(f"ahc params {path} --columns: {r.stderr.strip()}")
+    return {c["role"]: c["adr"] for c in json.loads(r.stdout) if "role" in c}
 
 
 def _controller_config(spec):
@@ -68,19 +75,9 @@ class Live:
         self.d = mujoco.MjData(self.m)
         mujoco.mj_forward(self.m, self.d)
         self.actuator = mujoco.mj_name2id(self.m, mujoco.mjtObj.mjOBJ_ACTUATOR, "cylinder")
-        self.signals = {n: _sensor(self.m, self.d, n)
+        roles = role_addresses(path)
+        self.signals = {n: (lambda adr=roles[n]: self.d.sensordata[adr]) if n in roles else None
                         for n in ("crane_tip_z", "payload_z", "piston_pos", "cable_tension")}
-        if self.signals["cable_tension"] is None:
-            # A rope with mass (ahc.rope): its sensor's first value is the tension at the sheave.
-            ropes = [p.name for p in spec.plugins if p.plugin_name == "ahc.rope" and p.name]
-            for i in range(self.m.nsensor):
-                inst = self.m.sensor_plugin[i]
-                name = mujoco.mj_id2name(self.m, mujoco.mjtObj.mjOBJ_PLUGIN, inst) if inst >= 0 \
-                    else None
-                if name in ropes:
-                    adr = self.m.sensor_adr[i]
-                    self.signals["cable_tension"] = lambda adr=adr: self.d.sensordata[adr]
-                    break
         self.history = []  # (t, crane, payload, rod, tension)
 
     @property

@@ -19,16 +19,17 @@
 #include "src/app/bench_cmd.h"
 #include "src/app/campaign.h"
 #include "src/app/lowering_study.h"
-#include "src/app/splash_study.h"
 #include "src/app/model.h"
 #include "src/app/output.h"
 #include "src/app/params_cmd.h"
+#include "src/app/predict_cmd.h"
+#include "src/app/roles.h"
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
+#include "src/app/splash_study.h"
 #include "src/app/study.h"
 #include "src/app/version.h"
-#include "src/app/predict_cmd.h"
-#include "src/core/params.h"
+#include "src/core/base/params.h"
 
 
 namespace {
@@ -125,11 +126,13 @@ struct RunCommand {
 
 struct ParamsCommand {
   std::string model;
-  bool markdown = false, scenario_markdown = false, campaign_markdown = false;
+  bool markdown = false, scenario_markdown = false, campaign_markdown = false, columns = false;
   CLI::App* cmd = nullptr;
   void Add(CLI::App& app) {
     cmd = app.add_subcommand("params", "print every resolved plugin parameter as JSON");
     cmd->add_option("model", model, "MJCF model");
+    cmd->add_flag("--columns", columns, "print the model's logged columns instead (name, unit, "
+                                        "meaning, sensordata address, role: as columns.json)");
     cmd->add_flag("--markdown", markdown, "print the attribute tables of every plugin instead");
     cmd->add_flag("--scenario-markdown", scenario_markdown, "print the scenario key table");
     cmd->add_flag("--campaign-markdown", campaign_markdown, "print the campaign key table");
@@ -143,7 +146,12 @@ struct ParamsCommand {
       std::cout << ahc::app::AttributeTablesMarkdown();
     } else {
       if (model.empty()) throw ahc::ConfigError("ahc params: give MODEL.xml (or --markdown)");
-      std::cout << ahc::app::ResolvedParams(model).dump(2) << "\n";
+      if (columns) {
+        ahc::app::ModelPtr m = ahc::app::LoadModel(model);
+        std::cout << ahc::app::ColumnsJson(m.get(), ahc::app::Columns(m.get())).dump(2) << "\n";
+      } else {
+        std::cout << ahc::app::ResolvedParams(model).dump(2) << "\n";
+      }
     }
     return 0;
   }

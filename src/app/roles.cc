@@ -6,7 +6,9 @@
 
 #include "plugin/attributes.h"
 #include "plugin/config.h"
-#include "src/core/params.h"
+#include "src/core/base/params.h"
+#include "src/core/control/controller.h"
+#include "src/core/control/faults.h"
 
 namespace ahc::app {
 namespace {
@@ -26,7 +28,7 @@ constexpr RoleSpec kRoles[] = {
     {Role::kHeavePred, "heave_pred", false, "predicted heave [m]"},
     {Role::kPayloadTension, "payload_tension", false, "rope tension at the payload [N] (ahc.rope)"},
     {Role::kPaidOut, "paid_out", false, "paid-out rope length [m] (ahc.rope)"},
-    {Role::kFault, "fault", false, "the detected fault (src/core/faults.h)"},
+    {Role::kFault, "fault", false, "the detected fault (src/core/control/faults.h)"},
     {Role::kCraneTipX, "crane_tip_x", false, "crane-tip displacement along world x [m]"},
     {Role::kCraneTipY, "crane_tip_y", false, "crane-tip displacement along world y [m]"},
     {Role::kPayloadX, "payload_x", false, "payload displacement along world x [m]"},
@@ -256,6 +258,37 @@ void RequireScoredRoles(const mjModel* m, const char* model_name) {
   FailConfig(std::string("model \"") + model_name + "\": no sensor for the role(s) " + missing +
              " that the metrics need; name a sensor so, or declare <custom><text name=\"" +
              kPrefix + "ROLE\" data=\"SENSOR\"/></custom>");
+}
+
+nlohmann::json ColumnsJson(const mjModel* m, const std::vector<Column>& cols) {
+  // Each column's unit and meaning, the role it plays (found as the metrics find it: by name or
+  // by an ahc.role text), and for a coded column the names of its codes, so that the report
+  // reads them here rather than keeping copies.
+  std::vector<int> role_adr;  // each role's column, found once
+  for (const RoleSpec& r : Roles()) role_adr.push_back(RoleAddress(m, r.role));
+  nlohmann::json units = nlohmann::json::array();
+  units.push_back({{"name", "time"}, {"unit", "s"}, {"meaning", "simulated time"}});
+  for (const Column& c : cols) {
+    const ColumnInfo info = DescribeColumn(m, c);
+    nlohmann::json entry = {{"name", c.name}, {"unit", info.unit}, {"meaning", info.meaning},
+                            {"adr", c.adr}};
+    for (size_t i = 0; i < Roles().size(); ++i) {
+      const RoleSpec& r = Roles()[i];
+      if (c.sensor < 0 || role_adr[i] != c.adr) continue;
+      entry["role"] = r.name;
+      nlohmann::json levels = nlohmann::json::object();
+      if (r.role == Role::kCtrlMode) {
+        for (int k = kVelocityLower; k <= kLocking; ++k) {
+          levels[std::to_string(k)] = ControllerModeName(k);
+        }
+      } else if (r.role == Role::kFault) {
+        for (int k = kNoFault; k <= kValveGainOff; ++k) levels[std::to_string(k)] = FaultName(k);
+      }
+      if (!levels.empty()) entry["levels"] = levels;
+    }
+    units.push_back(entry);
+  }
+  return units;
 }
 
 }  // namespace ahc::app

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <mujoco/mujoco.h>
+#include <nlohmann/json.hpp>
 
 namespace ahc::app {
 
@@ -56,6 +57,10 @@ int RoleSensor(const mjModel* m, Role role);   // its sensor id, or -1
 int RoleAddress(const mjModel* m, Role role);  // its sensordata address, or -1
 // The first instance of the named plugin in the model, or -1.
 int FirstInstance(const mjModel* m, const char* plugin);
+// The columns' description (DIR/columns.json of a run, `ahc params MODEL --columns`): each
+// column's name, unit, meaning, sensordata address (adr) and the role it plays, with the names
+// of a coded column's codes (levels): what Python reads instead of keeping copies.
+nlohmann::json ColumnsJson(const mjModel* m, const std::vector<Column>& cols);
 // Refuses a model that lacks a scored role, naming every missing one and how to declare it.
 void RequireScoredRoles(const mjModel* m, const char* model_name);
 

@@ -23,9 +23,9 @@
 #include "src/app/resolved.h"
 #include "src/app/roles.h"
 #include "src/app/version.h"
-#include "src/core/controller.h"
-#include "src/core/params.h"
-#include "src/core/sea_state.h"
+#include "src/core/control/controller.h"
+#include "src/core/base/params.h"
+#include "src/core/sea/sea_state.h"
 
 
 
@@ -157,8 +157,6 @@ std::string CopyRaoTables(const std::string& xml, const fs::path& out) {
   return printer.CStr();
 }
 
-nlohmann::json ColumnsJson(const mjModel* m, const std::vector<Column>& cols);
-
 // The run folder's description of the run, written before it steps: the model as it ran, the
 // resolved scenario, the columns' units. What an earlier run left (frames, video) goes first,
 // from a folder with the run marker only (output.h).
@@ -183,36 +181,6 @@ void WriteRunFolder(const Scenario& s, const mjModel* m, const fs::path& out,
     FailOutput(out / "frames", "the folder cannot be created");
   }
   WriteOutputFile(out / "columns.json", ColumnsJson(m, cols).dump(2) + "\n");
-}
-
-nlohmann::json ColumnsJson(const mjModel* m, const std::vector<Column>& cols) {
-  // Each column's unit and meaning, the role it plays (found as the metrics find it: by name or
-  // by an ahc.role text), and for a coded column the names of its codes, so that the report
-  // reads them here rather than keeping copies.
-  std::vector<int> role_adr;  // each role's column, found once
-  for (const RoleSpec& r : Roles()) role_adr.push_back(RoleAddress(m, r.role));
-  nlohmann::json units = nlohmann::json::array();
-  units.push_back({{"name", "time"}, {"unit", "s"}, {"meaning", "simulated time"}});
-  for (const Column& c : cols) {
-    const ColumnInfo info = DescribeColumn(m, c);
-    nlohmann::json entry = {{"name", c.name}, {"unit", info.unit}, {"meaning", info.meaning}};
-    for (size_t i = 0; i < Roles().size(); ++i) {
-      const RoleSpec& r = Roles()[i];
-      if (c.sensor < 0 || role_adr[i] != c.adr) continue;
-      entry["role"] = r.name;
-      nlohmann::json levels = nlohmann::json::object();
-      if (r.role == Role::kCtrlMode) {
-        for (int k = kVelocityLower; k <= kLocking; ++k) {
-          levels[std::to_string(k)] = ControllerModeName(k);
-        }
-      } else if (r.role == Role::kFault) {
-        for (int k = kNoFault; k <= kValveGainOff; ++k) levels[std::to_string(k)] = FaultName(k);
-      }
-      if (!levels.empty()) entry["levels"] = levels;
-    }
-    units.push_back(entry);
-  }
-  return units;
 }
 
 // The overlay of the signals the model has: (labels, values), one line each.
