@@ -9,19 +9,19 @@
 #include <string_view>
 #include <vector>
 
-#include "src/core/cable.h"
-#include "src/core/controller.h"
-#include "src/core/friction.h"
-#include "src/core/faults.h"
-#include "src/core/hydrodynamics.h"
-#include "src/core/hydraulics.h"
-#include "src/core/params.h"
-#include "src/core/predictor.h"
-#include "src/core/sea_state.h"
-#include "src/core/vessel_motion.h"
-#include "src/core/water.h"
-#include "src/core/winch.h"
-#include "src/core/wire_rope.h"
+#include "src/core/rope/cable.h"
+#include "src/core/control/controller.h"
+#include "src/core/hydraulics/friction.h"
+#include "src/core/control/faults.h"
+#include "src/core/sea/hydrodynamics.h"
+#include "src/core/hydraulics/hydraulics.h"
+#include "src/core/base/params.h"
+#include "src/core/sensing/predictor.h"
+#include "src/core/sea/sea_state.h"
+#include "src/core/sea/vessel_motion.h"
+#include "src/core/sea/water.h"
+#include "src/core/rope/winch.h"
+#include "src/core/rope/wire_rope.h"
 
 namespace ahc::plugin {
 
@@ -77,7 +77,7 @@ inline constexpr NamedQuantity kRopeQuantities[] = {
 // "derived", from ahc_derived_attributes).
 inline constexpr NamedQuantity kDerivedQuantities[] = {
     {"swing_period", "s",
-     "the payload's swing on its rope under the exit point, at rest (src/core/pendulum.h: the "
+     "the payload's swing on its rope under the exit point, at rest (src/core/rope/pendulum.h: the "
      "compound pendulum of rope and payload body; with rope mass, Rayleigh's estimate)"},
     {"rocking_period", "s", "the payload body rocking on its hook (compound pendulum's 2nd mode)"},
 };
@@ -141,10 +141,10 @@ inline constexpr QuantitySpec kCylinderQuantities[] = {
      "SMOPA's prediction one delay ahead (heave_source = joint: heave_input)"},
     {CylinderQuantity::kFault, "fault", "1",
      "detected fault: 0 none, 1 supply lost, 2 valve stuck, 3 MRU frozen, 4 MRU lost, "
-     "5 tension sensor lost, 6 control lost, 7 valve gain off (src/core/faults.h)"},
+     "5 tension sensor lost, 6 control lost, 7 valve gain off (src/core/control/faults.h)"},
     {CylinderQuantity::kValveGainEst, "valve_gain_est", "1",
      "the controller's estimate of the valve's flow gain against its nominal valve "
-     "(src/core/valve_gain.h)"},
+     "(src/core/control/valve_gain.h)"},
 };
 inline constexpr int kCylinderQuantityCount = std::size(kCylinderQuantities);
 // The quantities the controller gives (NaN on a cylinder without one: open loop).

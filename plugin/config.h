@@ -9,7 +9,7 @@
 
 #include <mujoco/mujoco.h>
 
-#include "src/core/params.h"
+#include "src/core/base/params.h"
 
 namespace ahc::plugin {
 

@@ -11,7 +11,7 @@
 #include <mujoco/mujoco.h>
 
 #include "plugin/config.h"
-#include "src/core/params.h"
+#include "src/core/base/params.h"
 
 namespace ahc::plugin {
 

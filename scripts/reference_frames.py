@@ -14,7 +14,7 @@
   half titled;
 - fullscale_overview_t200.png, fullscale_closeup_t200.png: the full-scale scene (50 t, six DOF,
   Hs 2.5 m) at t = 200 s, compensating through the MRU;
-- faults_safe_state.png: each injected hardware fault (src/core/faults.h) 3 s after it starts,
+- faults_safe_state.png: each injected hardware fault (src/core/control/faults.h) 3 s after it starts,
   closeup camera, the controller mode and the detected fault in the overlay;
 - six_dof_beam_swing_astern.png: the rig on the six-DOF vessel in a beam sea (Hs 1.2 m, Tp 7.5 s,
   near its 7.3 s pendulum), from the astern camera, at t = 180 s and 190 s: the payload swung
@@ -110,7 +110,7 @@ def main():
                     "render.camera=closeup", "render.enabled=true")
         show(ax, png, f"{title}, t = fault + 3 s", 9)
     save(fig, "Injected faults: the controller's mode and the detected fault in the overlay "
-         "(src/core/faults.h)", "faults_safe_state.png")
+         "(src/core/control/faults.h)", "faults_safe_state.png")
     beam = ["sea.kind=irregular", "sea.hs=1.2", "sea.tp=7.5", "sea.direction=90", "sea.seed=3",
             "render.camera=astern", "render.enabled=true"]
     fig, axs = plt.subplots(1, 2, figsize=(12.8, 3.9))

@@ -14,9 +14,9 @@
 #include <mujoco/mujoco.h>
 
 #include "src/app/model.h"
-#include "src/core/params.h"
-#include "src/core/predictor.h"
-#include "src/core/sea_state.h"
+#include "src/core/base/params.h"
+#include "src/core/sensing/predictor.h"
+#include "src/core/sea/sea_state.h"
 
 extern "C" {
 void* __libc_malloc(size_t size);

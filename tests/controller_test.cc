@@ -11,7 +11,7 @@
 
 #include "src/app/metrics.h"
 #include "src/app/model.h"
-#include "src/core/controller.h"
+#include "src/core/control/controller.h"
 #include "tests/mujoco_test_util.h"
 
 namespace ahc::app {

@@ -16,7 +16,7 @@
 #include "src/app/model.h"
 #include "tests/mujoco_test_util.h"
 #include "src/app/params_cmd.h"
-#include "src/core/hydraulics.h"
+#include "src/core/hydraulics/hydraulics.h"
 
 namespace ahc::app {
 namespace {

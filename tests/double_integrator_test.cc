@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/double_integrator.h"
+#include "core/studies/double_integrator.h"
 
 namespace ahc::di {
 namespace {

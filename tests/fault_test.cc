@@ -1,4 +1,4 @@
-// Hardware faults (src/core/faults.h), injected through the scenario's fault.* keys: each is
+// Hardware faults (src/core/control/faults.h), injected through the scenario's fault.* keys: each is
 // detected within its stated time from the measured signals, and the controller goes to its safe
 // state without an end-stop hit. Prints the table docs/faults.md shows.
 #include <cmath>
@@ -18,8 +18,8 @@
 #include "src/app/model.h"
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
-#include "src/core/controller.h"
-#include "src/core/faults.h"
+#include "src/core/control/controller.h"
+#include "src/core/control/faults.h"
 
 namespace ahc::app {
 namespace {

@@ -21,8 +21,8 @@
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
 #include "src/app/splash_study.h"
-#include "src/core/fatigue.h"
-#include "src/core/wire_rope.h"
+#include "src/core/rope/fatigue.h"
+#include "src/core/rope/wire_rope.h"
 #include "tests/mujoco_test_util.h"
 #include "tests/rope_column.h"
 

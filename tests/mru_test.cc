@@ -12,7 +12,7 @@
 #include "src/app/metrics.h"
 #include "src/app/model.h"
 #include "tests/mujoco_test_util.h"
-#include "src/core/ideal.h"
+#include "src/core/studies/ideal.h"
 
 namespace ahc::app {
 namespace {
@@ -164,7 +164,7 @@ TEST(Mru, DropoutIsRiddenThroughSpikeRejectedAndThePredictorRecovers) {
 
 
 // Over range through the MRU (0.5 s delay, 2 mm noise, prediction on), 600 s, reduction over
-// t >= 60 s: the default reaches >= 0.6 x the offline optimum (src/core/ideal.h, Ipopt) on the
+// t >= 60 s: the default reaches >= 0.6 x the offline optimum (src/core/studies/ideal.h, Ipopt) on the
 // same crane-tip heave, with no end-stop hit and |x|, |v|, |a| (100 ms) within 1.04, 1.05 and 1.1
 // x their bounds, from t = 0. The table: the paper's law, the default, backstepping, the ideal.
 struct Row {

@@ -15,8 +15,8 @@
 #include "tests/test_util.h"
 
 #include "src/app/model.h"
-#include "src/core/params.h"
-#include "src/core/sea_state.h"
+#include "src/core/base/params.h"
+#include "src/core/sea/sea_state.h"
 
 namespace ahc::app {
 namespace {

@@ -12,9 +12,9 @@
 
 #include <gtest/gtest.h>
 
-#include "core/params.h"
-#include "core/predictor.h"
-#include "core/sea_state.h"
+#include "core/base/params.h"
+#include "core/sensing/predictor.h"
+#include "core/sea/sea_state.h"
 
 namespace ahc {
 namespace {

@@ -18,7 +18,7 @@
 
 #include "src/app/model.h"
 #include "src/app/roles.h"
-#include "src/core/wire_rope.h"
+#include "src/core/rope/wire_rope.h"
 
 namespace ahc::testing {
 

@@ -21,8 +21,8 @@
 #include "src/app/model.h"
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
-#include "src/core/winch.h"
-#include "src/core/wire_rope.h"
+#include "src/core/rope/winch.h"
+#include "src/core/rope/wire_rope.h"
 #include "tests/mujoco_test_util.h"
 #include "tests/rope_column.h"
 

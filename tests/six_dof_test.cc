@@ -19,8 +19,8 @@
 #include "src/app/roles.h"
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
-#include "src/core/cable.h"
-#include "src/core/vessel_motion.h"
+#include "src/core/rope/cable.h"
+#include "src/core/sea/vessel_motion.h"
 #include "tests/mujoco_test_util.h"
 
 namespace ahc::app {

@@ -11,7 +11,7 @@
 
 #include "plugin/config.h"
 #include "src/app/roles.h"
-#include "src/core/controller.h"
+#include "src/core/control/controller.h"
 #include <mujoco/mujoco.h>
 
 #include "src/app/metrics.h"

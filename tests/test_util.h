@@ -12,7 +12,7 @@
 #include <sstream>
 #include <string>
 
-#include "src/core/params.h"
+#include "src/core/base/params.h"
 
 namespace ahc::testing {
 

@@ -1,4 +1,4 @@
-// Six-DOF vessel motion from RAOs (src/core/vessel_motion.h): the RAO table's reading and
+// Six-DOF vessel motion from RAOs (src/core/sea/vessel_motion.h): the RAO table's reading and
 // refusals, the rigid-body kinematics against Eigen's, and the crane-tip heave spectrum.
 #include <cmath>
 #include <cstdio>
@@ -11,8 +11,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "src/core/spectrum.h"
-#include "src/core/vessel_motion.h"
+#include "src/core/sea/spectrum.h"
+#include "src/core/sea/vessel_motion.h"
 
 namespace ahc {
 namespace {

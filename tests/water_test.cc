@@ -1,4 +1,4 @@
-// Airy wave kinematics (src/core/water.h) against the velocity potential they come from,
+// Airy wave kinematics (src/core/sea/water.h) against the velocity potential they come from,
 // differentiated numerically: u = d(phi)/dx, w = d(phi)/dz, the linear free-surface condition
 // phi_tt + g phi_z = 0 at z = 0, eta = -phi_t / g, and the dispersion relation.
 #include <gtest/gtest.h>
@@ -10,10 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "src/core/fatigue.h"
-#include "src/core/hydrodynamics.h"
-#include "src/core/sea_state.h"
-#include "src/core/water.h"
+#include "src/core/rope/fatigue.h"
+#include "src/core/sea/hydrodynamics.h"
+#include "src/core/sea/sea_state.h"
+#include "src/core/sea/water.h"
 
 namespace ahc {
 namespace {
@@ -227,7 +227,7 @@ TEST(Fatigue, SlackAndSnapEvents) {
   EXPECT_EQ(c.snap_peaks()[1], 1800);
 }
 
-// The default 4 t subsea module (src/core/hydrodynamics.cc's defaults).
+// The default 4 t subsea module (src/core/sea/hydrodynamics.cc's defaults).
 PayloadHydroParams Module() {
   PayloadHydroParams p;
   p.volume = 0.6;

@@ -10,7 +10,7 @@
 #include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
-#include "src/core/pendulum.h"
+#include "src/core/rope/pendulum.h"
 
 namespace ahc::plugin {
 namespace {

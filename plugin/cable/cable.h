@@ -4,17 +4,17 @@
 //   Instance: <extension><plugin plugin="ahc.cable"><instance name=...> with the rope attributes
 //     of plugin/README.md and `tendon`, the spatial tendon that carries the rope's path.
 //   Capabilities: passive (adds -T J^T to qfrc_passive), sensor (rope tension T [N]).
-//   Force law: src/core/cable.h, T = max(0, EA/L0 (L - L0) + c dL/dt) while L > L0, else 0.
+//   Force law: src/core/rope/cable.h, T = max(0, EA/L0 (L - L0) + c dL/dt) while L > L0, else 0.
 //     The tendon itself must have no stiffness or damping of its own (init refuses it), so that
 //     the rope force is counted once and is zero when slack.
 //   unstretched_length left out (0): derived at load, L0 = L EA / (EA + W), L the tendon's length
 //     at the reference pose (qpos0) and W the weight of the body its last site hangs, so the
 //     payload hangs in equilibrium; given, it must give a static tension within 50 % of W.
-//   mbl left out (0): derived from EA for the steel wire rope class of src/core/wire_rope.h; a
+//   mbl left out (0): derived from EA for the steel wire rope class of src/core/rope/wire_rope.h; a
 //     static tension above it is refused, and the app's monitor fails a run whose tension passes
 //     it (exit 3).
 //   Derived figures (ahc params): unstretched_length, mbl, and the hung body's swing_period and
-//     rocking_period under the path's point before the hook (src/core/pendulum.h).
+//     rocking_period under the path's point before the hook (src/core/rope/pendulum.h).
 //   State: none. plugin_data holds the parsed parameters only.
 #ifndef AHC_PLUGIN_CABLE_CABLE_H_
 #define AHC_PLUGIN_CABLE_CABLE_H_
@@ -26,7 +26,7 @@
 
 #include <mujoco/mujoco.h>
 
-#include "src/core/cable.h"
+#include "src/core/rope/cable.h"
 
 namespace ahc::plugin {
 

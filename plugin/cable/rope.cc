@@ -12,7 +12,7 @@
 #include "plugin/lifecycle.h"
 #include "plugin/water/water.h"
 #include "plugin/winch/winch.h"
-#include "src/core/pendulum.h"
+#include "src/core/rope/pendulum.h"
 
 namespace ahc::plugin {
 namespace {
@@ -51,7 +51,7 @@ std::vector<std::pair<std::string, double>> Rope::Derived(const mjModel* m, int 
   if (given.Real("ea") == 0) out.emplace_back("ea", p.ea);
   if (given.Real("mass_per_length") == 0) out.emplace_back("mass_per_length", p.mass_per_length);
   if (given.Real("mbl") == 0) out.emplace_back("mbl", p.mbl);
-  // The payload's swing on the hanging rope (src/core/pendulum.h), weights in the water it hangs
+  // The payload's swing on the hanging rope (src/core/rope/pendulum.h), weights in the water it hangs
   // in, the payload's heave added mass standing in for its sway added mass.
   const WireRopeStatics st = Statics(m, instance);
   const double rope_weight = st.mass_per_length * st.g - st.water.buoyancy;

@@ -1,4 +1,4 @@
-// ahc.rope: a hoisting wire rope with mass (src/core/wire_rope.h). The paid-out part below the
+// ahc.rope: a hoisting wire rope with mass (src/core/rope/wire_rope.h). The paid-out part below the
 // sheave is a chain of lumped nodes that this plugin integrates; the wrapped, in-air part is a
 // MuJoCo spatial tendon, in series with the chain's top segment.
 //
@@ -30,7 +30,7 @@
 //   visualize: the chain drawn as the rope, from the exit point to the hook.
 //   Winch: an ahc.winch naming this instance sets the paid-out length at every step (read from
 //     the winch's state); every segment takes its share of the change.
-//   Water: with an ahc.water in the model the rope hangs in it (src/core/wire_rope.h): its
+//   Water: with an ahc.water in the model the rope hangs in it (src/core/rope/wire_rope.h): its
 //     weight in water and Morison drag on every node, in the water's waves; the payload's weight
 //     in its statics is its weight in water. The internal damping stays the rope's own: its time
 //     constant comes from the dry payload's fundamental (water adds its drag, not material
@@ -45,8 +45,8 @@
 
 #include <mujoco/mujoco.h>
 
-#include "src/core/water.h"
-#include "src/core/wire_rope.h"
+#include "src/core/sea/water.h"
+#include "src/core/rope/wire_rope.h"
 
 namespace ahc::plugin {
 

@@ -375,7 +375,7 @@ void ControllerBlock::SampleMru(const mjModel*, mjData* d, mjtNum* state, long s
     const long k = static_cast<long>(s.count);
     const double measured = layout_.mru.Sample(state + layout_.line, layout_.delay, k,
                                                MruInput(d, k), d->time, s.measured);
-    // The receiver's checks (src/core/faults.h): a NaN sample (dropout) and a spike (a step from
+    // The receiver's checks (src/core/control/faults.h): a NaN sample (dropout) and a spike (a step from
     // the last accepted sample faster than fault_mru_max_rate) do not reach SMOPA, which coasts.
     const double since = s.accepted_time < 0 ? INFINITY : d->time - s.accepted_time;
     const FaultDetectionParams& f = law_.params().faults;

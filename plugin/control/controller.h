@@ -1,4 +1,4 @@
-// ahc.controller: the state-constrained VS controller (src/core/controller.h) as a plugin that
+// ahc.controller: the state-constrained VS controller (src/core/control/controller.h) as a plugin that
 // runs its own law and owns its own state.
 //
 // Contract
@@ -14,7 +14,7 @@
 //     (its joint), both chamber pressures (the cylinder's state), the `tension_sensor`, the
 //     `heave_joint` (true heave, or through the MRU model and SMOPA; a free joint's six motions
 //     give the heave of `crane_tip_site` through the nominal lever arm), and the cylinder's ctrl as
-//     the compensation switch (<= -0.5 off). For fault detection (src/core/faults.h) it also
+//     the compensation switch (<= -0.5 off). For fault detection (src/core/control/faults.h) it also
 //     reads the supply-line pressure and the spool position, as a transducer and an LVDT would
 //     (the cylinder's own values), and its MRU and tension inputs carry their injected faults
 //     (mru_fault, tension_fault). An MRU sample the receiver rejects (NaN, a spike) does not
@@ -40,10 +40,10 @@
 
 #include <mujoco/mujoco.h>
 
-#include "src/core/controller.h"
-#include "src/core/predictor.h"
-#include "src/core/state_fields.h"
-#include "src/core/vessel_motion.h"
+#include "src/core/control/controller.h"
+#include "src/core/sensing/predictor.h"
+#include "src/core/base/state_fields.h"
+#include "src/core/sea/vessel_motion.h"
 
 namespace ahc::plugin {
 
@@ -55,7 +55,7 @@ struct ControllerOutputs {
   double position_ref = 0;  // x_d [m]
   double phi2 = 0;          // [m/s]
   double heave = 0;         // the heave input w [m]
-  double fault = 0;         // the detected fault (src/core/faults.h)
+  double fault = 0;         // the detected fault (src/core/control/faults.h)
   double block = 1;         // blocking valves' opening command (1 open, 0 shut)
   double valve_gain = 1;    // the valve-gain estimate [1]
   static std::span<const StateField<ControllerOutputs>> Fields();

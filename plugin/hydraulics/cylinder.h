@@ -1,4 +1,4 @@
-// ahc.cylinder: the servo-valve-controlled hydraulic cylinder (src/core/hydraulics.h) as an
+// ahc.cylinder: the servo-valve-controlled hydraulic cylinder (src/core/hydraulics/hydraulics.h) as an
 // actuator plugin on the AHC rod's slide joint.
 //
 // Contract
@@ -11,7 +11,7 @@
 //     step's start.
 //   advance: after MuJoCo integrates the rod, Cylinder::Step advances the spool (exact), the
 //     bristle state (exact) and the pressures (backward Euler) to the new rod position and velocity.
-//   Faults (src/core/faults.h; `fault`, `fault_time`): a pump trip decays the supply pressure
+//   Faults (src/core/control/faults.h; `fault`, `fault_time`): a pump trip decays the supply pressure
 //     (pump_trip_time_constant) behind a check valve; a stuck valve freezes the spool. The
 //     controller's blocking-valve command scales the valve's flows (1 open, 0 shut).
 //   plugin_state (5): CylinderState::Fields(): p_cap [Pa], p_rod [Pa], spool [1], spool rate
@@ -39,8 +39,8 @@
 
 #include <mujoco/mujoco.h>
 
-#include "src/core/faults.h"
-#include "src/core/hydraulics.h"
+#include "src/core/control/faults.h"
+#include "src/core/hydraulics/hydraulics.h"
 
 namespace ahc::plugin {
 
@@ -83,7 +83,7 @@ class CylinderActuator {
   void Compute(const mjModel* m, mjData* d, int instance, int capability) const;
   void Advance(const mjModel* m, mjData* d, int instance) const;
   // The supply pressure at the valve at time t: the nominal, or after a pump trip its decay
-  // (src/core/faults.h) [Pa].
+  // (src/core/control/faults.h) [Pa].
   double SupplyPressure(double t) const;
 
  private:

@@ -6,8 +6,8 @@
 #include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
-#include "src/core/vessel_motion.h"
-#include "src/core/params.h"
+#include "src/core/sea/vessel_motion.h"
+#include "src/core/base/params.h"
 
 namespace ahc::plugin {
 namespace {
@@ -56,7 +56,7 @@ void HeaveSensor::Compute(const mjModel* m, mjData* d, int, int) const {
       d->sensordata[o.sensor_adr] = d->site_xpos[3 * o.site + o.quantity] - o.ref[o.quantity];
       continue;
     }
-    // R_rel = R ref^T; roll, pitch from its bottom row (src/core/vessel_motion.h).
+    // R_rel = R ref^T; roll, pitch from its bottom row (src/core/sea/vessel_motion.h).
     const mjtNum* x = d->site_xmat + 9 * o.site;
     Rotation rel;
     for (int i = 0; i < 3; ++i) {

@@ -5,7 +5,7 @@
 // Contract
 //   <sensor><plugin name=... plugin="ahc.heave" objtype="site" objname=...> with the optional
 //     attribute `quantity` (plugin/README.md): x, y, z [m] along the world axes, or roll, pitch
-//     [rad] (Z-Y-X Euler angles, src/core/vessel_motion.h) of the site's frame relative to its
+//     [rad] (Z-Y-X Euler angles, src/core/sea/vessel_motion.h) of the site's frame relative to its
 //     reference orientation.
 //   Output: one value, computed at the position stage: site_xpos[axis] - ref[axis], or the angle
 //     of site_xmat ref^T.

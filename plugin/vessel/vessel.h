@@ -1,5 +1,5 @@
-// ahc.vessel: drives the vessel with the sea state of the core: its heave (src/core/sea_state.h)
-// or its six motions from displacement RAOs (src/core/vessel_motion.h).
+// ahc.vessel: drives the vessel with the sea state of the core: its heave (src/core/sea/sea_state.h)
+// or its six motions from displacement RAOs (src/core/sea/vessel_motion.h).
 //
 // Contract
 //   Instance: <extension><plugin plugin="ahc.vessel"><instance name=...> with the sea-state and
@@ -26,9 +26,9 @@
 
 #include <mujoco/mujoco.h>
 
-#include "src/core/sea_state.h"
-#include "src/core/vessel_motion.h"
-#include "src/core/water.h"
+#include "src/core/sea/sea_state.h"
+#include "src/core/sea/vessel_motion.h"
+#include "src/core/sea/water.h"
 
 namespace ahc::plugin {
 
@@ -62,7 +62,7 @@ class Vessel {
 
   // The motion at one time: compute (passive, sensor) and the next step's compute ask for the
   // step advance() just evaluated, so a step costs one evaluation instead of three; an irregular
-  // sea's components rotate as phasors from step to step (PhasorBank, src/core/sea_state.h).
+  // sea's components rotate as phasors from step to step (PhasorBank, src/core/sea/sea_state.h).
   // Per mjData: parallel data and a reset rerun stay bit-identical. A changed model timestep
   // rebuilds it.
   HeaveSample HeaveAt(const mjModel* m, double t) const;

@@ -1,5 +1,5 @@
 // ahc.water: sea water around the payload and the ropes. The physics is the core's
-// (src/core/hydrodynamics.h: DNV-RP-H103 simplified method; src/core/water.h: Airy waves); this
+// (src/core/sea/hydrodynamics.h: DNV-RP-H103 simplified method; src/core/sea/water.h: Airy waves); this
 // plugin maps the MuJoCo state to it and applies the forces.
 //
 // Contract
@@ -20,7 +20,7 @@
 //     declared after every ahc.rope and ahc.cable (MuJoCo computes plugin forces in declaration
 //     order; refused by name otherwise).
 //   Ropes: every ahc.rope in a model with ahc.water hangs in it (its weight in water, Morison
-//     drag per node, src/core/wire_rope.h), and every rope's statics use the payload's weight in
+//     drag per node, src/core/rope/wire_rope.h), and every rope's statics use the payload's weight in
 //     water, so a scene starts at rest in still water.
 //   Sensor (one per instance, 8 values, plugin/attributes.h kWaterQuantities): the elevation
 //     above the payload, its submerged fraction, the buoyancy, the vertical force the water
@@ -38,9 +38,9 @@
 
 #include <mujoco/mujoco.h>
 
-#include "src/core/hydrodynamics.h"
-#include "src/core/water.h"
-#include "src/core/wire_rope.h"
+#include "src/core/sea/hydrodynamics.h"
+#include "src/core/sea/water.h"
+#include "src/core/rope/wire_rope.h"
 
 namespace ahc::plugin {
 

@@ -1,5 +1,5 @@
 // ahc.winch: the storage winch that pays out or hauls in the ahc.rope it names
-// (src/core/winch.h).
+// (src/core/rope/winch.h).
 //
 // Contract
 //   <extension><plugin plugin="ahc.winch"><instance name=...>: the winch table of
@@ -19,7 +19,7 @@
 
 #include <mujoco/mujoco.h>
 
-#include "src/core/winch.h"
+#include "src/core/rope/winch.h"
 
 namespace ahc::plugin {
 

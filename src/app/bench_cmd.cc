@@ -18,7 +18,7 @@
 #include "src/app/renderer.h"
 #include "src/app/runner.h"
 #include "src/app/scenario.h"
-#include "src/core/params.h"
+#include "src/core/base/params.h"
 
 namespace ahc::app {
 namespace {

@@ -22,7 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "src/app/scenario.h"
-#include "src/core/params.h"
+#include "src/core/base/params.h"
 
 namespace ahc::app {
 

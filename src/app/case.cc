@@ -8,9 +8,9 @@
 #include "plugin/config.h"
 #include "src/app/metrics.h"
 #include "src/app/roles.h"
-#include "src/core/controller.h"
-#include "src/core/params.h"
-#include "src/core/sea_state.h"
+#include "src/core/control/controller.h"
+#include "src/core/base/params.h"
+#include "src/core/sea/sea_state.h"
 
 namespace ahc::app {
 namespace {

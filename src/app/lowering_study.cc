@@ -19,8 +19,8 @@
 #include "src/app/output.h"
 #include "src/app/roles.h"
 #include "src/app/study.h"
-#include "src/core/params.h"
-#include "src/core/wire_rope.h"
+#include "src/core/base/params.h"
+#include "src/core/rope/wire_rope.h"
 
 namespace ahc::app {
 namespace {

@@ -15,7 +15,7 @@
 #include <mujoco/mujoco.h>
 #include <nlohmann/json.hpp>
 
-#include "src/core/fatigue.h"
+#include "src/core/rope/fatigue.h"
 
 namespace ahc::app {
 
@@ -29,7 +29,7 @@ class Metrics {
   // sensordata of the state at time t (called once per model step, t = k dt).
   void Add(double t, const mjtNum* sensordata);
   // metrics.ideal: also record the crane-tip heave every dt [s] (room for duration [s] reserved
-  // here), so that Finish solves the offline optimum on it (src/core/ideal.h, the controller's
+  // here), so that Finish solves the offline optimum on it (src/core/studies/ideal.h, the controller's
   // bounds) and reports ideal_reduction and ideal_ratio.
   void RecordIdeal(double dt, double duration);
   // All metric keys; time keys are filled by the caller.
@@ -103,7 +103,7 @@ class Metrics {
   double ideal_dt_ = 0;
   std::vector<double> ideal_w_;
   void FinishIdeal(nlohmann::json* j) const;
-  // The detected fault (src/core/faults.h): the first one and when.
+  // The detected fault (src/core/control/faults.h): the first one and when.
   int fault_adr_ = -1, fault_code_ = 0;
   double fault_time_ = -1;
 };

@@ -11,8 +11,8 @@
 
 #include <mujoco/mujoco.h>
 
-#include "src/core/hydrodynamics.h"
-#include "src/core/water.h"
+#include "src/core/sea/hydrodynamics.h"
+#include "src/core/sea/water.h"
 
 namespace ahc::app {
 

@@ -9,8 +9,8 @@
 #include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "src/app/model.h"
-#include "src/core/params.h"
-#include "src/core/wire_rope.h"
+#include "src/core/base/params.h"
+#include "src/core/rope/wire_rope.h"
 
 namespace ahc::app {
 namespace {

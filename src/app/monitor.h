@@ -1,5 +1,5 @@
 // The physical-sanity monitor of the case engine (issue #31): every model step, from t = 0, it
-// checks the state against the limits of src/core/validity.h (rope tension and reach, the rope
+// checks the state against the limits of src/core/base/validity.h (rope tension and reach, the rope
 // path's continuity, the rod's end stops, the energy of the bodies hung off the vessel) and ends
 // the run with a SimulationError naming the quantity, the time, the value and the limit. What it
 // reads it reads from the MuJoCo state and the model's declared parameters (MBL, EA, the derived
@@ -14,8 +14,8 @@
 #include <mujoco/mujoco.h>
 #include <nlohmann/json.hpp>
 
-#include "src/core/cable.h"
-#include "src/core/validity.h"
+#include "src/core/rope/cable.h"
+#include "src/core/base/validity.h"
 
 namespace ahc::app {
 

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "src/core/params.h"
+#include "src/core/base/params.h"
 
 namespace ahc::app {
 

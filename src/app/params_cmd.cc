@@ -10,9 +10,9 @@
 #include "plugin/attributes.h"
 #include "src/app/model.h"
 #include "src/app/scenario.h"
-#include "src/core/hydrodynamics.h"
-#include "src/core/params.h"
-#include "src/core/water.h"
+#include "src/core/sea/hydrodynamics.h"
+#include "src/core/base/params.h"
+#include "src/core/sea/water.h"
 
 namespace ahc::app {
 namespace {

@@ -7,9 +7,9 @@
 
 #include "src/app/output.h"
 #include "src/app/study.h"
-#include "src/core/params.h"
-#include "src/core/predictor.h"
-#include "src/core/sea_state.h"
+#include "src/core/base/params.h"
+#include "src/core/sensing/predictor.h"
+#include "src/core/sea/sea_state.h"
 
 namespace ahc::app {
 

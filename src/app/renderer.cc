@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "src/app/output.h"
-#include "src/core/params.h"
+#include "src/core/base/params.h"
 
 namespace ahc::app {
 

@@ -9,14 +9,14 @@
 #include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "src/app/roles.h"
-#include "src/core/hydrodynamics.h"
-#include "src/core/params.h"
-#include "src/core/predictor.h"
-#include "src/core/sea_state.h"
-#include "src/core/vessel_motion.h"
-#include "src/core/water.h"
-#include "src/core/winch.h"
-#include "src/core/wire_rope.h"
+#include "src/core/sea/hydrodynamics.h"
+#include "src/core/base/params.h"
+#include "src/core/sensing/predictor.h"
+#include "src/core/sea/sea_state.h"
+#include "src/core/sea/vessel_motion.h"
+#include "src/core/sea/water.h"
+#include "src/core/rope/winch.h"
+#include "src/core/rope/wire_rope.h"
 
 namespace ahc::app {
 namespace {

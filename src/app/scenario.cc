@@ -12,11 +12,11 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "src/core/hydrodynamics.h"
-#include "src/core/ideal.h"
-#include "src/core/sea_state.h"
-#include "src/core/vessel_motion.h"
-#include "src/core/water.h"
+#include "src/core/sea/hydrodynamics.h"
+#include "src/core/studies/ideal.h"
+#include "src/core/sea/sea_state.h"
+#include "src/core/sea/vessel_motion.h"
+#include "src/core/sea/water.h"
 
 namespace ahc::app {
 namespace {
@@ -98,7 +98,7 @@ constexpr ParamSpec kScenarioSpecs[] = {
     Real("valve.frequency", "Hz", 0.5, 0.0, 200.0, "valve command: frequency of the sine/square"),
     Choice("fault.kind", "none",
            "none|pump_trip|stuck_valve|mru_freeze|mru_dropout|mru_spike|tension_sensor",
-           "injected hardware fault (src/core/faults.h): the controller detects it and goes to its "
+           "injected hardware fault (src/core/control/faults.h): the controller detects it and goes to its "
            "safe state"),
     Real("fault.time", "s", 0.0, 0.0, 1.0e6, "when the fault starts"),
     Real("fault.duration", "s", 2.0, 0.0, 1.0e6, "MRU freeze and dropout: how long"),

@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "src/core/params.h"
-#include "src/core/validity.h"
+#include "src/core/base/params.h"
+#include "src/core/base/validity.h"
 
 namespace YAML {
 class Node;
@@ -58,7 +58,7 @@ struct Scenario {
   std::vector<std::pair<std::string, std::string>> controller;
   // fault.* keys of the plant's faults, as ahc.cylinder attributes.
   std::vector<std::pair<std::string, std::string>> cylinder;
-  // monitor.*: the physical-sanity limits (src/core/validity.h), and every one's value as text
+  // monitor.*: the physical-sanity limits (src/core/base/validity.h), and every one's value as text
   // (given or default) for scenario.resolved.yaml.
   ValidityParams monitor;
   std::vector<std::pair<std::string, std::string>> monitor_text;

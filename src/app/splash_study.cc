@@ -20,10 +20,10 @@
 #include "src/app/output.h"
 #include "src/app/roles.h"
 #include "src/app/study.h"
-#include "src/core/fatigue.h"
-#include "src/core/hydrodynamics.h"
-#include "src/core/params.h"
-#include "src/core/sea_state.h"
+#include "src/core/rope/fatigue.h"
+#include "src/core/sea/hydrodynamics.h"
+#include "src/core/base/params.h"
+#include "src/core/sea/sea_state.h"
 
 namespace ahc::app {
 namespace {

@@ -1,6 +1,6 @@
 // `ahc study splash-zone`: the payload lowered through the splash zone (models/deep_scene.xml, a
 // short rope) in irregular seas, compensation on (vs) and off, against the hand calculation of
-// DNV-RP-H103 4.3 from the same inputs (src/core/hydrodynamics.h).
+// DNV-RP-H103 4.3 from the same inputs (src/core/sea/hydrodynamics.h).
 #ifndef AHC_APP_SPLASH_STUDY_H_
 #define AHC_APP_SPLASH_STUDY_H_
 

@@ -1,7 +1,7 @@
 #include "src/app/study.h"
 
 #include "src/app/model.h"
-#include "src/core/ideal.h"
+#include "src/core/studies/ideal.h"
 #include <sstream>
 
 
@@ -11,9 +11,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "src/core/double_integrator.h"
+#include "src/core/studies/double_integrator.h"
 #include "src/app/output.h"
-#include "src/core/params.h"
+#include "src/core/base/params.h"
 
 
 

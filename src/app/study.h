@@ -19,7 +19,7 @@ nlohmann::json DoubleIntegratorStudy(const std::string& out_dir, bool plots);
 // matplotlib, the two plots. Returns the errors at H = 0.5 s.
 nlohmann::json PredictionStudy(const std::string& out_dir, bool plots);
 
-// `ahc study ideal`: the offline constrained optimum (src/core/ideal.h) of a crane-tip heave
+// `ahc study ideal`: the offline constrained optimum (src/core/studies/ideal.h) of a crane-tip heave
 // record: a t,z CSV, or a run's timeseries.csv (columns time and crane_tip_z), resampled every dt.
 // Writes DIR/ideal.csv (t, w, x, v, a) and DIR/ideal.json (heave_reduction over t >= settle, the
 // bounds, dt). Returns the summary. Throws ConfigError on a bad record.

@@ -5,8 +5,8 @@
 #include <sstream>
 #include <string>
 
-#include "src/core/params.h"
-#include "src/core/sea_state.h"
+#include "src/core/base/params.h"
+#include "src/core/sea/sea_state.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));

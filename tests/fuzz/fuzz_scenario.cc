@@ -7,7 +7,7 @@
 #include <string>
 
 #include "src/app/scenario.h"
-#include "src/core/params.h"
+#include "src/core/base/params.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

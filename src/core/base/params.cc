@@ -1,4 +1,4 @@
-#include "core/params.h"
+#include "core/base/params.h"
 
 #include <cerrno>
 #include <charconv>

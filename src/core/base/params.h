@@ -1,8 +1,8 @@
 // Parameter declarations: every parameter of every component is declared once, here in a
 // ParamSpec table (name, SI unit, default, allowed range, meaning). That one table drives strict
 // parsing, validation, `ahc params` and the attribute tables in plugin/README.md.
-#ifndef AHC_CORE_PARAMS_H_
-#define AHC_CORE_PARAMS_H_
+#ifndef AHC_CORE_BASE_PARAMS_H_
+#define AHC_CORE_BASE_PARAMS_H_
 
 #include <cstdint>
 #include <fstream>
@@ -128,4 +128,4 @@ inline constexpr uintmax_t kMaxRecordBytes = uintmax_t{4} << 30;     // t,z reco
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_PARAMS_H_
+#endif  // AHC_CORE_BASE_PARAMS_H_

@@ -1,8 +1,8 @@
 // A state laid out in a flat array (a host's plugin_state), declared once: a table of named
 // fields, each a member of the struct that holds it in code, with the value reset writes. Save,
 // Load and Initial go through the table only, so the layout cannot drift from the declaration.
-#ifndef AHC_CORE_STATE_FIELDS_H_
-#define AHC_CORE_STATE_FIELDS_H_
+#ifndef AHC_CORE_BASE_STATE_FIELDS_H_
+#define AHC_CORE_BASE_STATE_FIELDS_H_
 
 #include <span>
 
@@ -37,4 +37,4 @@ T InitialFields(std::span<const StateField<T>> fields) {
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_STATE_FIELDS_H_
+#endif  // AHC_CORE_BASE_STATE_FIELDS_H_

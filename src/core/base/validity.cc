@@ -1,4 +1,4 @@
-#include "core/validity.h"
+#include "core/base/validity.h"
 
 #include <algorithm>
 

@@ -18,13 +18,13 @@
 //             put in (by the vessel and the pulley through the rope, by the water, by contacts),
 //             within max(energy_fraction x the largest kinetic plus elastic energy seen so far,
 //             the work of lifting their weight by energy_floor_height).
-#ifndef AHC_CORE_VALIDITY_H_
-#define AHC_CORE_VALIDITY_H_
+#ifndef AHC_CORE_BASE_VALIDITY_H_
+#define AHC_CORE_BASE_VALIDITY_H_
 
 #include <span>
 #include <string>
 
-#include "core/params.h"
+#include "core/base/params.h"
 
 namespace ahc {
 
@@ -62,4 +62,4 @@ class EnergyAudit {
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_VALIDITY_H_
+#endif  // AHC_CORE_BASE_VALIDITY_H_

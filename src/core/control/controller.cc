@@ -1,4 +1,4 @@
-#include "core/controller.h"
+#include "core/control/controller.h"
 
 #include <algorithm>
 #include <cmath>

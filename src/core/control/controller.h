@@ -50,18 +50,18 @@
 // - F_f_hat takes its direction from phi2, the velocity the rod is asked for, not the one it
 //   has: stuck, the rod is pushed the way it is to go, not held back by a sign that dithers
 //   about 0 (friction compensation on the desired velocity).
-#ifndef AHC_CORE_CONTROLLER_H_
-#define AHC_CORE_CONTROLLER_H_
+#ifndef AHC_CORE_CONTROL_CONTROLLER_H_
+#define AHC_CORE_CONTROL_CONTROLLER_H_
 
 #include <cmath>
 #include <span>
 #include <string>
 
-#include "core/faults.h"
-#include "core/params.h"
-#include "core/planner.h"
-#include "core/state_fields.h"
-#include "core/valve_gain.h"
+#include "core/control/faults.h"
+#include "core/base/params.h"
+#include "core/control/planner.h"
+#include "core/base/state_fields.h"
+#include "core/control/valve_gain.h"
 
 namespace ahc {
 
@@ -313,4 +313,4 @@ class VsController {
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_CONTROLLER_H_
+#endif  // AHC_CORE_CONTROL_CONTROLLER_H_

@@ -1,4 +1,4 @@
-#include "core/faults.h"
+#include "core/control/faults.h"
 
 #include <cmath>
 

@@ -61,14 +61,14 @@
 //   control lost    close the blocking valves at once, over fault_lock_time or as fast as the
 //                   room to the end stop needs (past the acceleration bound: a hit is worse).
 // Hardware faults (supply, valve, tension sensor) latch until mj_resetData; MRU faults recover.
-#ifndef AHC_CORE_FAULTS_H_
-#define AHC_CORE_FAULTS_H_
+#ifndef AHC_CORE_CONTROL_FAULTS_H_
+#define AHC_CORE_CONTROL_FAULTS_H_
 
 #include <cmath>
 #include <span>
 #include <string>
 
-#include "core/params.h"
+#include "core/base/params.h"
 
 namespace ahc {
 
@@ -133,4 +133,4 @@ struct FaultDetectionParams {
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_FAULTS_H_
+#endif  // AHC_CORE_CONTROL_FAULTS_H_

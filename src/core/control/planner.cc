@@ -1,4 +1,4 @@
-#include "core/planner.h"
+#include "core/control/planner.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <api.h>
 #include <utils.h>  // DAQP: daqp_update_ldp
 
-#include "core/params.h"
+#include "core/base/params.h"
 
 namespace ahc {
 

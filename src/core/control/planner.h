@@ -26,8 +26,8 @@
 // programming using recursive LDL^T updates", IEEE TAC 2022), set up once; every solve starts
 // from an empty working set, so the result depends only on the inputs (bit-identical across
 // mjData copies and threads).
-#ifndef AHC_CORE_PLANNER_H_
-#define AHC_CORE_PLANNER_H_
+#ifndef AHC_CORE_CONTROL_PLANNER_H_
+#define AHC_CORE_CONTROL_PLANNER_H_
 
 #include <memory>
 #include <span>
@@ -85,4 +85,4 @@ class ReferencePlanner {
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_PLANNER_H_
+#endif  // AHC_CORE_CONTROL_PLANNER_H_

@@ -1,4 +1,4 @@
-#include "core/valve_gain.h"
+#include "core/control/valve_gain.h"
 
 #include <algorithm>
 #include <cmath>

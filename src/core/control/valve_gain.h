@@ -17,8 +17,8 @@
 // Because x3 changes little against the integrated flows, theta is the flow balance
 // (A v + V p' / beta) / Q_nominal: a wrong nominal bulk modulus barely biases it. A supply
 // pressure off its nominal is measured (the supply transducer) and enters f4 directly.
-#ifndef AHC_CORE_VALVE_GAIN_H_
-#define AHC_CORE_VALVE_GAIN_H_
+#ifndef AHC_CORE_CONTROL_VALVE_GAIN_H_
+#define AHC_CORE_CONTROL_VALVE_GAIN_H_
 
 namespace ahc {
 
@@ -65,4 +65,4 @@ class ValveGainEstimator {
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_VALVE_GAIN_H_
+#endif  // AHC_CORE_CONTROL_VALVE_GAIN_H_

@@ -1,4 +1,4 @@
-#include "core/friction.h"
+#include "core/hydraulics/friction.h"
 
 #include <cmath>
 

@@ -3,12 +3,12 @@
 //   g(v) = Fc + (Fs - Fc) exp(-(v/vs)^2)                       (Stribeck level, > 0)
 // (the paper writes z' = v (1 - z / g) with g carrying sign(v); this is the same law.)
 // Steady sliding gives the Stribeck curve F_ss(v) = g(v) sign(v) + sigma2 v.
-#ifndef AHC_CORE_FRICTION_H_
-#define AHC_CORE_FRICTION_H_
+#ifndef AHC_CORE_HYDRAULICS_FRICTION_H_
+#define AHC_CORE_HYDRAULICS_FRICTION_H_
 
 #include <span>
 
-#include "core/params.h"
+#include "core/base/params.h"
 
 namespace ahc {
 
@@ -45,4 +45,4 @@ class LuGre {
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_FRICTION_H_
+#endif  // AHC_CORE_HYDRAULICS_FRICTION_H_

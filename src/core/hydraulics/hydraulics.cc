@@ -1,4 +1,4 @@
-#include "core/hydraulics.h"
+#include "core/hydraulics/hydraulics.h"
 
 #include <algorithm>
 #include <cmath>

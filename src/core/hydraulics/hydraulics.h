@@ -23,16 +23,16 @@
 // velocity at the end of the step. The orifice term makes the pressure ODE stiff near dp = 0
 // (rate ~ beta k / (V sqrt(dp_lam)), about 2700 1/s here), beyond explicit Euler at 1 ms; backward
 // Euler is stable there for any step. Pressures never fall below the cavitation floor.
-#ifndef AHC_CORE_HYDRAULICS_H_
-#define AHC_CORE_HYDRAULICS_H_
+#ifndef AHC_CORE_HYDRAULICS_HYDRAULICS_H_
+#define AHC_CORE_HYDRAULICS_HYDRAULICS_H_
 
 #include <span>
 
 #include <Eigen/Core>
 
-#include "core/friction.h"
-#include "core/params.h"
-#include "core/state_fields.h"
+#include "core/hydraulics/friction.h"
+#include "core/base/params.h"
+#include "core/base/state_fields.h"
 
 namespace ahc {
 
@@ -162,4 +162,4 @@ class Cylinder {
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_HYDRAULICS_H_
+#endif  // AHC_CORE_HYDRAULICS_HYDRAULICS_H_

@@ -1,11 +1,11 @@
-#include "core/cable.h"
+#include "core/rope/cable.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
-#include "core/wire_rope.h"
+#include "core/rope/wire_rope.h"
 
 namespace ahc {
 namespace {

@@ -1,10 +1,10 @@
 // The hoisting rope: a tension-only elastic wire rope with axial damping.
-#ifndef AHC_CORE_CABLE_H_
-#define AHC_CORE_CABLE_H_
+#ifndef AHC_CORE_ROPE_CABLE_H_
+#define AHC_CORE_ROPE_CABLE_H_
 
 #include <span>
 
-#include "core/params.h"
+#include "core/base/params.h"
 
 namespace ahc {
 
@@ -51,4 +51,4 @@ double ExplicitStableTimestep(double stiffness, double damping, double inverse_m
 constexpr double kTimestepMargin = 0.5;
 }  // namespace ahc
 
-#endif  // AHC_CORE_CABLE_H_
+#endif  // AHC_CORE_ROPE_CABLE_H_

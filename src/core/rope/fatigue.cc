@@ -1,4 +1,4 @@
-#include "core/fatigue.h"
+#include "core/rope/fatigue.h"
 
 #include <algorithm>
 #include <cmath>

@@ -6,8 +6,8 @@
 //   Slack and snap (DNV-RP-H103's snap criterion): a slack event begins where the tension falls
 //     below 0.1 of the static tension; the snap that ends it is the largest tension from the
 //     rope's re-tensioning until it falls back below static (or the next slack).
-#ifndef AHC_CORE_FATIGUE_H_
-#define AHC_CORE_FATIGUE_H_
+#ifndef AHC_CORE_ROPE_FATIGUE_H_
+#define AHC_CORE_ROPE_FATIGUE_H_
 
 #include <utility>
 #include <vector>
@@ -60,4 +60,4 @@ class SnapCounter {
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_FATIGUE_H_
+#endif  // AHC_CORE_ROPE_FATIGUE_H_

@@ -1,4 +1,4 @@
-#include "core/pendulum.h"
+#include "core/rope/pendulum.h"
 
 #include <cmath>
 #include <numbers>

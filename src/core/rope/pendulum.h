@@ -6,8 +6,8 @@
 //   m l^2 I w^4 - m g l (m a^2 + m a l + I) w^2 + m^2 g^2 l a = 0.
 // The lower root is the swing (about the pendulum of length l + a for a small body), the upper
 // one the body rocking on its hook.
-#ifndef AHC_CORE_PENDULUM_H_
-#define AHC_CORE_PENDULUM_H_
+#ifndef AHC_CORE_ROPE_PENDULUM_H_
+#define AHC_CORE_ROPE_PENDULUM_H_
 
 namespace ahc {
 
@@ -30,4 +30,4 @@ double HeavyRopeSwingPeriod(double length, double rope_weight, double rope_mass,
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_PENDULUM_H_
+#endif  // AHC_CORE_ROPE_PENDULUM_H_

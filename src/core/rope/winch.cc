@@ -1,4 +1,4 @@
-#include "core/winch.h"
+#include "core/rope/winch.h"
 
 #include <algorithm>
 #include <cmath>

@@ -2,13 +2,13 @@
 // acceleration limit, and stops at a set paid-out length: speed tracking, then braking at the
 // constant deceleration (at most the limit) that arrives at the stop at rest, the speed going
 // continuously to 0 (the closed-form trapezoid of ProfileLength, step by step).
-#ifndef AHC_CORE_WINCH_H_
-#define AHC_CORE_WINCH_H_
+#ifndef AHC_CORE_ROPE_WINCH_H_
+#define AHC_CORE_ROPE_WINCH_H_
 
 #include <span>
 
-#include "core/params.h"
-#include "core/state_fields.h"
+#include "core/base/params.h"
+#include "core/base/state_fields.h"
 
 namespace ahc {
 
@@ -50,4 +50,4 @@ class Winch {
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_WINCH_H_
+#endif  // AHC_CORE_ROPE_WINCH_H_

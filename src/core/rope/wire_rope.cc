@@ -1,4 +1,4 @@
-#include "core/wire_rope.h"
+#include "core/rope/wire_rope.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <Eigen/Dense>
 
-#include "core/hydrodynamics.h"
+#include "core/sea/hydrodynamics.h"
 
 namespace ahc {
 namespace {

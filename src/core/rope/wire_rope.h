@@ -26,7 +26,7 @@
 // the end's acceleration, act there (MoorDyn gives an attached body its end node's half mass).
 //
 // In water (RopeWater): each piece of rope weighs mu g l less its steel's buoyancy b l times its
-// wet fraction (src/core/hydrodynamics.h); the statics iterate the wet fractions on the node
+// wet fraction (src/core/sea/hydrodynamics.h); the statics iterate the wet fractions on the node
 // heights so a chain that crosses the still surface also starts at rest. WaterLoads gives the
 // nodes' buoyancy and Morison drag (on the rope material's velocity: while paying out, material
 // slides through the nodes) with its velocity Jacobian for the implicit step.
@@ -34,17 +34,17 @@
 // Time stepping: linearly implicit (backward) Euler on the nodes with the ends' motion given,
 // a block-tridiagonal solve, O(S) and allocation-free. Stable at any segment stiffness and
 // drag.
-#ifndef AHC_CORE_WIRE_ROPE_H_
-#define AHC_CORE_WIRE_ROPE_H_
+#ifndef AHC_CORE_ROPE_WIRE_ROPE_H_
+#define AHC_CORE_ROPE_WIRE_ROPE_H_
 
 #include <span>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "core/hydrodynamics.h"
-#include "core/params.h"
-#include "core/water.h"
+#include "core/sea/hydrodynamics.h"
+#include "core/base/params.h"
+#include "core/sea/water.h"
 
 namespace ahc {
 
@@ -197,7 +197,7 @@ class WireRope {
   void Step(double* state, const RopeEnds& ends, double air_unstretched, double dt,
             std::span<const Vec3> external, std::span<const Eigen::Matrix3d> damping,
             Workspace* ws) const;
-  // The water's loads on the nodes (buoyancy and Morison drag, src/core/hydrodynamics.h) in the
+  // The water's loads on the nodes (buoyancy and Morison drag, src/core/sea/hydrodynamics.h) in the
   // wave field `waves`, written to force and damping (nodes() each).
   // `phases`: the waves prepared near the rope at that time (WaveField::Prepare).
   void WaterLoads(const double* state, const RopeEnds& ends, const WaveField& waves,
@@ -221,4 +221,4 @@ class WireRope {
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_WIRE_ROPE_H_
+#endif  // AHC_CORE_ROPE_WIRE_ROPE_H_

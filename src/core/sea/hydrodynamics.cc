@@ -1,4 +1,4 @@
-#include "core/hydrodynamics.h"
+#include "core/sea/hydrodynamics.h"
 
 #include <algorithm>
 #include <cmath>

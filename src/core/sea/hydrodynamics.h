@@ -19,15 +19,15 @@
 // `other` every other force on the body (gravity, the rope), (m + m_a s) zdd = other_z + F_z is
 // what MuJoCo integrates with its own mass m when the force applied is
 // (m F_z - m_a s other_z) / (m + m_a s) (AddedMassForce): stable at any m_a / m.
-#ifndef AHC_CORE_HYDRODYNAMICS_H_
-#define AHC_CORE_HYDRODYNAMICS_H_
+#ifndef AHC_CORE_SEA_HYDRODYNAMICS_H_
+#define AHC_CORE_SEA_HYDRODYNAMICS_H_
 
 #include <span>
 
 #include <Eigen/Core>
 
-#include "core/params.h"
-#include "core/water.h"
+#include "core/base/params.h"
+#include "core/sea/water.h"
 
 namespace ahc {
 
@@ -120,4 +120,4 @@ double JonswapTzOverTp(double gamma);
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_HYDRODYNAMICS_H_
+#endif  // AHC_CORE_SEA_HYDRODYNAMICS_H_

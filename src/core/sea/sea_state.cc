@@ -1,4 +1,4 @@
-#include "core/sea_state.h"
+#include "core/sea/sea_state.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <utility>
 
-#include "core/spectrum.h"
+#include "core/sea/spectrum.h"
 
 namespace ahc {
 namespace {

@@ -6,8 +6,8 @@
 //              z   = sum_i |H(omega_i)| a_i cos(omega_i t + phi_i + arg H(omega_i))   (RAO)
 //   file:      z from a t,z record, natural cubic spline             (crane-tip heave directly)
 // Every kind is multiplied by a C2 start-up ramp so the vessel starts at rest.
-#ifndef AHC_CORE_SEA_STATE_H_
-#define AHC_CORE_SEA_STATE_H_
+#ifndef AHC_CORE_SEA_SEA_STATE_H_
+#define AHC_CORE_SEA_SEA_STATE_H_
 
 #include <cstdint>
 #include <span>
@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "core/params.h"
-#include "core/spectrum.h"
+#include "core/base/params.h"
+#include "core/sea/spectrum.h"
 
 namespace ahc {
 
@@ -202,4 +202,4 @@ inline double HeaveDriveForce(double mass, double gravity, double zdd) {
 }
 }  // namespace ahc
 
-#endif  // AHC_CORE_SEA_STATE_H_
+#endif  // AHC_CORE_SEA_SEA_STATE_H_

@@ -1,4 +1,4 @@
-#include "core/spectrum.h"
+#include "core/sea/spectrum.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // Wave spectra, the vessel heave RAO, and spectral estimation of records.
-#ifndef AHC_CORE_SPECTRUM_H_
-#define AHC_CORE_SPECTRUM_H_
+#ifndef AHC_CORE_SEA_SPECTRUM_H_
+#define AHC_CORE_SEA_SPECTRUM_H_
 
 #include <array>
 #include <complex>
@@ -100,4 +100,4 @@ double PeakFrequency(const Psd& psd);
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_SPECTRUM_H_
+#endif  // AHC_CORE_SEA_SPECTRUM_H_

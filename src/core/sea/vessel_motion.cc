@@ -1,4 +1,4 @@
-#include "core/vessel_motion.h"
+#include "core/sea/vessel_motion.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,7 +32,7 @@ constexpr ParamSpec kMotionSpecs[] = {
 constexpr ParamSpec kRemoteSpecs[] = {
     Choice("remote_heave", "on", "on|off",
            "six-DOF vessel: on, the crane tip's heave from the measured heave, roll and pitch and "
-           "the nominal lever arm (exact form, src/core/vessel_motion.h); off, the heave where it "
+           "the nominal lever arm (exact form, src/core/sea/vessel_motion.h); off, the heave where it "
            "is measured (the vessel's origin, or the MRU) taken as the crane tip's"),
     Real("mru_x", "m", 0.0, -500.0, 500.0,
          "six-DOF vessel: the MRU's mounting point, vessel frame x (must lie inside a geom of the "

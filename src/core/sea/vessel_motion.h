@@ -12,8 +12,8 @@
 // Motion of DOF j from the wave components eta = sum_i a_i cos(omega_i t + phase_i) at the
 // reference point:  q_j(t) = r(t) sum_i Re(R_j(omega_i, beta) a_i e^{i(omega_i t + phase_i)}),
 // R_j = |R_j| e^{-i lag_j}, with r(t) the sea's C2 start-up ramp.
-#ifndef AHC_CORE_VESSEL_MOTION_H_
-#define AHC_CORE_VESSEL_MOTION_H_
+#ifndef AHC_CORE_SEA_VESSEL_MOTION_H_
+#define AHC_CORE_SEA_VESSEL_MOTION_H_
 
 #include <array>
 #include <complex>
@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "core/params.h"
-#include "core/sea_state.h"
+#include "core/base/params.h"
+#include "core/sea/sea_state.h"
 
 namespace ahc {
 
@@ -172,4 +172,4 @@ double RemoteHeave(double heave, double roll, double pitch, const std::array<dou
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_VESSEL_MOTION_H_
+#endif  // AHC_CORE_SEA_VESSEL_MOTION_H_

@@ -1,9 +1,9 @@
-#include "core/water.h"
+#include "core/sea/water.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/sea_state.h"
+#include "core/sea/sea_state.h"
 
 namespace ahc {
 namespace {

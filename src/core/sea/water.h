@@ -10,14 +10,14 @@
 // In the plane (WaveField): component i travels toward beta_i in the world (counter-clockwise
 // from +x), x above is its distance along that travel from the sea's reference point, and u
 // points along beta_i.
-#ifndef AHC_CORE_WATER_H_
-#define AHC_CORE_WATER_H_
+#ifndef AHC_CORE_SEA_WATER_H_
+#define AHC_CORE_SEA_WATER_H_
 
 #include <span>
 #include <vector>
 
-#include "core/params.h"
-#include "core/sea_state.h"
+#include "core/base/params.h"
+#include "core/sea/sea_state.h"
 
 namespace ahc {
 
@@ -105,4 +105,4 @@ class WaveField {
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_WATER_H_
+#endif  // AHC_CORE_SEA_WATER_H_

@@ -1,4 +1,4 @@
-#include "core/predictor.h"
+#include "core/sensing/predictor.h"
 
 #include <algorithm>
 #include <cmath>

@@ -28,8 +28,8 @@
 // the recent history, so its state is settled for the new model at once.
 // Prediction at horizon H: z(t + H) = exp(A_z H) z(t), so w, w', w'' come out together; the
 // forecast further on (Forecast(), for the controller's planner) runs the same modes on.
-#ifndef AHC_CORE_PREDICTOR_H_
-#define AHC_CORE_PREDICTOR_H_
+#ifndef AHC_CORE_SENSING_PREDICTOR_H_
+#define AHC_CORE_SENSING_PREDICTOR_H_
 
 #include <array>
 #include <complex>
@@ -41,7 +41,7 @@
 
 #include <Eigen/Core>
 
-#include "core/params.h"
+#include "core/base/params.h"
 
 namespace ahc {
 
@@ -300,4 +300,4 @@ PredictorScores ScorePredictors(const std::function<double(double)>& heave, doub
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_PREDICTOR_H_
+#endif  // AHC_CORE_SENSING_PREDICTOR_H_

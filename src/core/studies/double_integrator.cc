@@ -1,4 +1,4 @@
-#include "core/double_integrator.h"
+#include "core/studies/double_integrator.h"
 
 #include <IpStdCInterface.h>
 

@@ -2,8 +2,8 @@
 // (controller A, eq. 17-21, a constrained least-squares fit solved by Ipopt) against the
 // variable-structure controller (controller B, eq. 22-30), and the ideal constrained trajectory.
 //   x1' = x2, x2' = u;  x_d = sin(2 pi (t + 1/4));  x1 >= -0.95, x2 >= -6, u <= 38      (15)-(16)
-#ifndef AHC_CORE_DOUBLE_INTEGRATOR_H_
-#define AHC_CORE_DOUBLE_INTEGRATOR_H_
+#ifndef AHC_CORE_STUDIES_DOUBLE_INTEGRATOR_H_
+#define AHC_CORE_STUDIES_DOUBLE_INTEGRATOR_H_
 
 #include <vector>
 
@@ -64,4 +64,4 @@ double Sample(const Trajectory& tr, const std::vector<double>& values, double t)
 
 }  // namespace ahc::di
 
-#endif  // AHC_CORE_DOUBLE_INTEGRATOR_H_
+#endif  // AHC_CORE_STUDIES_DOUBLE_INTEGRATOR_H_

@@ -1,4 +1,4 @@
-#include "core/ideal.h"
+#include "core/studies/ideal.h"
 
 #include <cmath>
 #include <mutex>

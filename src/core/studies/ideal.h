@@ -6,8 +6,8 @@
 //        x_min <= x_i <= x_max,  v_min <= v_i <= v_max,  |a_i| <= a_max.
 // A sparse QP in (x, v, a), solved by Ipopt (a maintained interior-point solver; an independent
 // implementation from the controller's DAQP planner).
-#ifndef AHC_CORE_IDEAL_H_
-#define AHC_CORE_IDEAL_H_
+#ifndef AHC_CORE_STUDIES_IDEAL_H_
+#define AHC_CORE_STUDIES_IDEAL_H_
 
 #include <cstddef>
 #include <vector>
@@ -37,4 +37,4 @@ double HeaveReduction(const std::vector<double>& w, const std::vector<double>& x
 
 }  // namespace ahc
 
-#endif  // AHC_CORE_IDEAL_H_
+#endif  // AHC_CORE_STUDIES_IDEAL_H_
