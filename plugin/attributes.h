@@ -9,19 +9,19 @@
 #include <string_view>
 #include <vector>
 
-#include "src/core/rope/cable.h"
-#include "src/core/control/controller.h"
-#include "src/core/hydraulics/friction.h"
-#include "src/core/control/faults.h"
-#include "src/core/sea/hydrodynamics.h"
-#include "src/core/hydraulics/hydraulics.h"
 #include "src/core/base/params.h"
-#include "src/core/sensing/predictor.h"
+#include "src/core/control/controller.h"
+#include "src/core/control/faults.h"
+#include "src/core/hydraulics/friction.h"
+#include "src/core/hydraulics/hydraulics.h"
+#include "src/core/rope/cable.h"
+#include "src/core/rope/winch.h"
+#include "src/core/rope/wire_rope.h"
+#include "src/core/sea/hydrodynamics.h"
 #include "src/core/sea/sea_state.h"
 #include "src/core/sea/vessel_motion.h"
 #include "src/core/sea/water.h"
-#include "src/core/rope/winch.h"
-#include "src/core/rope/wire_rope.h"
+#include "src/core/sensing/predictor.h"
 
 namespace ahc::plugin {
 

@@ -9,8 +9,8 @@
 #include <mujoco/mjplugin.h>
 
 #include "plugin/cable/cable.h"
-#include "plugin/config.h"
 #include "plugin/cable/rope.h"
+#include "plugin/config.h"
 #include "plugin/control/controller.h"
 #include "plugin/hydraulics/cylinder.h"
 #include "plugin/hydraulics/cylinder_sensor.h"

@@ -15,8 +15,8 @@
 
 #include "src/app/model.h"
 #include "src/core/base/params.h"
-#include "src/core/sensing/predictor.h"
 #include "src/core/sea/sea_state.h"
+#include "src/core/sensing/predictor.h"
 
 extern "C" {
 void* __libc_malloc(size_t size);

@@ -11,8 +11,8 @@
 
 #include "src/app/campaign.h"
 #include "src/app/model.h"
-#include "src/core/sensing/predictor.h"
 #include "src/core/sea/sea_state.h"
+#include "src/core/sensing/predictor.h"
 #include "tests/rope_column.h"
 
 int main() {

@@ -14,13 +14,13 @@
 
 #include "tests/test_util.h"
 
-#include "core/rope/cable.h"
-#include "core/control/controller.h"
 #include "core/base/params.h"
+#include "core/control/controller.h"
 #include "core/control/planner.h"
+#include "core/control/valve_gain.h"
+#include "core/rope/cable.h"
 #include "core/sea/sea_state.h"
 #include "core/sea/spectrum.h"
-#include "core/control/valve_gain.h"
 
 namespace ahc {
 namespace {

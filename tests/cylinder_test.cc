@@ -14,9 +14,9 @@
 
 #include "src/app/metrics.h"
 #include "src/app/model.h"
-#include "tests/mujoco_test_util.h"
 #include "src/app/params_cmd.h"
 #include "src/core/hydraulics/hydraulics.h"
+#include "tests/mujoco_test_util.h"
 
 namespace ahc::app {
 namespace {

@@ -9,9 +9,9 @@
 
 #include "tests/test_util.h"
 
+#include "core/base/params.h"
 #include "core/hydraulics/friction.h"
 #include "core/hydraulics/hydraulics.h"
-#include "core/base/params.h"
 
 namespace ahc {
 namespace {

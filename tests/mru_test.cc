@@ -11,8 +11,8 @@
 
 #include "src/app/metrics.h"
 #include "src/app/model.h"
-#include "tests/mujoco_test_util.h"
 #include "src/core/studies/ideal.h"
+#include "tests/mujoco_test_util.h"
 
 namespace ahc::app {
 namespace {

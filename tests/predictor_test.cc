@@ -13,8 +13,8 @@
 #include <gtest/gtest.h>
 
 #include "core/base/params.h"
-#include "core/sensing/predictor.h"
 #include "core/sea/sea_state.h"
+#include "core/sensing/predictor.h"
 
 namespace ahc {
 namespace {

@@ -13,8 +13,8 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
-#include "src/app/metrics.h"
 #include "plugin/config.h"
+#include "src/app/metrics.h"
 #include "src/app/model.h"
 #include "src/app/roles.h"
 #include "src/app/runner.h"

@@ -45,8 +45,8 @@
 
 #include <mujoco/mujoco.h>
 
-#include "src/core/sea/water.h"
 #include "src/core/rope/wire_rope.h"
+#include "src/core/sea/water.h"
 
 namespace ahc::plugin {
 

@@ -40,10 +40,10 @@
 
 #include <mujoco/mujoco.h>
 
-#include "src/core/control/controller.h"
-#include "src/core/sensing/predictor.h"
 #include "src/core/base/state_fields.h"
+#include "src/core/control/controller.h"
 #include "src/core/sea/vessel_motion.h"
+#include "src/core/sensing/predictor.h"
 
 namespace ahc::plugin {
 

@@ -9,8 +9,8 @@
 #include "plugin/attributes.h"
 #include "plugin/cable/cable.h"
 #include "plugin/cable/rope.h"
-#include "plugin/control/controller.h"
 #include "plugin/config.h"
+#include "plugin/control/controller.h"
 #include "plugin/lifecycle.h"
 
 namespace ahc::plugin {

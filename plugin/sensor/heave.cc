@@ -6,8 +6,8 @@
 #include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "plugin/lifecycle.h"
-#include "src/core/sea/vessel_motion.h"
 #include "src/core/base/params.h"
+#include "src/core/sea/vessel_motion.h"
 
 namespace ahc::plugin {
 namespace {

@@ -38,9 +38,9 @@
 
 #include <mujoco/mujoco.h>
 
+#include "src/core/rope/wire_rope.h"
 #include "src/core/sea/hydrodynamics.h"
 #include "src/core/sea/water.h"
-#include "src/core/rope/wire_rope.h"
 
 namespace ahc::plugin {
 

@@ -22,8 +22,8 @@
 
 #include "src/app/case.h"
 #include "src/app/metrics.h"
-#include "src/app/output.h"
 #include "src/app/model.h"
+#include "src/app/output.h"
 #include "src/app/runner.h"
 #include "src/app/study.h"
 #include "src/app/version.h"

@@ -8,8 +8,8 @@
 #include "plugin/config.h"
 #include "src/app/metrics.h"
 #include "src/app/roles.h"
-#include "src/core/control/controller.h"
 #include "src/core/base/params.h"
+#include "src/core/control/controller.h"
 #include "src/core/sea/sea_state.h"
 
 namespace ahc::app {

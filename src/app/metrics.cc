@@ -7,12 +7,12 @@
 
 #include "plugin/config.h"
 #include "src/app/roles.h"
-#include "src/core/rope/cable.h"
+#include "src/core/base/params.h"
 #include "src/core/control/controller.h"
 #include "src/core/hydraulics/hydraulics.h"
-#include "src/core/studies/ideal.h"
-#include "src/core/base/params.h"
+#include "src/core/rope/cable.h"
 #include "src/core/rope/wire_rope.h"
+#include "src/core/studies/ideal.h"
 
 namespace ahc::app {
 namespace {

@@ -20,9 +20,9 @@
 #include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "src/core/base/params.h"
+#include "src/core/rope/wire_rope.h"
 #include "src/core/sea/hydrodynamics.h"
 #include "src/core/sea/water.h"
-#include "src/core/rope/wire_rope.h"
 
 extern char** environ;
 

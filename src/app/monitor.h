@@ -14,8 +14,8 @@
 #include <mujoco/mujoco.h>
 #include <nlohmann/json.hpp>
 
-#include "src/core/rope/cable.h"
 #include "src/core/base/validity.h"
+#include "src/core/rope/cable.h"
 
 namespace ahc::app {
 

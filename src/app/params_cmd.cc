@@ -10,8 +10,10 @@
 #include "plugin/attributes.h"
 #include "src/app/model.h"
 #include "src/app/scenario.h"
-#include "src/core/sea/hydrodynamics.h"
 #include "src/core/base/params.h"
+#include "src/core/rope/winch.h"
+#include "src/core/rope/wire_rope.h"
+#include "src/core/sea/hydrodynamics.h"
 #include "src/core/sea/water.h"
 
 namespace ahc::app {
@@ -122,6 +124,8 @@ std::string ScenarioTableMarkdown() {
     Row(md, "payload." + std::string(s.name), s);
   }
   for (const ParamSpec& s : ValidityParams::Specs()) Row(md, "monitor." + std::string(s.name), s);
+  for (const ParamSpec& s : WireRopeParams::Specs()) Row(md, "rope." + std::string(s.name), s);
+  for (const ParamSpec& s : WinchParams::Specs()) Row(md, "winch." + std::string(s.name), s);
   return md.str();
 }
 

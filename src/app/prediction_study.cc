@@ -9,8 +9,8 @@
 #include "src/app/output.h"
 #include "src/app/study.h"
 #include "src/core/base/params.h"
-#include "src/core/sensing/predictor.h"
 #include "src/core/sea/sea_state.h"
+#include "src/core/sensing/predictor.h"
 
 namespace ahc::app {
 

@@ -9,14 +9,14 @@
 #include "plugin/attributes.h"
 #include "plugin/config.h"
 #include "src/app/roles.h"
-#include "src/core/sea/hydrodynamics.h"
 #include "src/core/base/params.h"
-#include "src/core/sensing/predictor.h"
+#include "src/core/rope/winch.h"
+#include "src/core/rope/wire_rope.h"
+#include "src/core/sea/hydrodynamics.h"
 #include "src/core/sea/sea_state.h"
 #include "src/core/sea/vessel_motion.h"
 #include "src/core/sea/water.h"
-#include "src/core/rope/winch.h"
-#include "src/core/rope/wire_rope.h"
+#include "src/core/sensing/predictor.h"
 
 namespace ahc::app {
 namespace {

@@ -23,8 +23,8 @@
 #include "src/app/resolved.h"
 #include "src/app/roles.h"
 #include "src/app/version.h"
-#include "src/core/control/controller.h"
 #include "src/core/base/params.h"
+#include "src/core/control/controller.h"
 #include "src/core/sea/sea_state.h"
 
 

@@ -12,11 +12,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "src/core/rope/winch.h"
+#include "src/core/rope/wire_rope.h"
 #include "src/core/sea/hydrodynamics.h"
-#include "src/core/studies/ideal.h"
 #include "src/core/sea/sea_state.h"
 #include "src/core/sea/vessel_motion.h"
 #include "src/core/sea/water.h"
+#include "src/core/studies/ideal.h"
 
 namespace ahc::app {
 namespace {
@@ -75,22 +77,6 @@ constexpr ParamSpec kScenarioSpecs[] = {
     Real("rope.length", "m", 1000.0, 1.0, 20000.0,
          "paid-out (unstretched) length of an ahc.rope below the sheave (when given; otherwise "
          "the model's): the payload is placed where it hangs at rest on that length"),
-    Integer("rope.segments", 50, 1, 1000, "hanging segments of the ahc.rope (when given)"),
-    Real("rope.diameter", "m", 0.025, 0.004, 0.2, "ahc.rope diameter (when given)"),
-    Real("rope.ea", "N", 0.0, 0.0, 1.0e11, "ahc.rope EA (when given; 0: from the diameter)"),
-    Real("rope.mass_per_length", "kg/m", 0.0, 0.0, 1000.0,
-         "ahc.rope mass per length (when given; 0: from the diameter)"),
-    Real("rope.mbl", "N", 0.0, 0.0, 1.0e9,
-         "ahc.rope minimum breaking load (when given; 0: from the diameter)"),
-    Real("rope.damping_ratio", "1", 0.05, 0.0, 0.5,
-         "ahc.rope damping ratio of the fundamental axial mode (when given)"),
-    Real("rope.max_ratio", "1", 4.0, 1.0, 1e9,
-         "ahc.rope: how far a given ea, mass_per_length or mbl may be from the diameter's wire "
-         "rope value, either way (when given)"),
-    Real("winch.speed", "m/s", 0.0, -5.0, 5.0, "ahc.winch line speed, + pays out (when given)"),
-    Real("winch.start", "s", 0.0, 0.0, 1.0e6, "when the winch starts"),
-    Real("winch.stop_length", "m", 0.0, 0.0, 20000.0, "paid-out length where the winch stops"),
-    Real("winch.acceleration", "m/s^2", 0.2, 0.001, 10.0, "the winch's acceleration limit"),
     Choice("valve.kind", "none", "none|constant|sine|square",
            "open-loop valve command of the ahc.cylinder actuator (none: centred)"),
     Real("valve.offset", "1", 0.0, -1.0, 1.0, "valve command: constant part"),
@@ -198,6 +184,8 @@ std::string KnownKeys() {
     known += ", payload." + std::string(s.name);
   }
   for (const ParamSpec& s : ValidityParams::Specs()) known += ", monitor." + std::string(s.name);
+  for (const ParamSpec& s : WireRopeParams::Specs()) known += ", rope." + std::string(s.name);
+  for (const ParamSpec& s : WinchParams::Specs()) known += ", winch." + std::string(s.name);
   return known;
 }
 
@@ -229,6 +217,12 @@ const ParamSpec* FindScenarioKey(std::string_view key) {
   }
   if (key.rfind("monitor.", 0) == 0) {
     if (const ParamSpec* s = find(ValidityParams::Specs(), key.substr(8))) return s;
+  }
+  if (key.rfind("rope.", 0) == 0) {
+    if (const ParamSpec* s = find(WireRopeParams::Specs(), key.substr(5))) return s;
+  }
+  if (key.rfind("winch.", 0) == 0) {
+    if (const ParamSpec* s = find(WinchParams::Specs(), key.substr(6))) return s;
   }
   return find(kScenarioSpecs, key);
 }
@@ -357,15 +351,6 @@ void ReadOverrides(const ParamSet& top, bool off_by_override, Scenario* s) {
   }
   if (top.IsSet("payload.mass")) s->payload.emplace_back("mass", top.ValueText("payload.mass"));
   if (top.IsSet("rope.length")) s->rope.emplace_back("length", top.ValueText("rope.length"));
-  for (const char* key :
-       {"segments", "diameter", "ea", "mass_per_length", "mbl", "damping_ratio", "max_ratio"}) {
-    const std::string name = std::string("rope.") + key;
-    if (top.IsSet(name)) s->rope.emplace_back(key, top.ValueText(name));
-  }
-  for (const char* key : {"speed", "start", "stop_length", "acceleration"}) {
-    const std::string name = std::string("winch.") + key;
-    if (top.IsSet(name)) s->winch.emplace_back(key, top.ValueText(name));
-  }
   // fault.*: the plant's own faults on the cylinder, the MRU's and the tension signal's on the
   // controller (which measures through them).
   const std::string& fault = top.Text("fault.kind");
@@ -486,6 +471,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   ParamSet hydro(PayloadHydroParams::Specs(), "payload.");
   ParamSet vessel(VesselMotionParams::Specs(), "vessel.");
   ParamSet monitor(ValidityParams::Specs(), "monitor.");
+  // rope.* and winch.*: the ahc.rope's and ahc.winch's own attributes (when given; otherwise
+  // the model's), declared once in the core.
+  ParamSet rope(WireRopeParams::Specs(), "rope.");
+  ParamSet winch(WinchParams::Specs(), "winch.");
   bool off_by_override = false;
   std::set<std::string> set_keys;  // the keys the overrides give
   for (const std::string& o : overrides) {
@@ -503,6 +492,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
       water.Set(key.substr(4), value);
     } else if (key.rfind("payload.", 0) == 0 && hydro.Has(key.substr(8))) {
       hydro.Set(key.substr(8), value);
+    } else if (key.rfind("rope.", 0) == 0 && rope.Has(key.substr(5))) {
+      rope.Set(key.substr(5), value);
+    } else if (key.rfind("winch.", 0) == 0 && winch.Has(key.substr(6))) {
+      winch.Set(key.substr(6), value);
     } else if (top.Has(key)) {
       top.Set(key, value);
     } else {
@@ -532,6 +525,16 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   s.monitor = ValidityParams::From(monitor);
   for (const ParamSpec& spec : ValidityParams::Specs()) {
     s.monitor_text.emplace_back(std::string(spec.name), monitor.ValueText(spec.name));
+  }
+  for (const ParamSpec& spec : WireRopeParams::Specs()) {
+    if (rope.IsSet(spec.name)) {
+      s.rope.emplace_back(std::string(spec.name), rope.ValueText(spec.name));
+    }
+  }
+  for (const ParamSpec& spec : WinchParams::Specs()) {
+    if (winch.IsSet(spec.name)) {
+      s.winch.emplace_back(std::string(spec.name), winch.ValueText(spec.name));
+    }
   }
   for (const ParamSet* set : {&water, &hydro}) {
     for (const ParamSpec& spec : set == &water ? WaterParams::Specs()

@@ -20,9 +20,9 @@
 #include "src/app/output.h"
 #include "src/app/roles.h"
 #include "src/app/study.h"
+#include "src/core/base/params.h"
 #include "src/core/rope/fatigue.h"
 #include "src/core/sea/hydrodynamics.h"
-#include "src/core/base/params.h"
 #include "src/core/sea/sea_state.h"
 
 namespace ahc::app {

@@ -11,9 +11,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "src/core/studies/double_integrator.h"
 #include "src/app/output.h"
 #include "src/core/base/params.h"
+#include "src/core/studies/double_integrator.h"
 
 
 

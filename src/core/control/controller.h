@@ -57,10 +57,10 @@
 #include <span>
 #include <string>
 
-#include "core/control/faults.h"
 #include "core/base/params.h"
-#include "core/control/planner.h"
 #include "core/base/state_fields.h"
+#include "core/control/faults.h"
+#include "core/control/planner.h"
 #include "core/control/valve_gain.h"
 
 namespace ahc {

@@ -30,9 +30,9 @@
 
 #include <Eigen/Core>
 
-#include "core/hydraulics/friction.h"
 #include "core/base/params.h"
 #include "core/base/state_fields.h"
+#include "core/hydraulics/friction.h"
 
 namespace ahc {
 

@@ -42,8 +42,8 @@
 
 #include <Eigen/Core>
 
-#include "core/sea/hydrodynamics.h"
 #include "core/base/params.h"
+#include "core/sea/hydrodynamics.h"
 #include "core/sea/water.h"
 
 namespace ahc {
