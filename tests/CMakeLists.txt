@@ -60,6 +60,8 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   ahc_python_test(Python.SimulationError tests/python/test_failure.py)
   ahc_python_test(Python.BadInputs tests/python/test_bad_inputs.py)
   ahc_python_test(Python.RolesInARenamedScene tests/python/test_roles.py)
+  ahc_python_test(Python.PaperMapIsTrue tests/python/test_paper_map.py)
+  ahc_python_test(Python.DocLinksResolve tests/python/test_doc_links.py)
   # The viewers need a display: a virtual one (Debian's xvfb; scripts/bootstrap installs it).
   add_test(NAME Python.Viewer COMMAND xvfb-run -a -s "-screen 0 1920x1080x24"
            ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tests/python/test_viewer.py)
