@@ -1,7 +1,7 @@
 <!--
   Full-scale active heave compensator: a 50 t payload under the side A-frame of a 130 m offshore
   construction vessel, moving in six degrees of freedom. The same plugins as the rig
-  (models/ahc_scene.xml); only parameters and geometry differ (README, "The full-scale scene").
+  (models/ahc_scene.xml); only parameters and geometry differ (docs/full_scale.md).
 
   World frame: z up, z = 0 at mean sea level. Vessel frame: x forward, y to port, z up, origin at
   the RAO reference point (midships, on the waterline). The vessel body has a free joint that

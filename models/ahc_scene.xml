@@ -44,7 +44,7 @@
       </instance>
     </plugin>
     <plugin plugin="ahc.cylinder">
-      <!-- The plant. Sizing (README, "Hydraulic sizing"): 90/63 mm cylinder, 21 MPa supply,
+      <!-- The plant. Sizing (docs/hydraulics.md, "Hydraulic sizing"): 90/63 mm cylinder, 21 MPa supply,
            40 L/min @ 70 bar servo valve; holds the payload at p_cap = 13.46 MPa (0.64 p_s). -->
       <instance name="cylinder">
         <config key="bore_diameter" value="0.09"/>
@@ -55,7 +55,7 @@
         <config key="valve_rated_flow" value="6.6667e-4"/>
         <!-- port reliefs at 25 MPa (19 % over supply): lowering an overrunning load through the
              4-way valve raises the cap pressure to p_t + (A_cap/A_rod)^2 (p_s - p_rod); at 21.5 MPa
-             the reliefs would open lowering anything above 4.2 t (README, "Hydraulic sizing") -->
+             the reliefs would open lowering anything above 4.2 t (docs/hydraulics.md, "Hydraulic sizing") -->
         <config key="relief_pressure" value="25e6"/>
         <!-- initial_cap_pressure is derived: A_cap p_cap - A_rod p_rod = 2 T + m_rod g (82.40 kN) -->
         <config key="initial_rod_pressure" value="1e6"/>

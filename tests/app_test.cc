@@ -442,12 +442,12 @@ TEST(Params, ReadmeTablesAreGeneratedFromTheDeclarations) {
                     "<!-- END ATTRIBUTE TABLES -->"),
             AttributeTablesMarkdown())
       << "regenerate with: build/bin/ahc params --markdown";
-  EXPECT_EQ(Between(Slurp(kSource + "/README.md"),
+  EXPECT_EQ(Between(Slurp(kSource + "/docs/scenarios.md"),
                     "<!-- BEGIN SCENARIO KEYS (ahc params --scenario-markdown) -->\n",
                     "<!-- END SCENARIO KEYS -->"),
             ScenarioTableMarkdown())
       << "regenerate with: build/bin/ahc params --scenario-markdown";
-  EXPECT_EQ(Between(Slurp(kSource + "/README.md"),
+  EXPECT_EQ(Between(Slurp(kSource + "/docs/campaigns.md"),
                     "<!-- BEGIN CAMPAIGN KEYS (ahc params --campaign-markdown) -->\n",
                     "<!-- END CAMPAIGN KEYS -->"),
             CampaignTableMarkdown())

@@ -26,7 +26,7 @@
 
 namespace ahc::app {
 
-// The campaign file's scalar keys, declared once (README table: ahc params --campaign-markdown).
+// The campaign file's scalar keys, declared once (docs/campaigns.md table: ahc params --campaign-markdown).
 std::span<const ParamSpec> CampaignSpecs();
 
 struct Criterion {

@@ -1,4 +1,4 @@
-// `ahc params`: resolved plugin parameters of a model, and the README attribute tables.
+// `ahc params`: resolved plugin parameters of a model, and the generated key tables.
 #ifndef AHC_APP_PARAMS_CMD_H_
 #define AHC_APP_PARAMS_CMD_H_
 
@@ -16,7 +16,7 @@ nlohmann::json ResolvedParams(const std::string& model_path);
 std::string AttributeTablesMarkdown();
 // Markdown table of the scenario keys (key | unit | default | range | meaning).
 std::string ScenarioTableMarkdown();
-// The campaign file's keys (README, campaigns).
+// The campaign file's keys (docs/campaigns.md).
 std::string CampaignTableMarkdown();
 
 }  // namespace ahc::app

@@ -1,5 +1,6 @@
 """Every relative link in the README, plugin/README.md and docs/ resolves to a file of the tree
-(a #fragment aside); links to the web are not fetched."""
+(a #fragment aside; links to the web are not fetched), and the README stays short (at most 300
+lines: the rest lives in docs/)."""
 import glob
 import os
 import re
@@ -20,3 +21,6 @@ for page in pages:
             broken.append(f"{os.path.relpath(page, root)}: {target}")
 print(f"{len(pages)} pages, {links} relative links, broken: {broken}")
 assert not broken, broken
+readme = open(pages[0], encoding="utf-8").read().count("\n")
+print(f"README.md: {readme} lines")
+assert readme <= 300, readme
