@@ -501,6 +501,115 @@ TEST(Hydro, WavesAtThePayloadLagByItsOffsetAlongTheirTravel) {
   }
 }
 
+// The column in a uniform current of `speed` [m/s] toward +x, after `settle` s: the hook's and the
+// exit point's positions [m].
+struct CurrentColumn {
+  Vec3 hook, top, last_node;
+  double moved;  // the hook's horizontal travel over the last 20 s [m]
+  double mean_offset;  // the exit point's x less the hook's, over the last 45 s (a swing) [m]
+};
+CurrentColumn InCurrent(double length, int segments, double speed, double settle) {
+  Column c;
+  c.length = length;
+  c.segments = segments;
+  c.water =
+      StillWater("<config key=\"current_speed\" value=\"" + std::to_string(speed) + "\"/>");
+  ModelPtr model = LoadColumn(c);
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  const int hook = mj_name2id(m, mjOBJ_SITE, "hook"), exit = mj_name2id(m, mjOBJ_SITE, "exit");
+  const int rope = mj_name2id(m, mjOBJ_PLUGIN, "rope");
+  double earlier = 0, offset_sum = 0;
+  long offsets = 0;
+  while (d->time < settle) {
+    mj_step(m, d);
+    if (std::abs(d->time - (settle - 20)) < 0.5 * m->opt.timestep) earlier = d->site_xpos[3 * hook];
+    if (d->time > settle - 45) {
+      offset_sum += d->site_xpos[3 * exit] - d->site_xpos[3 * hook];
+      ++offsets;
+    }
+  }
+  CurrentColumn out;
+  out.mean_offset = offset_sum / offsets;
+  out.hook = Vec3(d->site_xpos[3 * hook], d->site_xpos[3 * hook + 1], d->site_xpos[3 * hook + 2]);
+  out.top = Vec3(d->site_xpos[3 * exit], d->site_xpos[3 * exit + 1], d->site_xpos[3 * exit + 2]);
+  const mjtNum* nodes = d->plugin_state + m->plugin_stateadr[rope];
+  const int last = segments - 2;
+  out.last_node = Vec3(nodes[3 * last], nodes[3 * last + 1], nodes[3 * last + 2]);
+  out.moved = std::abs(out.hook.x() - earlier);
+  return out;
+}
+
+// A payload in a uniform current (0.5 and 1 m/s) on 30 m of rope settles with the bottom segment
+// at the angle of its own statics: tan(theta) = D / W, the payload's drag 0.5 rho C_D (height x
+// side) U^2 (DNV-RP-H103, the defaults: C_D 2.5, 1.2 m x 2 m) over its weight in water and the
+// hook half segment's, within 2 %.
+TEST(Hydro, PayloadInACurrentSettlesAtTheDragAngle) {
+  const int segments = 20;
+  const double length = 30, l = length / segments;
+  for (double speed : {0.5, 1.0}) {
+    const CurrentColumn r = InCurrent(length, segments, speed, 80);
+    const Vec3 up = r.last_node - r.hook;
+    const double angle = std::atan2(up.head<2>().norm(), up.z());
+    const double drag = 0.5 * kRho * kCd * kHeight * std::sqrt(kArea) * speed * speed;
+    const double weight =
+        (kPayload - kRho * kVolume) * kG + 0.5 * kMu * l * kG * (1 - kRho / kSteelDensity);
+    const double expected = std::atan(drag / weight);
+    std::printf("current %.1f m/s: bottom segment %.4f deg from vertical (upstream: %s), statics "
+                "atan(D / W) = %.4f deg (%+.2f %%); hook moved %.1e m in the last 20 s\n", speed,
+                angle * 180 / kPi, up.x() < 0 ? "yes" : "no", expected * 180 / kPi,
+                100 * (angle / expected - 1), r.moved);
+    EXPECT_LT(up.x(), 0);  // the rope leans upstream from the hook
+    EXPECT_NEAR(angle, expected, 0.02 * expected);
+  }
+}
+
+// The cable equations in a uniform current, solved independently from the hook up: the tension
+// vector T(s) and position r(s) along the unstretched length s, dT/ds = -(1 + |T|/EA) f(T),
+// dr/ds = (1 + |T|/EA) T/|T|, f = the weight in water and the Morison drag on the current's
+// normal and tangential parts (C_Dn on d, C_Dt on pi d), from T(0) = (-D, W) at the payload
+// (RK4, 20 000 steps). Returns the top's horizontal offset from the hook [m].
+double CableOffset(double length, double speed) {
+  const double w = kMu * kG * (1 - kRho / kSteelDensity);
+  const double drag = 0.5 * kRho * kCd * kHeight * std::sqrt(kArea) * speed * speed;
+  const double cdn = 0.5 * kRho * 1.2 * 0.025, cdt = 0.5 * kRho * 0.01 * kPi * 0.025;
+  using V4 = Eigen::Vector4d;  // Tx, Tz, x, z
+  auto f = [&](const V4& y) {
+    const Eigen::Vector2d t(y(0), y(1));
+    const double tension = t.norm(), stretch = 1 + tension / kEa;
+    const Eigen::Vector2d tan = t / tension, u(speed, 0);
+    const Eigen::Vector2d ut = u.dot(tan) * tan, un = u - ut;
+    const Eigen::Vector2d load =
+        Eigen::Vector2d(0, -w) + cdn * un.norm() * un + cdt * ut.norm() * ut;
+    V4 dy;
+    dy << -stretch * load, stretch * tan;
+    return dy;
+  };
+  V4 y(-drag, (kPayload - kRho * kVolume) * kG, 0, 0);
+  const int n = 20000;
+  const double h = length / n;
+  for (int i = 0; i < n; ++i) {
+    const V4 k1 = f(y), k2 = f(y + 0.5 * h * k1), k3 = f(y + 0.5 * h * k2), k4 = f(y + h * k3);
+    y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return y(2);
+}
+
+// The rope's shape in a uniform current at 500 m (0.3 and 0.5 m/s, 100 segments): the exit
+// point's horizontal offset from the hook, averaged over the last 45 s (about a swing of the
+// slowly settling pendulum) after 400 s, matches the cable equations' within 2 %.
+TEST(Hydro, RopeInACurrentMatchesTheCableEquations) {
+  for (double speed : {0.3, 0.5}) {
+    const CurrentColumn r = InCurrent(500, 100, speed, 400);
+    const double offset = r.mean_offset, expected = CableOffset(500, speed);
+    std::printf("500 m in %.1f m/s: top %.3f m upstream of the hook, cable equations %.3f m "
+                "(%+.2f %%); hook moved %.1e m in the last 20 s\n", speed, -offset, -expected,
+                100 * (offset / expected - 1), r.moved);
+    EXPECT_NEAR(offset, expected, 0.02 * std::abs(expected));
+  }
+}
+
 // Bad ahc.water input is refused by name, with the value and the range or the rule.
 TEST(Hydro, BadInputIsRefusedByName) {
   auto error = [](const std::string& water, const std::string& edit_from = "",
@@ -520,6 +629,9 @@ TEST(Hydro, BadInputIsRefusedByName) {
                                    "<inertial pos=\"0 0 0.3\" mass=\"4000\"");
   const std::string floats = error(StillWater("<config key=\"volume\" value=\"5\"/>"));
   const std::string seabed = error(StillWater("<config key=\"water_depth\" value=\"20\"/>"));
+  const std::string profile = error(StillWater("<config key=\"current_speed\" value=\"1\"/>"
+                                               "<config key=\"current_profile\" value=\"linear\"/>"));
+  const std::string fast = error(StillWater("<config key=\"current_speed\" value=\"6\"/>"));
   // A winch that would lower it through the seabed.
   Column deep;
   deep.length = 50;
@@ -547,6 +659,9 @@ TEST(Hydro, BadInputIsRefusedByName) {
            {seabed, "ahc.water attribute water_depth = 20 m: the payload \"payload\" hangs with "
                     "its bottom 51"},
            {through, "stop_length = 90 m: the payload's bottom would stop 91"},
+           {profile, "ahc.water attribute current_profile = linear: runs to the seabed, so needs "
+                     "ahc.water attribute water_depth > 0"},
+           {fast, "ahc.water attribute current_speed = \"6\": out of range; allowed: [0, 5]"},
            {order, "must be declared after the ahc.rope instance \"rope\""}}) {
     std::printf("%s\n", e.c_str());
     EXPECT_NE(e.find(want), std::string::npos) << e;

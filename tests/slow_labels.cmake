@@ -21,6 +21,7 @@ set(ahc_slow_tests
   Campaign.ResumesAfterAKillByteIdentically
   Rope.CompensatesAtDepth
   Rope.LoweringStudyWritesItsTable
+  Hydro.RopeInACurrentMatchesTheCableEquations
   SeaState.HeavePhasorsStayWithinANanometreOverThreeHours
   Cli.BenchJsonHasEveryKey
   Fault.HardwareFaultsAreDetectedAndEndInTheSafeState

@@ -209,6 +209,7 @@ VesselSea Vessel::SeaOf(const mjModel* m, int instance) {
   VesselSea out;
   out.components = sea.SurfaceComponents();
   out.ramp = sea.params().ramp;
+  out.heading = heading;
   out.frame = {heading + sea.params().direction, m->body_pos[3 * body], m->body_pos[3 * body + 1]};
   return out;
 }

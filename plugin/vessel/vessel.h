@@ -39,6 +39,7 @@ namespace ahc::plugin {
 struct VesselSea {
   std::vector<WaveComponent> components;
   double ramp = 0;
+  double heading = 0;  // of the vessel's x axis (the bow) from the world's [rad]
   WaveFrame frame;
 };
 

@@ -24,7 +24,9 @@ bool Is(const mjModel* m, int instance, const char* name) {
 
 RopeWater WaterSetup::ForRope(double mu) const {
   if (!present()) return {};
-  return RopeWater::In(water.density, g, mu);
+  RopeWater out = RopeWater::In(water.density, g, mu);
+  out.current = current;
+  return out;
 }
 
 double WaterSetup::StillSubmerged(double centre_z) const {
@@ -57,6 +59,7 @@ WaterSetup Water::Of(const mjModel* m) {
     w.payload_body = RequireId(m, mjOBJ_BODY, map.Text("payload"),
                                std::string(kName) + " attribute 'payload'");
   }
+  double heading = 0, ramp = 0;  // without a sea: world axes, no start-up ramp
   if (!map.Text("sea").empty()) {
     const std::string attr = std::string(kName) + " attribute 'sea'";
     const int sea = RequireId(m, mjOBJ_PLUGIN, map.Text("sea"), attr);
@@ -65,7 +68,10 @@ WaterSetup Water::Of(const mjModel* m) {
     }
     const VesselSea surface = Vessel::SeaOf(m, sea);
     w.waves = WaveField(surface.components, w.water.depth, w.g, surface.ramp, surface.frame);
+    heading = surface.heading;
+    ramp = surface.ramp;
   }
+  w.current = w.water.Current(heading, ramp);
   return w;
 }
 
@@ -124,9 +130,9 @@ void Water::Compute(const mjModel* m, mjData* d, int instance, int capability) c
       const Vec3 velocity(d->qvel[dof_], d->qvel[dof_ + 1], d->qvel[dof_ + 2]);
       const WaveField::Phases& phases =
           setup_.waves.Prepare(centre.x(), centre.y(), d->time, &phases_);
-      const PayloadLoads loads = PayloadHydrodynamics(setup_.payload, setup_.water.density,
-                                                      setup_.g, setup_.waves, phases, centre,
-                                                      velocity);
+      const PayloadLoads loads =
+          PayloadHydrodynamics(setup_.payload, setup_.water.density, setup_.g, setup_.waves,
+                               phases, centre, velocity, setup_.current);
       const WaterKinematics k = setup_.waves.At(phases, centre.x(), centre.y(), centre.z());
       last_.w = k.w;
       last_.w_dot = k.w_dot;

@@ -51,6 +51,7 @@ struct WaterSetup {
   PayloadHydroParams payload;
   int payload_body = -1;  // -1: none
   WaveField waves;
+  WaterCurrent current;  // in the world (the vessel's heading and ramp applied)
   double g = 0;
   bool present() const { return instance >= 0; }
   RopeWater ForRope(double mass_per_length) const;

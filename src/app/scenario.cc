@@ -523,6 +523,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& base_dir
   ReadSea(sea, base_dir, set_keys, &s);
   ReadVessel(vessel, base_dir, &s);
   s.monitor = ValidityParams::From(monitor);
+  WaterParams::From(water);  // its cross-key rules, by the scenario's key names
   for (const ParamSpec& spec : ValidityParams::Specs()) {
     s.monitor_text.emplace_back(std::string(spec.name), monitor.ValueText(spec.name));
   }

@@ -369,9 +369,11 @@ void WireRope::WaterLoads(const double* state, const RopeEnds& e, const WaveFiel
     const Vec3 along = (pos(i + 1) - pos(i - 1)).normalized();
     // The material at node i slides down through it at the paid-out rate less the node's share.
     const Vec3 material = v + e.paid_out_rate * (1.0 - double(i) / p_.segments) * along;
+    double cu, cv;
+    water_.current.At(p.z() - water_.surface, phases.t, &cu, &cv);
     const RopePieceLoad load =
         RopeMorison(water_.density, p_.diameter, p_.normal_drag, p_.tangential_drag, now.l, wet,
-                    along, Vec3(k.u, k.v, k.w) - material);
+                    along, Vec3(k.u + cu, k.v + cv, k.w) - material);
     force[i - 1] += load.force;
     damping[i - 1] = load.damping;
   }

@@ -105,6 +105,7 @@ struct RopeWater {
   double buoyancy = 0;  // rho g mu / rho_steel [N/m]
   double surface = 0;   // [m]
   double density = 0;   // rho [kg/m^3] (drag)
+  WaterCurrent current;  // steady, on the drag
   // A steel rope of mass mu per length in water of density rho: the steel's volume is mu / 7850
   // per length (the water fills the strands' voids).
   static RopeWater In(double rho, double g, double mu) {

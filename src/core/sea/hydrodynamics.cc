@@ -55,7 +55,8 @@ double PayloadHydroParams::SideArea() const { return height * std::sqrt(area); }
 
 PayloadLoads PayloadHydrodynamics(const PayloadHydroParams& p, double rho, double g,
                                   const WaveField& waves, const WaveField::Phases& phases,
-                                  const Vec3& centre, const Vec3& velocity) {
+                                  const Vec3& centre, const Vec3& velocity,
+                                  const WaterCurrent& current) {
   PayloadLoads out;
   const double bottom = centre.z() - 0.5 * p.height;
   out.eta = waves.Elevation(phases, centre.x(), centre.y());
@@ -72,7 +73,9 @@ PayloadLoads PayloadHydrodynamics(const PayloadHydroParams& p, double rho, doubl
   const double wr = k.w - velocity.z();
   out.relative_velocity = wr;
   out.drag.z() = 0.5 * rho * p.drag_coefficient * p.area * s * std::abs(wr) * wr;
-  const double ur = k.u - velocity.x(), vr = k.v - velocity.y();
+  double cu, cv;
+  current.At(bottom + 0.5 * zeta, phases.t, &cu, &cv);
+  const double ur = k.u + cu - velocity.x(), vr = k.v + cv - velocity.y();
   const double side = 0.5 * rho * p.drag_coefficient * p.SideArea() * s;
   out.drag.x() = side * std::abs(ur) * ur;
   out.drag.y() = side * std::abs(vr) * vr;

@@ -63,10 +63,12 @@ struct PayloadLoads {
   Vec3 Force() const { return drag + Vec3(0, 0, buoyancy + inertia + slam); }
 };
 
-// `phases`: the waves prepared near the payload at the time of the loads (WaveField::Prepare).
+// `phases`: the waves prepared near the payload at the time of the loads (WaveField::Prepare);
+// `current`: the steady current, on the drag with the waves' velocity.
 PayloadLoads PayloadHydrodynamics(const PayloadHydroParams& p, double rho, double g,
                                   const WaveField& waves, const WaveField::Phases& phases,
-                                  const Vec3& centre, const Vec3& velocity);
+                                  const Vec3& centre, const Vec3& velocity,
+                                  const WaterCurrent& current = {});
 
 // The submerged fraction of a payload with its centre at height z in still water [1].
 double StillSubmerged(const PayloadHydroParams& p, double centre_z);

@@ -2,16 +2,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <string>
 
 #include "core/sea/sea_state.h"
 
 namespace ahc {
 namespace {
 
+constexpr double kPi = std::numbers::pi;
+
 constexpr ParamSpec kWaterSpecs[] = {
     Real("density", "kg/m^3", 1025.0, 900.0, 1100.0, "sea water density rho"),
     Real("water_depth", "m", 0.0, 0.0, 12000.0,
          "water depth h for the wave kinematics (0: deep water)"),
+    Real("current_speed", "m/s", 0.0, 0.0, 5.0,
+         "steady current at the surface (0: none), on the payload's and the rope's drag"),
+    Real("current_direction", "deg", 0.0, 0.0, 360.0,
+         "direction the current flows toward, vessel frame as sea.direction (0: toward the bow)"),
+    Choice("current_profile", "uniform", "uniform|linear|power",
+           "the current with depth, to the seabed (linear and power need water_depth > 0): "
+           "uniform; linear U0 (1 + z/h); power U0 ((h + z)/h)^current_exponent (DNV-RP-C205 "
+           "4.1.4)"),
+    Real("current_exponent", "1", 1.0 / 7.0, 0.01, 1.0,
+         "current_profile power: the exponent (1/7 for a tidal current)"),
 };
 
 }  // namespace
@@ -19,7 +33,47 @@ constexpr ParamSpec kWaterSpecs[] = {
 std::span<const ParamSpec> WaterParams::Specs() { return kWaterSpecs; }
 
 WaterParams WaterParams::From(const ParamSet& s) {
-  return {s.Real("density"), s.Real("water_depth")};
+  WaterParams p;
+  p.density = s.Real("density");
+  p.depth = s.Real("water_depth");
+  p.current_speed = s.Real("current_speed");
+  p.current_direction = s.Real("current_direction") * kPi / 180.0;
+  const std::string& profile = s.Text("current_profile");
+  p.current_profile = profile == "linear"  ? WaterCurrent::Profile::kLinear
+                      : profile == "power" ? WaterCurrent::Profile::kPower
+                                           : WaterCurrent::Profile::kUniform;
+  p.current_exponent = s.Real("current_exponent");
+  if (p.current_profile != WaterCurrent::Profile::kUniform && p.depth <= 0) {
+    FailConfig(s.prefix() + "current_profile = " + profile + ": runs to the seabed, so needs " +
+               s.prefix() + "water_depth > 0 (now 0: deep water); give the depth, or uniform");
+  }
+  return p;
+}
+
+WaterCurrent WaterParams::Current(double heading, double ramp) const {
+  WaterCurrent c;
+  c.speed = current_speed;
+  c.direction = heading + current_direction;
+  c.profile = current_profile;
+  c.exponent = current_exponent;
+  c.depth = depth;
+  c.ramp = ramp;
+  return c;
+}
+
+void WaterCurrent::At(double z, double t, double* u, double* v) const {
+  *u = *v = 0;
+  if (speed <= 0) return;
+  const double zc = std::min(z, 0.0);
+  double factor = 1;
+  if (profile != Profile::kUniform) {
+    const double above = std::clamp((depth + zc) / depth, 0.0, 1.0);  // 0 at the seabed
+    factor = profile == Profile::kLinear ? above : std::pow(above, exponent);
+  }
+  double r, rd, rdd;
+  SeaRamp(t, ramp, &r, &rd, &rdd);
+  *u = r * factor * speed * std::cos(direction);
+  *v = r * factor * speed * std::sin(direction);
 }
 
 double WaveNumber(double omega, double depth, double g) {

@@ -21,11 +21,32 @@
 
 namespace ahc {
 
+// A steady current (DNV-RP-C205 4.1): speed U0 at the surface toward `direction` [rad, world,
+// counter-clockwise from +x], and with depth, to the seabed at z = -depth: uniform; linear,
+// U0 (1 + z / depth); or a power law, U0 ((depth + z) / depth)^exponent (4.1.4, 1/7 for a tidal
+// current). It starts with the sea: the sea's start-up ramp r(t) scales it.
+struct WaterCurrent {
+  enum class Profile { kUniform, kLinear, kPower };
+  double speed = 0, direction = 0, exponent = 1.0 / 7.0, depth = 0, ramp = 0;
+  Profile profile = Profile::kUniform;
+  bool present() const { return speed > 0; }
+  // Its horizontal velocity (u along world x, v along y) [m/s] at height z [m] and time t [s]
+  // (above the surface: the surface's).
+  void At(double z, double t, double* u, double* v) const;
+};
+
 struct WaterParams {
   double density = 0;  // rho [kg/m^3]
   double depth = 0;    // h [m]; 0: deep water
+  double current_speed = 0;      // [m/s] at the surface
+  double current_direction = 0;  // [rad] toward, vessel frame
+  WaterCurrent::Profile current_profile = WaterCurrent::Profile::kUniform;
+  double current_exponent = 1.0 / 7.0;  // [1] power law
   static std::span<const ParamSpec> Specs();
-  static WaterParams From(const ParamSet& set);
+  static WaterParams From(const ParamSet& set);  // a profile to the seabed needs a depth
+  // The current in the world: its direction turned by the vessel's heading [rad], under the
+  // sea's start-up ramp [s].
+  WaterCurrent Current(double heading, double ramp) const;
 };
 
 // The wave number k [1/m] of angular frequency omega [rad/s] in water of depth h [m] (0: deep).
