@@ -610,6 +610,59 @@ TEST(Hydro, RopeInACurrentMatchesTheCableEquations) {
   }
 }
 
+// The period of the rope's first string (transverse) mode on the column, 5 m under water: the
+// nodes set moving across as sin(pi s / L) at 1 cm/s, the middle node's offset from the line
+// between the ends timed over its upward crossings.
+double StringPeriod(const std::string& rope_extra) {
+  Column c;
+  c.length = 100;
+  c.segments = 20;
+  c.top = -5;
+  // The hook all but fixed across, its rocking far above the string's modes: a string between
+  // two ends.
+  c.payload_mass = 10 * kPayload;
+  c.payload_inertia = "1e7 1e7 1e7";
+  c.extra = rope_extra;
+  c.water = StillWater();
+  ModelPtr model = LoadColumn(c);
+  const mjModel* m = model.get();
+  DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  mj_forward(m, d);
+  const int rope = mj_name2id(m, mjOBJ_PLUGIN, "rope"), n = c.segments - 1;
+  const int hook = mj_name2id(m, mjOBJ_SITE, "hook"), exit = mj_name2id(m, mjOBJ_SITE, "exit");
+  mjtNum* state = d->plugin_state + m->plugin_stateadr[rope];
+  for (int j = 0; j < n; ++j) state[3 * n + 3 * j] = 0.01 * std::sin(kPi * (j + 1) / c.segments);
+  const int mid = n / 2;
+  std::vector<double> up;
+  double prev = 0;
+  while (d->time < 20 && up.size() < 6) {
+    mj_step(m, d);
+    const double off =
+        state[3 * mid] - 0.5 * (d->site_xpos[3 * exit] + d->site_xpos[3 * hook]);
+    if (prev < 0 && off >= 0) up.push_back(d->time - m->opt.timestep * off / (off - prev));
+    prev = off;
+
+  }
+  return up.size() < 3 ? NAN : (up.back() - up.front()) / (up.size() - 1);
+}
+
+// The rope's added mass across it (C_an = 1 on pi d^2 / 4, DNV-RP-C205 6.9): the first string
+// mode's period in water over its period with C_an = 0 is sqrt(1 + C_an rho pi d^2 / (4 mu)),
+// within 1 %; C_an = 2 likewise.
+TEST(Hydro, RopeAddedMassSlowsItsStringModes) {
+  const double bare = StringPeriod("<config key=\"normal_added_mass\" value=\"0\"/>");
+  for (double can : {1.0, 2.0}) {
+    const double period = StringPeriod("<config key=\"normal_added_mass\" value=\"" +
+                                       std::to_string(can) + "\"/>");
+    const double expected = std::sqrt(1 + can * kRho * 0.25 * kPi * 0.025 * 0.025 / kMu);
+    std::printf("string mode on 100 m: %.4f s without added mass, %.4f s with C_an = %.0f: "
+                "ratio %.4f, sqrt(1 + m_a / mu) %.4f (%+.2f %%)\n", bare, period, can,
+                period / bare, expected, 100 * (period / bare / expected - 1));
+    EXPECT_NEAR(period / bare, expected, 0.01 * expected);
+  }
+}
+
 // Bad ahc.water input is refused by name, with the value and the range or the rule.
 TEST(Hydro, BadInputIsRefusedByName) {
   auto error = [](const std::string& water, const std::string& edit_from = "",

@@ -35,6 +35,7 @@ struct Column {
   // ahc.water config (empty: no water); its payload is the column's payload body.
   std::optional<std::string> water;
   double payload_mass = kPayload;
+  std::string payload_inertia = "1813 1813 2667";  // its diaginertia [kg m^2]
   double timestep = 0.001;
 };
 
@@ -75,7 +76,7 @@ inline std::string ColumnXml(const Column& c) {
     </body>
     <body name="payload" pos="0 0 %.9f">
       <freejoint/>
-      <inertial pos="0 0 0" mass="%.9g" diaginertia="1813 1813 2667"/>
+      <inertial pos="0 0 0" mass="%.9g" diaginertia="%s"/>
       <site name="hook" pos="0 0 0.5"/>
       <site name="cog" pos="0 0 0"/>
     </body>
@@ -96,7 +97,7 @@ inline std::string ColumnXml(const Column& c) {
                                         "</instance></plugin>").c_str(),
                 c.segments, c.damping_ratio, c.extra.c_str(), water.c_str(), c.top,
                 heave ? "<joint name=\"heave\" type=\"slide\" axis=\"0 0 1\"/>" : "",
-                c.top - drop - 0.5, c.payload_mass,
+                c.top - drop - 0.5, c.payload_mass, c.payload_inertia.c_str(),
                 c.water ? "\n    <plugin name=\"water\" instance=\"water\"/>" : "");
   std::string xml = buf;
   if (heave) {

@@ -297,9 +297,9 @@ void Rope::Advance(const mjModel* m, mjData* d, int instance) const {
   }
   if (!external_.empty()) {
     rope_.WaterLoads(state, e, waves_, waves_.Prepare(e.top.x(), e.top.y(), t, &phases_),
-                     external_, damping_);
+                     external_, damping_, added_mass_);
   }
-  rope_.Step(state, e, air_l0_, m->opt.timestep, external_, damping_, &ws_);
+  rope_.Step(state, e, air_l0_, m->opt.timestep, external_, damping_, &ws_, added_mass_);
   double* last = state + rope_.StateSize();
   for (int k = 0; k < 3; ++k) {
     last[k] = top_now(k);

@@ -92,7 +92,8 @@ class Rope {
       : rope_(std::move(rope)), w_(w), air_l0_(air_l0), initial_(std::move(initial)),
         waves_(std::move(waves)), ws_(rope_.MakeWorkspace()),
         external_(rope_.water().buoyancy > 0 ? rope_.nodes() : 0, Vec3::Zero()),
-        damping_(external_.size(), Eigen::Matrix3d::Zero()) {}
+        damping_(external_.size(), Eigen::Matrix3d::Zero()),
+        added_mass_(external_.size(), Eigen::Matrix3d::Zero()) {}
   RopeEnds Ends(const mjModel* m, const mjData* d, double t) const;
   // Wet fraction of an end's half segment whose centre is at height z, position x.
   double EndWet(const Vec3& piece_centre, const WaveField::Phases& phases) const;
@@ -104,7 +105,7 @@ class Rope {
   WaveField waves_;              // the water's surface (in water)
   mutable WireRope::Workspace ws_;  // scratch owned by this mjData
   mutable std::vector<Vec3> external_;  // the water's loads on the nodes (scratch)
-  mutable std::vector<Eigen::Matrix3d> damping_;
+  mutable std::vector<Eigen::Matrix3d> damping_, added_mass_;
   mutable std::vector<mjtNum> jac_;  // a site's Jacobian (scratch, sized once)
   mutable WaveField::Phases phases_;  // the waves at the exit point, this step's time
 };

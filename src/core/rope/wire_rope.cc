@@ -38,6 +38,10 @@ constexpr ParamSpec kWireRopeSpecs[] = {
          "in water: Morison drag coefficient across the rope, on its diameter (stranded wire)"),
     Real("tangential_drag", "1", 0.01, 0.0, 1.0,
          "in water: skin-friction drag coefficient along the rope, on its circumference pi d"),
+    Real("normal_added_mass", "1", 1.0, 0.0, 10.0,
+         "in water: added-mass coefficient C_an across the rope, on pi d^2 / 4 per length (1: a "
+         "circular cylinder, DNV-RP-C205 6.9); the waves' inertia across it is (1 + C_an) times "
+         "that water's"),
     Real("max_ratio", "1", 4.0, 1.0, 1e9,
          "a given ea, mass_per_length or mbl may differ from the diameter's 6x36 IWRC value by at "
          "most this factor either way (a rope beyond is no rope of that diameter: a unit error?); "
@@ -61,6 +65,7 @@ WireRopeParams WireRopeParams::From(const ParamSet& s) {
   p.segments = static_cast<int>(s.Integer("segments"));
   p.normal_drag = s.Real("normal_drag");
   p.tangential_drag = s.Real("tangential_drag");
+  p.normal_added_mass = s.Real("normal_added_mass");
   const double ratio = s.Real("max_ratio");
   auto plausible = [&](const char* key, double catalogue, const char* unit) {
     const double v = s.Real(key);
@@ -279,7 +284,7 @@ WireRope::Workspace WireRope::MakeWorkspace() const {
 
 void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
                     std::span<const Vec3> external, std::span<const Eigen::Matrix3d> damping,
-                    Workspace* ws) const {
+                    Workspace* ws, std::span<const Eigen::Matrix3d> added_mass) const {
   const int n = nodes();
   if (n == 0) return;
   const Current now = At(e.paid_out, e.paid_out_rate);
@@ -300,6 +305,7 @@ void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
     ws->upper[i].setZero();
     ws->rhs[i] = h * (m * g_ + (external.empty() ? Vec3::Zero() : external[i]));
     if (!damping.empty()) ws->diag[i] += h * damping[i];
+    if (!added_mass.empty()) ws->diag[i] += added_mass[i];
     if (e.paid_out_acceleration != 0) {
       // The material's acceleration beyond the node's: (1 - i/S) L'' along the rope (down).
       const Vec3 along = (pos(i + 2) - pos(i)).normalized();
@@ -342,7 +348,8 @@ void WireRope::Step(double* state, const RopeEnds& e, double air_l0, double h,
 
 void WireRope::WaterLoads(const double* state, const RopeEnds& e, const WaveField& waves,
                           const WaveField::Phases& phases, std::span<Vec3> force,
-                          std::span<Eigen::Matrix3d> damping) const {
+                          std::span<Eigen::Matrix3d> damping,
+                          std::span<Eigen::Matrix3d> added_mass) const {
   const int n = nodes();
   const Current now = At(e.paid_out, e.paid_out_rate);
   const Vec3 up = -g_.normalized();
@@ -365,8 +372,16 @@ void WireRope::WaterLoads(const double* state, const RopeEnds& e, const WaveFiel
     }
     force[i - 1] = up * (water_.buoyancy * now.l * wet);
     damping[i - 1].setZero();
+    added_mass[i - 1].setZero();
     if (wet <= 0 || water_.density <= 0) continue;
     const Vec3 along = (pos(i + 1) - pos(i - 1)).normalized();
+    // Across the rope: the added mass and the waves' inertia (Froude-Krylov and added mass).
+    const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - along * along.transpose();
+    const double water_mass =
+        water_.density * 0.25 * std::numbers::pi * p_.diameter * p_.diameter * now.l * wet;
+    added_mass[i - 1] = p_.normal_added_mass * water_mass * across;
+    force[i - 1] += (1 + p_.normal_added_mass) * water_mass * across *
+                    Vec3(k.u_dot, k.v_dot, k.w_dot);
     // The material at node i slides down through it at the paid-out rate less the node's share.
     const Vec3 material = v + e.paid_out_rate * (1.0 - double(i) / p_.segments) * along;
     double cu, cv;

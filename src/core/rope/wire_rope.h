@@ -57,6 +57,7 @@ struct WireRopeParams {
   int segments = 0;            // S, hanging segments
   double normal_drag = 0;      // Morison C_Dn on the diameter [1]
   double tangential_drag = 0;  // Morison C_Dt on the circumference [1]
+  double normal_added_mass = 0;  // C_an on pi d^2 / 4 [1]
 
   static std::span<const ParamSpec> Specs();
   // Parses and fills the derived values (steel wire rope, 6x36 class with steel core).
@@ -194,16 +195,20 @@ class WireRope {
   Workspace MakeWorkspace() const;
   // Advances the nodes over dt with the ends moving as given; `external` (nodes() forces, or
   // empty) is the per-node hook for water loads, `damping` (nodes() matrices -dF/dv, or empty)
-  // their velocity Jacobian, taken implicitly. Linearly implicit Euler.
+  // their velocity Jacobian, taken implicitly, `added_mass` (nodes() matrices, or empty) joins
+  // the nodes' mass. Linearly implicit Euler.
   void Step(double* state, const RopeEnds& ends, double air_unstretched, double dt,
             std::span<const Vec3> external, std::span<const Eigen::Matrix3d> damping,
-            Workspace* ws) const;
-  // The water's loads on the nodes (buoyancy and Morison drag, src/core/sea/hydrodynamics.h) in the
-  // wave field `waves`, written to force and damping (nodes() each).
-  // `phases`: the waves prepared near the rope at that time (WaveField::Prepare).
+            Workspace* ws, std::span<const Eigen::Matrix3d> added_mass = {}) const;
+  // The water's loads on the nodes in the wave field `waves` (nodes() each): buoyancy, Morison
+  // drag (src/core/sea/hydrodynamics.h) and the waves' inertia across the rope, (1 + C_an) rho
+  // (pi d^2 / 4) l times the water's acceleration normal to it, to force; the drag's velocity
+  // Jacobian to damping; the added mass across the rope, C_an rho (pi d^2 / 4) l (I - t t^T),
+  // to added_mass. `phases`: the waves prepared near the rope at that time (WaveField::Prepare).
   void WaterLoads(const double* state, const RopeEnds& ends, const WaveField& waves,
                   const WaveField::Phases& phases, std::span<Vec3> force,
-                  std::span<Eigen::Matrix3d> damping) const;
+                  std::span<Eigen::Matrix3d> damping,
+                  std::span<Eigen::Matrix3d> added_mass) const;
 
  private:
   // Solves the assembled block-tridiagonal system for the velocity change (block Thomas) and
