@@ -254,7 +254,6 @@ void Rope::Compute(const mjModel* m, mjData* d, int instance, int capability) co
     }
     mjtNum force[3], torque[3] = {0, 0, 0}, point[3];
     // The top segment pulls the exit point toward node 1; its upper half hangs there.
-    const WireRope::Current now = rope_.At(e.paid_out, e.paid_out_rate);
     for (int k = 0; k < 3; ++k) {
       force[k] = f.top_tension * f.top_direction(k) + f.top_piece(k);
       point[k] = e.top(k);
