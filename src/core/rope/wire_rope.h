@@ -110,7 +110,7 @@ struct RopeWater {
   // A steel rope of mass mu per length in water of density rho: the steel's volume is mu / 7850
   // per length (the water fills the strands' voids).
   static RopeWater In(double rho, double g, double mu) {
-    return {rho * g * mu / kSteelDensity, 0.0, rho};
+    return {rho * g * mu / kSteelDensity, 0.0, rho, WaterCurrent{}};
   }
 };
 
